@@ -1,0 +1,89 @@
+cmake_minimum_required(VERSION 3.22)
+project(pathdeform VERSION 0.1.0 LANGUAGES CXX)
+
+option(PATHDEFORM_BUILD_TESTS "Build the test suite" ON)
+option(PATHDEFORM_BUILD_CLI "Build the pathdeform command-line tool (needs yaml-cpp, nlohmann_json, CLI11, Cairo)" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nanoflann REQUIRED)
+
+set(PATHDEFORM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# --- core: models, paths, basis, potential, deformer (Eigen + nanoflann only) -------------
+add_library(pathdeform
+  src/core/types.cpp
+  src/core/model.cpp
+  src/core/geometry.cpp
+  src/core/path.cpp
+  src/core/basis.cpp
+  src/core/potential.cpp
+  src/core/deformer.cpp
+  src/core/record.cpp)
+add_library(pathdeform::pathdeform ALIAS pathdeform)
+target_compile_features(pathdeform PUBLIC cxx_std_20)
+target_include_directories(pathdeform PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(pathdeform PUBLIC Eigen3::Eigen PRIVATE nanoflann::nanoflann)
+target_compile_options(pathdeform PRIVATE ${PATHDEFORM_WARNINGS})
+set_target_properties(pathdeform PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+if(PATHDEFORM_BUILD_CLI)
+  find_package(yaml-cpp REQUIRED)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(CLI11 REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+  # --- io: scenario files (YAML) and result files (JSON) ---------------------------------
+  add_library(pathdeform_io src/io/scenario.cpp src/io/demo_scenario.cpp src/io/result.cpp)
+  add_library(pathdeform::io ALIAS pathdeform_io)
+  target_link_libraries(pathdeform_io PUBLIC pathdeform nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
+  target_compile_options(pathdeform_io PRIVATE ${PATHDEFORM_WARNINGS})
+  set_target_properties(pathdeform_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+  # --- render: figures with Cairo ---------------------------------------------------------
+  add_library(pathdeform_render src/render/figures.cpp src/render/plot.cpp)
+  add_library(pathdeform::render ALIAS pathdeform_render)
+  target_link_libraries(pathdeform_render PUBLIC pathdeform_io PRIVATE PkgConfig::CAIRO)
+  target_compile_options(pathdeform_render PRIVATE ${PATHDEFORM_WARNINGS})
+  set_target_properties(pathdeform_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+  # --- the command-line tool --------------------------------------------------------------
+  add_executable(pathdeform_cli src/cli/main.cpp)
+  set_target_properties(pathdeform_cli PROPERTIES OUTPUT_NAME pathdeform)
+  target_link_libraries(pathdeform_cli PRIVATE pathdeform_io pathdeform_render CLI11::CLI11)
+  target_compile_options(pathdeform_cli PRIVATE ${PATHDEFORM_WARNINGS})
+endif()
+
+if(PATHDEFORM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# --- install: find_package(pathdeform) gives pathdeform::pathdeform -----------------------
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS pathdeform EXPORT pathdeformTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/pathdeform DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  PATTERN "io" EXCLUDE PATTERN "render" EXCLUDE)
+install(EXPORT pathdeformTargets NAMESPACE pathdeform::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pathdeform)
+configure_package_config_file(cmake/pathdeformConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/pathdeformConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pathdeform)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pathdeformConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pathdeformConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/pathdeformConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pathdeform)
+if(PATHDEFORM_BUILD_CLI)
+  install(TARGETS pathdeform_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

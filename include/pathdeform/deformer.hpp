@@ -1,0 +1,140 @@
+#pragma once
+/// The deformation loop of Table I (spec §12).
+
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pathdeform/basis.hpp"
+#include "pathdeform/geometry.hpp"
+#include "pathdeform/model.hpp"
+#include "pathdeform/path.hpp"
+#include "pathdeform/potential.hpp"
+
+namespace pathdeform {
+
+/// How a deformation run ended.
+enum class Status {
+  CollisionFree,        ///< every sample clear of every obstacle point by `clearance`
+  MaxIterations,        ///< iteration budget spent
+  TimeBudget,           ///< time budget spent
+  Stalled,              ///< no progress over `stall_iterations` iterations
+  EndpointInCollision,  ///< the first or last configuration collides or violates a bound
+  RankDeficient,        ///< sigma_min(LP) too small: the endpoints cannot be held (spec §5.5)
+  NumericalFailure,     ///< a non-finite number appeared
+  InvalidInput,         ///< settings or path rejected
+};
+
+/// "collision_free", "max_iterations", "time_budget", "stalled", "endpoint_in_collision",
+/// "rank_deficient", "numerical_failure", "invalid_input".
+std::string to_string(Status status);
+
+/// Which direction formula to use (spec §5).
+enum class Direction {
+  Optimal,  ///< L2-normalised direction projected in F-coordinates, (19) and §5.4 (paper)
+  Simple,   ///< projected steepest descent with L^+ (spec §5.2)
+};
+
+/// Every parameter of the deformation, with its unit and default.
+struct DeformationSettings {
+  int fourier_order = 3;        ///< q: p = k (2q+1) basis functions
+  double d0 = 0.1;              ///< potential: force bound at contact [m]
+  double d1 = 0.6;              ///< potential: range of influence [m]
+  double eta_max = 0.03;        ///< largest displacement of a configuration per iteration
+  double alpha = 1.0;           ///< nonholonomic correction gain, 0 < alpha <= 1 (spec §6)
+  double clearance = 0.05;      ///< stop-test margin: success needs this distance [m]
+  int max_iterations = 500;     ///< iteration budget
+  double time_budget = std::numeric_limits<double>::infinity();  ///< wall-clock budget [s]
+  int stall_iterations = 100;   ///< stop as Stalled after this many iterations without progress
+  Direction direction = Direction::Optimal;
+  InsideMode inside = InsideMode::Penetration;  ///< [I] default; Zero is the paper's
+  bool decoupled_correction = true;  ///< [I] separate step for the correction (spec §7.3)
+  double rank_tolerance = 1e-10;     ///< min sigma_min(LP) / sigma_max(LP)
+  double bound_d0 = 0.05;            ///< coordinate-bound potential: d_0 [rad]
+  double bound_d1 = 0.25;            ///< coordinate-bound potential: range [rad]
+
+  /// Empty when valid, otherwise "field: reason".
+  std::string validate() const;
+};
+
+/// Diagnostics of one iteration (spec §17), all computed without I/O.
+struct IterationReport {
+  int iteration = 0;               ///< 1-based
+  double potential = 0.0;          ///< V = int U ds before the update
+  double potential_monitor = 0.0;  ///< V_c (inside points count v(0)) before the update
+  double step = 0.0;               ///< delta tau (the obstacle part's step when decoupled)
+  double correction_step = 0.0;    ///< step of the correction part (decoupled only)
+  double eta_norm = 0.0;           ///< |eta|_inf before scaling
+  int colliding_samples = 0;       ///< samples closer than `clearance` (after the update)
+  double min_clearance = 0.0;      ///< smallest signed clearance over the samples [m] (after)
+  double boundary_residual = 0.0;  ///< |L lambda + eta_1(S)|
+  double sigma_min = 0.0;          ///< smallest singular value of LP
+  double max_u_perp = 0.0;         ///< max over cells of |u_perp| before the update
+  double predicted_decrease = 0.0; ///< mu^T lambda_obstacle (<= 0)
+  bool updated = true;  ///< false when the step was refused (rank deficiency, non-finite)
+};
+
+/// Outcome of a run.
+struct DeformationResult {
+  Status status = Status::InvalidInput;
+  int iterations = 0;
+  std::string message;  ///< human-readable reason when not CollisionFree
+};
+
+/// Called after every iteration with its report and the updated path.
+using IterationCallback = std::function<void(const IterationReport&, const Path&)>;
+
+/// Deforms paths of one model and robot geometry. It owns the workspace of Table I,
+/// allocated when a path of a new size is first seen: after that an iteration allocates
+/// nothing. Not thread-safe: use one Deformer per thread.
+class Deformer {
+ public:
+  Deformer(const KinematicModel& model, std::vector<Body> bodies, DeformationSettings settings);
+  ~Deformer();
+  Deformer(Deformer&&) noexcept;
+
+  const DeformationSettings& settings() const { return settings_; }
+  const KinematicModel& model() const { return model_; }
+  const std::vector<Body>& bodies() const { return bodies_; }
+
+  /// Runs iterations on `path` until it is collision-free or a budget ends (spec §12). The
+  /// first and last samples never change. When an endpoint is closer than `clearance` to an
+  /// obstacle (but not in collision), the stop test uses that smaller distance as margin.
+  DeformationResult deform(Path& path, const ObstaclePoints& obstacles,
+                           const IterationCallback& callback = {});
+
+  /// One iteration of Table I. Call prepare() first (deform does).
+  IterationReport iterate(Path& path, const ObstaclePoints& obstacles);
+  /// Sizes the workspace for a path.
+  void prepare(const Path& path);
+
+  /// Samples within `clearance` of an obstacle point or violating a bound; also sets the
+  /// smallest clearance found.
+  int collidingSamples(const Path& path, const ObstaclePoints& obstacles,
+                       double* min_clearance = nullptr) const;
+  /// Signed clearance of one configuration (capped at `cap`) [m].
+  double clearance(ConstVecRef q, const ObstaclePoints& obstacles,
+                   double cap = std::numeric_limits<double>::infinity()) const;
+
+  /// The last iteration's quantities, for tests: lambda (p), L (n x p), eta_1(S) (n),
+  /// the Gram matrix G (p x p) and mu (p).
+  struct Internals {
+    Vec lambda, mu, eta1_end;
+    Mat L, G;
+  };
+  Internals internals() const;
+
+ private:
+  struct Workspace;
+  const KinematicModel& model_;
+  std::vector<Body> bodies_;
+  DeformationSettings settings_;
+  FourierBasis basis_;
+  ObstaclePotential potential_;
+  BoundPotential bound_potential_;
+  std::unique_ptr<Workspace> ws_;
+};
+
+}  // namespace pathdeform

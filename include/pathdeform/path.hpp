@@ -1,0 +1,61 @@
+#pragma once
+/// Paths: configurations sampled uniformly in s over [0, S] (spec §8).
+
+#include <vector>
+
+#include "pathdeform/model.hpp"
+#include "pathdeform/types.hpp"
+
+namespace pathdeform {
+
+/// N+1 configurations q_j = q(s_j), s_j = j S / N, stored as the columns of an n x (N+1)
+/// matrix. Angles are unwrapped reals along the path.
+class Path {
+ public:
+  Path() = default;
+  /// length: S > 0 (units of s); samples: n x (N+1) with N >= 1.
+  Path(double length, Mat samples);
+
+  int n() const { return static_cast<int>(q_.rows()); }
+  int cells() const { return static_cast<int>(q_.cols()) - 1; }  ///< N
+  int sampleCount() const { return static_cast<int>(q_.cols()); }  ///< N+1
+  double length() const { return length_; }                         ///< S
+  double step() const { return length_ / cells(); }                 ///< h = S/N
+  double s(int j) const { return j * step(); }
+
+  const Mat& samples() const { return q_; }
+  Mat& samples() { return q_; }
+  auto sample(int j) const { return q_.col(j); }
+  auto front() const { return q_.col(0); }
+  auto back() const { return q_.col(q_.cols() - 1); }
+
+  /// Linear interpolation at s in [0, S] (clamped).
+  Vec at(double s) const;
+  /// The same path resampled with `cells` uniform cells (linear interpolation).
+  Path resampled(int cells) const;
+
+ private:
+  double length_ = 0.0;
+  Mat q_;
+};
+
+/// Inputs held constant over a stretch of s.
+struct InputSegment {
+  Vec inputs;           ///< k values (u_1 .. u_k)
+  double length = 0.0;  ///< extent of s [units of s], > 0
+};
+
+/// Integrates q' = sum_{i<k} u_i X_i(q) from `start` over the segments with the implicit
+/// midpoint scheme of spec §8, on a uniform grid with step at most `max_step`. The recovered
+/// inputs (recoverInputs) of the result are the given ones, with u_perp = 0 to round-off.
+Path integrateInputs(const KinematicModel& model, const Vec& start,
+                     const std::vector<InputSegment>& segments, double max_step);
+
+/// Cell inputs of the extended system, u_{j+1/2} = B(qbar_j)^{-1} (q_{j+1} - q_j)/h (spec §8
+/// step 1), into u (n x N).
+void recoverInputs(const KinematicModel& model, const Path& path, Mat& u);
+
+/// Replaces every angle coordinate by its unwrapped value along the samples.
+void unwrapAngles(const KinematicModel& model, Mat& samples);
+
+}  // namespace pathdeform

@@ -1,0 +1,110 @@
+#pragma once
+/// Obstacle points, the obstacle potential (29)-(30) and the coordinate-bound potential.
+
+#include <memory>
+#include <vector>
+
+#include "pathdeform/geometry.hpp"
+#include "pathdeform/model.hpp"
+
+namespace pathdeform {
+
+/// Obstacle points p_WP in the world frame (laser returns, sampled polygons), with a k-d
+/// tree (nanoflann) so that queries cost what the points near the query cost.
+class ObstaclePoints {
+ public:
+  ObstaclePoints();
+  explicit ObstaclePoints(std::vector<Vec2> points);
+  ~ObstaclePoints();
+  ObstaclePoints(ObstaclePoints&&) noexcept;
+  ObstaclePoints& operator=(ObstaclePoints&&) noexcept;
+
+  const std::vector<Vec2>& points() const;
+  std::size_t size() const { return points().size(); }
+  bool empty() const { return points().empty(); }
+
+  /// Calls visit(index) for every point with |p - centre| <= radius. Allocates nothing.
+  template <class Visitor>
+  void forEachWithin(const Vec2& centre, double radius, Visitor&& visit) const;
+  /// Index of the point nearest to `centre`, or -1 when empty.
+  int nearest(const Vec2& centre) const;
+
+ private:
+  struct Index;
+  std::unique_ptr<Index> index_;  // owns the points and the tree over them
+  void radiusQuery(const Vec2& centre, double radius, void (*cb)(void*, std::size_t),
+                   void* ctx) const;
+};
+
+template <class Visitor>
+void ObstaclePoints::forEachWithin(const Vec2& centre, double radius, Visitor&& visit) const {
+  if (empty()) return;
+  radiusQuery(
+      centre, radius,
+      [](void* ctx, std::size_t i) { (*static_cast<std::remove_reference_t<Visitor>*>(ctx))(i); },
+      static_cast<void*>(&visit));
+}
+
+/// How a point inside a body counts (spec §11, §15.1).
+enum class InsideMode {
+  Penetration,  ///< [I] default: v(0) + |f(0)| * depth, pushing out through the nearest edge
+  Zero,         ///< the paper: no value and no gradient
+};
+
+/// Shape of one point's potential v(d) and force |f(d)| = -dv/dd, (29), spec §11, with the
+/// far-field constant subtracted so that v = 0 beyond d_1 (spec §16.4; same gradient).
+struct PotentialShape {
+  double d0 = 0.1;  ///< force bound at contact [m]
+  double d1 = 0.6;  ///< range of influence [m]
+
+  double value(double d) const;  ///< v(d), d >= 0
+  double force(double d) const;  ///< |f(d)|
+};
+
+/// Per-configuration evaluation of the obstacle potential.
+struct PotentialValue {
+  double U = 0.0;              ///< potential with the chosen inside mode
+  double U_monitor = 0.0;      ///< V_c's integrand: inside points count v(0) (spec §15.2)
+  double min_distance = 0.0;   ///< signed distance of the nearest point to any body [m]
+                               ///< (negative inside), capped at d_1
+};
+
+/// U(q) = sum_i sum_bodies v_i(closest point of the body), (30), with its gradient obtained
+/// by holding the closest point fixed in its body frame (spec §11, §15.8).
+class ObstaclePotential {
+ public:
+  ObstaclePotential(const KinematicModel& model, const std::vector<Body>& bodies,
+                    PotentialShape shape, InsideMode inside);
+
+  /// Value at q; adds nothing and returns zeros when `points` is empty. grad (n) is written.
+  PotentialValue evaluate(const ObstaclePoints& points, ConstVecRef q, VecRef grad) const;
+  /// Signed clearance: distance from the nearest obstacle point to the nearest body,
+  /// negative when a point is inside a body, min(..., cap) [m].
+  double clearance(const ObstaclePoints& points, ConstVecRef q, double cap) const;
+
+  const PotentialShape& shape() const { return shape_; }
+
+ private:
+  const KinematicModel& model_;
+  std::vector<Body> bodies_;
+  PotentialShape shape_;
+  InsideMode inside_;
+};
+
+/// Potential keeping |q_i| <= max_abs for each bound (the car's steering bound, spec §10):
+/// U = w(delta_+) + w(delta_-), delta_+- = max_abs -+ q_i, with the shape of (29).
+class BoundPotential {
+ public:
+  BoundPotential(std::vector<CoordinateBound> bounds, PotentialShape shape);
+  /// Adds the bound gradient to grad and returns the value.
+  double evaluate(ConstVecRef q, VecRef grad) const;
+  /// True when every bound holds at q.
+  bool satisfied(ConstVecRef q) const;
+  const std::vector<CoordinateBound>& bounds() const { return bounds_; }
+
+ private:
+  std::vector<CoordinateBound> bounds_;
+  PotentialShape shape_;
+};
+
+}  // namespace pathdeform

@@ -1,0 +1,399 @@
+#include "pathdeform/deformer.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace pathdeform {
+
+std::string to_string(Status status) {
+  switch (status) {
+    case Status::CollisionFree: return "collision_free";
+    case Status::MaxIterations: return "max_iterations";
+    case Status::TimeBudget: return "time_budget";
+    case Status::Stalled: return "stalled";
+    case Status::EndpointInCollision: return "endpoint_in_collision";
+    case Status::RankDeficient: return "rank_deficient";
+    case Status::NumericalFailure: return "numerical_failure";
+    case Status::InvalidInput: return "invalid_input";
+  }
+  return "unknown";
+}
+
+std::string DeformationSettings::validate() const {
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  std::ostringstream why;
+  if (fourier_order < 1) why << "fourier_order: must be at least 1 (got " << fourier_order << ")";
+  else if (!positive(d0)) why << "d0: must be a positive number (got " << d0 << ")";
+  else if (!positive(d1) || d1 <= d0) why << "d1: must be a number greater than d0 (got " << d1 << ")";
+  else if (!positive(eta_max)) why << "eta_max: must be a positive number (got " << eta_max << ")";
+  else if (!(std::isfinite(alpha) && alpha >= 0.0 && alpha <= 1.0))
+    why << "alpha: must be in [0, 1] (got " << alpha << ")";
+  else if (!(std::isfinite(clearance) && clearance >= 0.0 && clearance < d1))
+    why << "clearance: must be in [0, d1) (got " << clearance << ")";
+  else if (max_iterations < 1) why << "max_iterations: must be at least 1 (got " << max_iterations << ")";
+  else if (!(time_budget > 0.0)) why << "time_budget: must be positive (got " << time_budget << ")";
+  else if (stall_iterations < 1) why << "stall_iterations: must be at least 1 (got " << stall_iterations << ")";
+  else if (!(std::isfinite(rank_tolerance) && rank_tolerance >= 0.0 && rank_tolerance < 1.0))
+    why << "rank_tolerance: must be in [0, 1) (got " << rank_tolerance << ")";
+  else if (!positive(bound_d0)) why << "bound_d0: must be a positive number (got " << bound_d0 << ")";
+  else if (!positive(bound_d1) || bound_d1 <= bound_d0)
+    why << "bound_d1: must be a number greater than bound_d0 (got " << bound_d1 << ")";
+  return why.str();
+}
+
+// Every buffer of one iteration of Table I (spec §12), sized once per path size.
+struct Deformer::Workspace {
+  int n = 0, k = 0, N = 0, p = 0;
+  double margin = 0.0;  // stop-test margin in use
+  Mat u;                // n x N cell inputs
+  Mat Phi, Gamma;       // n x (n N): propagators of the implicit midpoint scheme (spec §8)
+  Mat E;                // n (N+1) x p: E_i(s_j), node j in rows j n .. j n + n - 1
+  Mat W;                // n (N+1) x p: sqrt(omega_j) E_i(s_j)
+  Mat eta1;             // n x (N+1)
+  Mat eta_c, eta_o;     // n x (N+1): correction and obstacle parts of eta
+  Mat grad;             // n x (N+1): grad U(q_j)
+  Vec omega;            // N+1 trapezoid weights
+  Mat basis;            // k x p basis values at a cell midpoint
+  Mat B, A, I, Mlhs, Mrhs;  // n x n scratch
+  Vec m, w, gradj;
+  Mat L;                // n x p
+  Mat LPt;              // p x n: (L P)^T = R^{-T} L^T
+  Mat R;                // p x p, upper triangular with positive diagonal, P = R^{-1}
+  Mat pinvLP;           // p x n
+  Mat pinvL;            // p x n (simple direction)
+  Vec mu, lambda0_perp, lambda_c, lambda_o, lambda, tmp_p, tmp_n, eta1_end;
+  Eigen::PartialPivLU<Mat> lu;
+  Eigen::HouseholderQR<Mat> qr;
+  Eigen::JacobiSVD<Mat> svd;
+
+  void resize(int n_, int k_, int N_, int p_) {
+    n = n_, k = k_, N = N_, p = p_;
+    u.resize(n, N);
+    Phi.resize(n, n * N);
+    Gamma.resize(n, n * N);
+    E.resize(n * (N + 1), p);
+    W.resize(n * (N + 1), p);
+    eta1.resize(n, N + 1);
+    eta_c.resize(n, N + 1);
+    eta_o.resize(n, N + 1);
+    grad.resize(n, N + 1);
+    omega.resize(N + 1);
+    basis.resize(k, p);
+    B.resize(n, n), A.resize(n, n), Mlhs.resize(n, n), Mrhs.resize(n, n);
+    I = Mat::Identity(n, n);
+    m.resize(n), w.resize(n), gradj.resize(n);
+    L.resize(n, p), LPt.resize(p, n), R.resize(p, p), pinvLP.resize(p, n), pinvL.resize(p, n);
+    mu.resize(p), lambda0_perp.resize(p), lambda_c.resize(p), lambda_o.resize(p);
+    lambda.resize(p), tmp_p.resize(p), tmp_n.resize(n), eta1_end.resize(n);
+    lu = Eigen::PartialPivLU<Mat>(n);
+    qr = Eigen::HouseholderQR<Mat>(n * (N + 1), p);
+    svd = Eigen::JacobiSVD<Mat>(p, n, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  }
+};
+
+Deformer::Deformer(const KinematicModel& model, std::vector<Body> bodies,
+                   DeformationSettings settings)
+    : model_(model),
+      bodies_(std::move(bodies)),
+      settings_(settings),
+      basis_(model.k(), std::max(settings.fourier_order, 0)),
+      potential_(model, bodies_, PotentialShape{settings.d0, settings.d1}, settings.inside),
+      bound_potential_(model.bounds(), PotentialShape{settings.bound_d0, settings.bound_d1}),
+      ws_(std::make_unique<Workspace>()) {
+  const std::string why = settings_.validate();
+  if (!why.empty()) throw std::invalid_argument("deformation settings: " + why);
+  if (model.n() > kMaxDimension)
+    throw std::invalid_argument("model: n above " + std::to_string(kMaxDimension));
+  for (const Body& b : bodies_)
+    if (b.frame < 0 || b.frame >= model.frameCount() || !isConvexCounterClockwise(b.polygon))
+      throw std::invalid_argument("body: needs a valid frame and a convex counter-clockwise polygon");
+  ws_->margin = settings_.clearance;
+}
+
+Deformer::~Deformer() = default;
+Deformer::Deformer(Deformer&&) noexcept = default;
+
+void Deformer::prepare(const Path& path) {
+  Workspace& ws = *ws_;
+  if (ws.n != path.n() || ws.N != path.cells() || ws.p != basis_.size())
+    ws.resize(model_.n(), model_.k(), path.cells(), basis_.size());
+  const double h = path.step();
+  ws.omega.setConstant(h);
+  ws.omega[0] = ws.omega[ws.N] = 0.5 * h;  // trapezoid, spec §8.4
+}
+
+double Deformer::clearance(ConstVecRef q, const ObstaclePoints& obstacles, double cap) const {
+  return potential_.clearance(obstacles, q, cap);
+}
+
+int Deformer::collidingSamples(const Path& path, const ObstaclePoints& obstacles,
+                               double* min_clearance) const {
+  int count = 0;
+  double lowest = settings_.d1;
+  const double margin = ws_->margin;
+  for (int j = 0; j < path.sampleCount(); ++j) {
+    const double c = potential_.clearance(obstacles, path.sample(j), settings_.d1);
+    lowest = std::min(lowest, c);
+    if (c < margin || !bound_potential_.satisfied(path.sample(j))) ++count;
+  }
+  if (min_clearance) *min_clearance = lowest;
+  return count;
+}
+
+IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
+  Workspace& ws = *ws_;
+  const int n = ws.n, k = ws.k, N = ws.N, p = ws.p;
+  const double h = path.step(), S = path.length();
+  Mat& q = path.samples();
+  IterationReport rep;
+
+  // 1. Cell inputs, linearisation and propagators (spec §8).
+  double max_u_perp = 0.0;
+  for (int j = 0; j < N; ++j) {
+    ws.m = 0.5 * (q.col(j) + q.col(j + 1));
+    model_.fields(ws.m, ws.B);
+    ws.lu.compute(ws.B);
+    ws.w = (q.col(j + 1) - q.col(j)) / h;
+    ws.u.col(j) = ws.lu.solve(ws.w);
+    max_u_perp = std::max(max_u_perp, ws.u.col(j).tail(n - k).norm());
+    model_.contractedJacobian(ws.m, ws.u.col(j), ws.A);  // all n inputs, spec §2.4
+    ws.Mlhs = ws.I - (0.5 * h) * ws.A;
+    ws.Mrhs = ws.I + (0.5 * h) * ws.A;
+    ws.lu.compute(ws.Mlhs);
+    ws.Phi.middleCols(j * n, n) = ws.lu.solve(ws.Mrhs);
+    ws.Gamma.middleCols(j * n, n) = ws.lu.solve(ws.B);
+    ws.Gamma.middleCols(j * n, n) *= h;
+  }
+  rep.max_u_perp = max_u_perp;
+
+  // 2. Deviation correction eta_1: v_perp = -alpha u_perp, (24)-(25).
+  // 3. Basis responses E_i, (26)-(27).
+  ws.eta1.col(0).setZero();
+  ws.E.topRows(n).setZero();
+  for (int j = 0; j < N; ++j) {
+    const auto Phi = ws.Phi.middleCols(j * n, n);
+    const auto Gamma = ws.Gamma.middleCols(j * n, n);
+    ws.w.head(k).setZero();
+    ws.w.tail(n - k) = -settings_.alpha * ws.u.col(j).tail(n - k);
+    ws.eta1.col(j + 1).noalias() = Phi * ws.eta1.col(j);
+    ws.eta1.col(j + 1).noalias() += Gamma * ws.w;
+    basis_.evaluate((j + 0.5) * h, S, ws.basis);
+    ws.E.middleRows((j + 1) * n, n).noalias() = Phi * ws.E.middleRows(j * n, n);
+    ws.E.middleRows((j + 1) * n, n).noalias() += Gamma.leftCols(k) * ws.basis;
+  }
+
+  // 4. Potential and its gradient at the nodes (obstacles (29)-(30) + coordinate bounds).
+  // 5. mu_i = int grad U^T E_i ds.
+  ws.mu.setZero();
+  for (int j = 0; j <= N; ++j) {
+    const PotentialValue pv = potential_.evaluate(obstacles, q.col(j), ws.gradj);
+    const double Ub = bound_potential_.evaluate(q.col(j), ws.gradj);
+    ws.grad.col(j) = ws.gradj;
+    rep.potential += ws.omega[j] * (pv.U + Ub);
+    rep.potential_monitor += ws.omega[j] * (pv.U_monitor + Ub);
+    ws.mu.noalias() += ws.omega[j] * (ws.E.middleRows(j * n, n).transpose() * ws.gradj);
+    ws.W.middleRows(j * n, n) = std::sqrt(ws.omega[j]) * ws.E.middleRows(j * n, n);
+  }
+
+  // 6. P from Householder QR of the weighted responses: R^T R = G, P = R^{-1} (spec §12).
+  ws.qr.compute(ws.W);
+  ws.R = ws.qr.matrixQR().topRows(p).triangularView<Eigen::Upper>();
+  for (int i = 0; i < p; ++i)
+    if (ws.R(i, i) < 0.0) ws.R.row(i) *= -1.0;
+  const auto Rup = ws.R.triangularView<Eigen::Upper>();            // R
+  const auto RtLow = ws.R.transpose().triangularView<Eigen::Lower>();  // R^T
+
+  // 7. L = [E_1(S) .. E_p(S)], (LP)^T = R^{-T} L^T, its SVD and pseudo-inverse.
+  ws.L = ws.E.bottomRows(n);
+  ws.eta1_end = ws.eta1.col(N);
+  ws.LPt = ws.L.transpose();
+  RtLow.solveInPlace(ws.LPt);
+  ws.svd.compute(ws.LPt);
+  const auto& sv = ws.svd.singularValues();
+  rep.sigma_min = sv.minCoeff();
+  const double sigma_max = sv.maxCoeff();
+  const double r_diag_min = ws.R.diagonal().minCoeff(), r_diag_max = ws.R.diagonal().maxCoeff();
+  if (!(rep.sigma_min > settings_.rank_tolerance * sigma_max) || !(r_diag_min > 1e-14 * r_diag_max)) {
+    rep.updated = false;  // the endpoints cannot be held (spec §5.5)
+    return rep;
+  }
+  // (LP)^+ = U S^{-1} V^T where LP^T = U S V^T (thin).
+  ws.pinvLP.noalias() = ws.svd.matrixU() * sv.cwiseInverse().asDiagonal() * ws.svd.matrixV().transpose();
+
+  // 8. lambda = lambda_c + lambda_o (spec §5.4, §7.3).
+  if (settings_.direction == Direction::Optimal) {
+    ws.lambda0_perp = -ws.mu;  // lambda^0 = -mu; lambda^perp_0 = P^T lambda^0 = R^{-T} lambda^0
+    RtLow.solveInPlace(ws.lambda0_perp);
+    ws.lambda_c.noalias() = -ws.pinvLP * ws.eta1_end;          // -(LP)^+ eta_1(S)
+    ws.tmp_n.noalias() = ws.LPt.transpose() * ws.lambda0_perp;  // (LP) lambda^perp_0
+    ws.lambda_o = ws.lambda0_perp;
+    ws.lambda_o.noalias() -= ws.pinvLP * ws.tmp_n;              // (I - (LP)^+ LP) lambda^perp_0
+    Rup.solveInPlace(ws.lambda_c);                               // back to E-coordinates: P = R^{-1}
+    Rup.solveInPlace(ws.lambda_o);
+  } else {
+    // Simple projected direction with the raw L^+ (spec §5.2).
+    ws.LPt = ws.L.transpose();
+    ws.svd.compute(ws.LPt);
+    const auto& s2 = ws.svd.singularValues();
+    rep.sigma_min = s2.minCoeff();
+    if (!(rep.sigma_min > settings_.rank_tolerance * s2.maxCoeff())) {
+      rep.updated = false;
+      return rep;
+    }
+    ws.pinvL.noalias() = ws.svd.matrixU() * s2.cwiseInverse().asDiagonal() * ws.svd.matrixV().transpose();
+    ws.lambda_c.noalias() = -ws.pinvL * ws.eta1_end;
+    ws.tmp_n.noalias() = ws.L * ws.mu;
+    ws.lambda_o = -ws.mu;
+    ws.lambda_o.noalias() += ws.pinvL * ws.tmp_n;  // (I - L^+ L) lambda^0
+  }
+  ws.lambda = ws.lambda_c + ws.lambda_o;
+  ws.tmp_n = ws.eta1_end;
+  ws.tmp_n.noalias() += ws.L * ws.lambda;
+  rep.boundary_residual = ws.tmp_n.norm();
+  rep.predicted_decrease = ws.mu.dot(ws.lambda_o);
+
+  // 9. eta = eta_1 + sum lambda_i E_i, split into correction and obstacle parts.
+  double norm_c = 0.0, norm_o = 0.0, norm = 0.0;
+  for (int j = 0; j <= N; ++j) {
+    ws.eta_c.col(j) = ws.eta1.col(j);
+    ws.eta_c.col(j).noalias() += ws.E.middleRows(j * n, n) * ws.lambda_c;
+    ws.eta_o.col(j).noalias() = ws.E.middleRows(j * n, n) * ws.lambda_o;
+    norm_c = std::max(norm_c, ws.eta_c.col(j).norm());
+    norm_o = std::max(norm_o, ws.eta_o.col(j).norm());
+    norm = std::max(norm, (ws.eta_c.col(j) + ws.eta_o.col(j)).norm());
+  }
+  rep.eta_norm = norm;
+  if (!std::isfinite(norm) || !ws.lambda.allFinite()) {
+    rep.updated = false;
+    return rep;
+  }
+
+  // 10-11. Step control (6) and update (5); decoupled steps of spec §7.3 when asked.
+  const double eta_max = settings_.eta_max;
+  double step_c, step_o;
+  if (settings_.decoupled_correction) {
+    step_c = norm_c > eta_max ? eta_max / norm_c : 1.0;
+    step_o = norm_o > eta_max ? eta_max / norm_o : 1.0;
+  } else {
+    step_c = step_o = norm > eta_max ? eta_max / norm : 1.0;
+  }
+  rep.step = step_o;
+  rep.correction_step = step_c;
+  // eta(0) = 0 exactly and eta(S) = 0 to round-off: the endpoints are left untouched.
+  for (int j = 1; j < N; ++j) q.col(j) += step_c * ws.eta_c.col(j) + step_o * ws.eta_o.col(j);
+
+  rep.colliding_samples = collidingSamples(path, obstacles, &rep.min_clearance);
+  return rep;
+}
+
+DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
+                                   const IterationCallback& callback) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  DeformationResult result;
+  if (path.n() != model_.n()) {
+    result.status = Status::InvalidInput;
+    result.message = "path: configurations have " + std::to_string(path.n()) +
+                     " coordinates, the model needs " + std::to_string(model_.n());
+    return result;
+  }
+  if (!path.samples().allFinite()) {
+    result.status = Status::InvalidInput;
+    result.message = "path: non-finite configuration";
+    return result;
+  }
+  prepare(path);
+
+  // Endpoints: they cannot move, so they must be free; a margin they cannot meet is reduced.
+  ws_->margin = settings_.clearance;
+  for (int j : {0, path.cells()}) {
+    const double c = potential_.clearance(obstacles, path.sample(j), settings_.d1);
+    const bool bounds_ok = bound_potential_.satisfied(path.sample(j));
+    if (c <= 0.0 || !bounds_ok) {
+      result.status = Status::EndpointInCollision;
+      result.message = std::string(j == 0 ? "the first" : "the last") + " configuration " +
+                       (bounds_ok ? "is in collision" : "violates a coordinate bound");
+      return result;
+    }
+    ws_->margin = std::min(ws_->margin, c);
+  }
+
+  int colliding = collidingSamples(path, obstacles);
+  if (colliding == 0) {
+    result.status = Status::CollisionFree;
+    return result;
+  }
+  int best_colliding = colliding;
+  double best_monitor = std::numeric_limits<double>::infinity();
+  double best_clearance = -std::numeric_limits<double>::infinity();
+  int last_progress = 0;
+  for (int it = 1; it <= settings_.max_iterations; ++it) {
+    IterationReport rep = iterate(path, obstacles);
+    rep.iteration = it;
+    result.iterations = it;
+    if (!rep.updated) {
+      result.iterations = it - 1;
+      if (!std::isfinite(rep.sigma_min) || !std::isfinite(rep.eta_norm)) {
+        result.status = Status::NumericalFailure;
+        result.message = "non-finite deformation direction";
+      } else {
+        result.status = Status::RankDeficient;
+        std::ostringstream msg;
+        msg << "sigma_min(LP) = " << rep.sigma_min
+            << ": the basis cannot keep the endpoints fixed (raise fourier_order, or the path "
+               "does not move on this interval)";
+        result.message = msg.str();
+      }
+      if (callback) callback(rep, path);
+      return result;
+    }
+    if (callback) callback(rep, path);
+    if (rep.colliding_samples == 0) {
+      result.status = Status::CollisionFree;
+      return result;
+    }
+    // Progress: fewer colliding samples, a lower monitor V_c, or more clearance.
+    const double tol = 1e-6;
+    if (rep.colliding_samples < best_colliding ||
+        rep.potential_monitor < best_monitor - tol * std::abs(best_monitor) ||
+        rep.min_clearance > best_clearance + 1e-5) {
+      last_progress = it;
+    }
+    best_colliding = std::min(best_colliding, rep.colliding_samples);
+    best_monitor = std::min(best_monitor, rep.potential_monitor);
+    best_clearance = std::max(best_clearance, rep.min_clearance);
+    if (it - last_progress >= settings_.stall_iterations) {
+      result.status = Status::Stalled;
+      result.message = "no progress over " + std::to_string(settings_.stall_iterations) +
+                       " iterations (" + std::to_string(rep.colliding_samples) +
+                       " samples still colliding)";
+      return result;
+    }
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (elapsed > settings_.time_budget) {
+      result.status = Status::TimeBudget;
+      result.message = std::to_string(rep.colliding_samples) + " samples still colliding";
+      return result;
+    }
+  }
+  result.status = Status::MaxIterations;
+  result.message = std::to_string(collidingSamples(path, obstacles)) + " samples still colliding";
+  return result;
+}
+
+Deformer::Internals Deformer::internals() const {
+  Internals out;
+  out.lambda = ws_->lambda;
+  out.mu = ws_->mu;
+  out.eta1_end = ws_->eta1_end;
+  out.L = ws_->L;
+  out.G = ws_->W.transpose() * ws_->W;
+  return out;
+}
+
+}  // namespace pathdeform

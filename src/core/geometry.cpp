@@ -1,0 +1,102 @@
+#include "pathdeform/geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pathdeform {
+
+namespace {
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+}  // namespace
+
+double signedArea(const Polygon& polygon) {
+  double area = 0.0;
+  const std::size_t m = polygon.size();
+  for (std::size_t i = 0; i < m; ++i) area += cross(polygon[i], polygon[(i + 1) % m]);
+  return 0.5 * area;
+}
+
+bool isConvexCounterClockwise(const Polygon& polygon) {
+  const std::size_t m = polygon.size();
+  if (m < 3) return false;
+  for (const Vec2& v : polygon)
+    if (!v.allFinite()) return false;
+  const double area = signedArea(polygon);
+  if (!(area > 0.0)) return false;
+  double scale = 0.0;
+  for (const Vec2& v : polygon) scale = std::max(scale, v.cwiseAbs().maxCoeff());
+  const double eps = 1e-12 * std::max(1.0, scale * scale);
+  double turning = 0.0;
+  for (std::size_t i = 0; i < m; ++i) {
+    const Vec2 e0 = polygon[(i + 1) % m] - polygon[i];
+    const Vec2 e1 = polygon[(i + 2) % m] - polygon[(i + 1) % m];
+    if (e0.norm() <= std::sqrt(eps)) return false;  // repeated vertex
+    if (cross(e0, e1) < -eps) return false;          // a right turn
+    turning += std::atan2(cross(e0, e1), e0.dot(e1));
+  }
+  // A convex polygon turns exactly once around (rules out star-shaped self-intersections).
+  return std::abs(turning - 2.0 * M_PI) < 1e-6;
+}
+
+BoundaryPoint closestBoundaryPoint(const Polygon& convex_ccw, const Vec2& p) {
+  BoundaryPoint best;
+  best.distance = std::numeric_limits<double>::infinity();
+  bool inside = true;
+  const std::size_t m = convex_ccw.size();
+  for (std::size_t i = 0; i < m; ++i) {
+    const Vec2& a = convex_ccw[i];
+    const Vec2& b = convex_ccw[(i + 1) % m];
+    const Vec2 ab = b - a;
+    const Vec2 ap = p - a;
+    if (cross(ab, ap) <= 0.0) inside = false;
+    const double t = std::clamp(ap.dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    const Vec2 c = a + t * ab;
+    const double d = (p - c).norm();
+    if (d < best.distance) {
+      best.distance = d;
+      best.point = c;
+    }
+  }
+  best.inside = inside;
+  return best;
+}
+
+bool pointInPolygon(const Polygon& polygon, const Vec2& p) {
+  bool in = false;
+  const std::size_t m = polygon.size();
+  for (std::size_t i = 0, j = m - 1; i < m; j = i++) {
+    const Vec2& a = polygon[i];
+    const Vec2& b = polygon[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+      in = !in;
+  }
+  return in;
+}
+
+std::vector<Vec2> sampleBoundary(const Polygon& polygon, double spacing) {
+  std::vector<Vec2> out;
+  const std::size_t m = polygon.size();
+  for (std::size_t i = 0; i < m; ++i) {
+    const Vec2& a = polygon[i];
+    const Vec2& b = polygon[(i + 1) % m];
+    const int pieces = std::max(1, static_cast<int>(std::ceil((b - a).norm() / spacing)));
+    for (int j = 0; j < pieces; ++j) out.push_back(a + (b - a) * (double(j) / pieces));
+  }
+  return out;
+}
+
+Body::Body(int frame_index, Polygon vertices) : frame(frame_index), polygon(std::move(vertices)) {
+  if (polygon.empty()) return;
+  Vec2 lo = polygon.front(), hi = polygon.front();
+  for (const Vec2& v : polygon) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  center = 0.5 * (lo + hi);
+  radius = 0.0;
+  for (const Vec2& v : polygon) radius = std::max(radius, (v - center).norm());
+}
+
+}  // namespace pathdeform

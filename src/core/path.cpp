@@ -1,0 +1,110 @@
+#include "pathdeform/path.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace pathdeform {
+
+Path::Path(double length, Mat samples) : length_(length), q_(std::move(samples)) {
+  if (!(length > 0.0) || !std::isfinite(length))
+    throw std::invalid_argument("path: length must be positive and finite");
+  if (q_.cols() < 2) throw std::invalid_argument("path: at least 2 samples are needed");
+}
+
+Vec Path::at(double s) const {
+  const double x = std::clamp(s / step(), 0.0, double(cells()));
+  const int j = std::min(static_cast<int>(std::floor(x)), cells() - 1);
+  const double t = x - j;
+  return (1.0 - t) * q_.col(j) + t * q_.col(j + 1);
+}
+
+Path Path::resampled(int new_cells) const {
+  if (new_cells < 1) throw std::invalid_argument("path: resampling needs at least one cell");
+  Mat out(n(), new_cells + 1);
+  for (int j = 0; j <= new_cells; ++j) out.col(j) = at(length_ * j / new_cells);
+  out.col(0) = q_.col(0);
+  out.col(new_cells) = q_.col(cells());
+  return Path(length_, std::move(out));
+}
+
+Path integrateInputs(const KinematicModel& model, const Vec& start,
+                     const std::vector<InputSegment>& segments, double max_step) {
+  const int n = model.n(), k = model.k();
+  if (start.size() != n) throw std::invalid_argument("path: start has the wrong size");
+  if (segments.empty()) throw std::invalid_argument("path: no segments");
+  if (!(max_step > 0.0)) throw std::invalid_argument("path: step must be positive");
+  double S = 0.0;
+  for (const auto& seg : segments) {
+    if (seg.inputs.size() != k) throw std::invalid_argument("path: segment inputs have the wrong size");
+    if (!(seg.length > 0.0)) throw std::invalid_argument("path: segment length must be positive");
+    S += seg.length;
+  }
+  const int N = std::max(1, static_cast<int>(std::ceil(S / max_step - 1e-9)));
+  const double h = S / N;
+
+  // Segment boundaries in s, for the average input over each cell.
+  std::vector<double> ends;
+  double acc = 0.0;
+  for (const auto& seg : segments) ends.push_back(acc += seg.length);
+
+  Mat q(n, N + 1);
+  q.col(0) = start;
+  Vec u = Vec::Zero(n), x(n), F(n), m(n);
+  Mat B(n, n), A(n, n), Jf(n, n);
+  std::size_t seg = 0;
+  for (int j = 0; j < N; ++j) {
+    // u_{j+1/2}: the mean of the piecewise-constant inputs over [s_j, s_{j+1}].
+    const double a = j * h, b = (j + 1) * h;
+    u.setZero();
+    while (seg + 1 < segments.size() && ends[seg] <= a) ++seg;
+    for (std::size_t i = seg; i < segments.size(); ++i) {
+      const double lo = std::max(a, i == 0 ? 0.0 : ends[i - 1]);
+      const double hi = std::min(b, ends[i]);
+      if (hi > lo) u.head(k) += segments[i].inputs * ((hi - lo) / h);
+      if (ends[i] >= b) break;
+    }
+    // Implicit midpoint: solve x = q_j + h B((q_j + x)/2) u by Newton (spec §8).
+    const auto qj = q.col(j);
+    model.fields(qj, B);
+    x = qj + h * B * u;
+    for (int it = 0; it < 50; ++it) {
+      m = 0.5 * (qj + x);
+      model.fields(m, B);
+      F = x - qj - h * B * u;
+      if (F.lpNorm<Eigen::Infinity>() < 1e-15 * (1.0 + x.lpNorm<Eigen::Infinity>())) break;
+      model.contractedJacobian(m, u, A);
+      Jf = Mat::Identity(n, n) - 0.5 * h * A;
+      x -= Jf.partialPivLu().solve(F);
+    }
+    if (!x.allFinite()) throw std::runtime_error("path: integration diverged");
+    q.col(j + 1) = x;
+  }
+  return Path(S, std::move(q));
+}
+
+void recoverInputs(const KinematicModel& model, const Path& path, Mat& u) {
+  const int n = path.n(), N = path.cells();
+  const double h = path.step();
+  u.resize(n, N);
+  Mat B(n, n);
+  Vec m(n);
+  for (int j = 0; j < N; ++j) {
+    m = 0.5 * (path.sample(j) + path.sample(j + 1));
+    model.fields(m, B);
+    u.col(j) = B.partialPivLu().solve((path.sample(j + 1) - path.sample(j)) / h);
+  }
+}
+
+void unwrapAngles(const KinematicModel& model, Mat& samples) {
+  for (int i : model.angleCoordinates()) {
+    if (i >= samples.rows()) continue;
+    for (Eigen::Index j = 1; j < samples.cols(); ++j) {
+      const double d = samples(i, j) - samples(i, j - 1);
+      samples(i, j) = samples(i, j - 1) + std::remainder(d, 2.0 * M_PI);
+    }
+  }
+}
+
+}  // namespace pathdeform

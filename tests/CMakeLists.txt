@@ -1,0 +1,31 @@
+find_package(GTest REQUIRED)
+find_package(rapidcheck REQUIRED)
+include(GoogleTest)
+
+add_executable(pathdeform_tests
+  test_model.cpp
+  test_geometry.cpp
+  test_path.cpp
+  test_potential.cpp
+  test_deformer.cpp
+  test_prototype.cpp)
+target_link_libraries(pathdeform_tests PRIVATE pathdeform GTest::gtest_main rapidcheck)
+target_include_directories(pathdeform_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(pathdeform_tests DISCOVERY_TIMEOUT 60)
+
+if(PATHDEFORM_BUILD_CLI)
+  add_executable(pathdeform_io_tests test_scenario.cpp test_result.cpp test_figures.cpp)
+  target_link_libraries(pathdeform_io_tests PRIVATE pathdeform_io pathdeform_render GTest::gtest_main)
+  target_compile_definitions(pathdeform_io_tests PRIVATE
+    PATHDEFORM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+    PATHDEFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(pathdeform_io_tests DISCOVERY_TIMEOUT 60)
+
+  # The command line, end to end: demo, bad input exit codes.
+  add_test(NAME cli_demo COMMAND pathdeform_cli demo --out ${CMAKE_CURRENT_BINARY_DIR}/cli_demo)
+  add_test(NAME cli_help COMMAND pathdeform_cli --help)
+  add_test(NAME cli_bad_input COMMAND ${CMAKE_COMMAND}
+    -DPATHDEFORM=$<TARGET_FILE:pathdeform_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_bad
+    -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.cmake)
+endif()

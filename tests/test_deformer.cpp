@@ -1,0 +1,211 @@
+// The deformation iteration: E_i and eta_1 against finite differences of the discrete forward
+// map, fixed endpoints, the boundary residual, the paper's direction against the KKT solution,
+// typed statuses, and collision-free results re-checked independently.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/LU>
+
+#include "test_support.hpp"
+
+namespace pathdeform {
+namespace {
+
+Path bumpedPath(const KinematicModel& model, double bump) {
+  Path path = integrateInputs(model, Vec::Zero(model.n()),
+                              {{Vec2(1.0, 0.0), 3.0}, {Vec2(1.0, 0.4), 2.0}, {Vec2(1.0, -0.2), 3.0}},
+                              0.04);
+  for (int j = 1; j < path.cells(); ++j)  // a non-admissible bump: u_perp != 0
+    path.samples()(1, j) += bump * std::sin(M_PI * path.s(j) / path.length());
+  return path;
+}
+
+// E_i(S) and eta_1(S) are the derivatives of the discrete end configuration with respect to
+// the input perturbations e_i and -alpha u_perp (spec §8: the propagators are the exact
+// linearisation of q_{j+1} = q_j + h B(qbar_j) u_{j+1/2}).
+TEST(Deformer, ResponsesMatchFiniteDifferencesOfTheForwardMap) {
+  const Trailer model(0.5, 1.0);
+  DeformationSettings settings;
+  settings.fourier_order = 2;
+  Deformer deformer(model, test::hilareBodies(), settings);
+  Path path = bumpedPath(model, 0.05);
+  const Path before = path;
+  const ObstaclePoints obstacles({Vec2(4.0, 0.5)});
+  deformer.prepare(path);
+  deformer.iterate(path, obstacles);
+  const auto in = deformer.internals();
+
+  Mat u;
+  recoverInputs(model, before, u);
+  const double h = before.step(), S = before.length(), eps = 1e-6;
+  const FourierBasis basis(2, 2);
+  auto endpoint = [&](const Mat& cells) {
+    return Vec(test::integrateCells(model, before.front(), cells, h).col(before.cells()));
+  };
+  for (int i = 0; i < basis.size(); ++i) {
+    Mat up = u, um = u;
+    for (int j = 0; j < u.cols(); ++j) {
+      const double e = basis.value(i, (j + 0.5) * h, S);
+      up(basis.component(i), j) += eps * e;
+      um(basis.component(i), j) -= eps * e;
+    }
+    const Vec fd = (endpoint(up) - endpoint(um)) / (2 * eps);
+    EXPECT_LT((in.L.col(i) - fd).norm(), 1e-6 * (1 + fd.norm())) << "E_" << i + 1 << "(S)";
+  }
+  Mat up = u, um = u;
+  up.bottomRows(2) -= eps * settings.alpha * u.bottomRows(2);
+  um.bottomRows(2) += eps * settings.alpha * u.bottomRows(2);
+  const Vec fd = (endpoint(up) - endpoint(um)) / (2 * eps);
+  EXPECT_GT(fd.norm(), 1e-4);
+  EXPECT_LT((in.eta1_end - fd).norm(), 1e-6 * (1 + fd.norm())) << "eta_1(S)";
+}
+
+// The paper's formula (spec §5.4) is the solution of the KKT system of spec §5.6.
+TEST(Deformer, PaperDirectionEqualsKktSolution) {
+  for (bool decoupled : {false, true}) {
+    const Trailer model(0.5, 1.0);
+    DeformationSettings settings;
+    settings.fourier_order = 3;
+    settings.decoupled_correction = decoupled;
+    Deformer deformer(model, test::hilareBodies(), settings);
+    Path path = bumpedPath(model, 0.03);
+    const ObstaclePoints obstacles(sampleBoundary(test::box(3.8, 0.1, 4.2, 0.5), 0.05));
+    deformer.prepare(path);
+    for (int it = 0; it < 5; ++it) {
+      const IterationReport rep = deformer.iterate(path, obstacles);
+      ASSERT_TRUE(rep.updated);
+      const auto in = deformer.internals();
+      const int p = static_cast<int>(in.lambda.size()), n = static_cast<int>(in.L.rows());
+      Mat K = Mat::Zero(p + n, p + n);
+      K.topLeftCorner(p, p) = in.G;
+      K.topRightCorner(p, n) = in.L.transpose();
+      K.bottomLeftCorner(n, p) = in.L;
+      Vec rhs(p + n);
+      rhs << -in.mu, -in.eta1_end;
+      const Vec sol = K.fullPivLu().solve(rhs);
+      EXPECT_LT((sol.head(p) - in.lambda).norm(), 1e-7 * (1 + in.lambda.norm()))
+          << "iteration " << it;
+      EXPECT_LT(rep.boundary_residual, 1e-9);
+    }
+  }
+}
+
+struct RandomCase {
+  std::string name;
+  std::shared_ptr<KinematicModel> model;
+  std::vector<Body> bodies;
+  double l_r = 0.0;
+};
+
+std::vector<RandomCase> randomCases() {
+  return {{"unicycle", std::make_shared<Unicycle>(), {Body(0, test::box(-0.4, -0.3, 0.4, 0.3))}},
+          {"trailer", std::make_shared<Trailer>(0.65, 0.90),
+           {Body(0, test::box(-0.4, -0.3, 0.4, 0.3)), Body(1, test::box(-1.3, -0.35, -0.2, 0.35))},
+           0.65},
+          {"car", std::make_shared<Car>(0.33, 0.42),
+           {Body(0, test::box(-0.125, -0.155, 0.455, 0.155))}}};
+}
+
+// Random paths with turns (forward), random obstacle boxes on and near them. After every
+// iteration the endpoints are unchanged to 1e-9 and the boundary residual is below 1e-9; a
+// run that reports collision_free is re-checked by the independent checker 4x finer.
+TEST(Deformer, RandomScenariosKeepEndpointsAndAreReallyFree) {
+  std::mt19937 rng(test::seed());
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  for (const RandomCase& c : randomCases()) {
+    int successes = 0, runs = 0;
+    for (int trial = 0; trial < 12; ++trial) {
+      const double w = c.name == "car" ? 0.8 : 0.25;
+      std::vector<InputSegment> segs = {{Vec2(1.0, 0.0), 1.5 + uni(rng)},
+                                        {Vec2(1.0, (uni(rng) - 0.5) * w), 2.0 + 2 * uni(rng)},
+                                        {Vec2(1.0, 0.0), 1.5 + uni(rng)}};
+      if (c.name == "car") {  // the car steers through phi: steer, hold, steer back
+        const double rate = (uni(rng) - 0.5) * 0.4;
+        segs = {{Vec2(1.0, 0.0), 1.5}, {Vec2(1.0, rate), 1.0}, {Vec2(1.0, 0.0), 2.0 + uni(rng)},
+                {Vec2(1.0, -rate), 1.0}, {Vec2(1.0, 0.0), 1.5}};
+      }
+      const Path initial = integrateInputs(*c.model, Vec::Zero(c.model->n()), segs, 0.04);
+      // A box of 0.2 - 0.4 m near the middle of the path, offset sideways by up to 0.3 m.
+      const Vec mid = initial.at(initial.length() * (0.4 + 0.2 * uni(rng)));
+      const double size = 0.2 + 0.2 * uni(rng), off = (uni(rng) - 0.5) * 0.6;
+      const Vec2 centre = mid.head<2>() + off * Vec2(-std::sin(mid[2]), std::cos(mid[2]));
+      const std::vector<Vec2> pts = sampleBoundary(
+          test::box(centre.x() - size / 2, centre.y() - size / 2, centre.x() + size / 2,
+                    centre.y() + size / 2),
+          0.05);
+      const ObstaclePoints obstacles(pts);
+      DeformationSettings settings;
+      settings.max_iterations = 300;
+      Deformer deformer(*c.model, c.bodies, settings);
+      Path path = initial;
+      const auto result = deformer.deform(path, obstacles, [&](const IterationReport& r, const Path& p) {
+        EXPECT_LT((p.front() - initial.front()).norm(), 1e-9);
+        EXPECT_LT((p.back() - initial.back()).norm(), 1e-9);
+        EXPECT_LT(r.boundary_residual, 1e-9) << c.name << " trial " << trial << " it " << r.iteration;
+        EXPECT_TRUE(p.samples().allFinite());
+      });
+      ++runs;
+      if (result.status == Status::CollisionFree) {
+        ++successes;
+        EXPECT_EQ(test::independentCollisions(c.name, c.l_r, c.bodies, path, pts, 4), 0)
+            << c.name << " trial " << trial << " seed " << test::seed();
+        Mat u;
+        recoverInputs(*c.model, path, u);
+        EXPECT_LT(u.bottomRows(c.model->n() - 2).cwiseAbs().maxCoeff(), 0.05);
+      }
+    }
+    EXPECT_GE(successes, runs * 3 / 4) << c.name << ": " << successes << "/" << runs;
+  }
+}
+
+TEST(Deformer, TypedStatuses) {
+  const Unicycle model;
+  const std::vector<Body> bodies = {Body(0, test::box(-0.4, -0.3, 0.4, 0.3))};
+  DeformationSettings settings;
+  {  // the start inside an obstacle
+    Deformer d(model, bodies, settings);
+    Path path = integrateInputs(model, Vec::Zero(3), {{Vec2(1.0, 0.0), 4.0}}, 0.04);
+    const auto r = d.deform(path, ObstaclePoints({Vec2(0.1, 0.0)}));
+    EXPECT_EQ(r.status, Status::EndpointInCollision);
+    EXPECT_EQ(to_string(r.status), "endpoint_in_collision");
+  }
+  {  // turning on the spot (u_1 = 0): the rotating heading still lets v_1 move x and y
+    Deformer d(model, bodies, settings);
+    Path path = integrateInputs(model, Vec::Zero(3), {{Vec2(0.0, 1.0), 3.0}}, 0.04);
+    const ObstaclePoints corner({Vec2(0.0, 0.45)});
+    ASSERT_GT(d.collidingSamples(path, corner), 0);
+    const auto r = d.deform(path, corner);
+    EXPECT_EQ(r.status, Status::CollisionFree) << r.message;
+  }
+  {  // a basis that cannot hold the endpoints within the tolerance: refused, typed (spec §5.5)
+    DeformationSettings strict = settings;
+    strict.rank_tolerance = 0.999;
+    Deformer d(model, bodies, strict);
+    Path path = integrateInputs(model, Vec::Zero(3), {{Vec2(1.0, 0.0), 6.0}}, 0.04);
+    const Path before = path;
+    const auto r = d.deform(path, ObstaclePoints({Vec2(3.0, 0.2)}));
+    EXPECT_EQ(r.status, Status::RankDeficient);
+    EXPECT_EQ(r.iterations, 0);
+    EXPECT_EQ((path.samples() - before.samples()).norm(), 0.0);  // refused steps change nothing
+  }
+  {  // a wall across the corridor cannot be passed: the budget runs out or it stalls
+    settings.max_iterations = 60;
+    Deformer d(model, bodies, settings);
+    Path path = integrateInputs(model, Vec::Zero(3), {{Vec2(1.0, 0.0), 6.0}}, 0.04);
+    const auto r = d.deform(path, ObstaclePoints(sampleBoundary(test::box(2.9, -5, 3.1, 5), 0.05)));
+    EXPECT_TRUE(r.status == Status::MaxIterations || r.status == Status::Stalled) << to_string(r.status);
+    EXPECT_FALSE(r.message.empty());
+  }
+  {  // already free: no iteration
+    Deformer d(model, bodies, settings);
+    Path path = integrateInputs(model, Vec::Zero(3), {{Vec2(1.0, 0.0), 6.0}}, 0.04);
+    const auto r = d.deform(path, ObstaclePoints({Vec2(3.0, 3.0)}));
+    EXPECT_EQ(r.status, Status::CollisionFree);
+    EXPECT_EQ(r.iterations, 0);
+  }
+  settings.d1 = 0.05;  // d1 <= d0
+  EXPECT_THROW(Deformer(model, bodies, settings), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pathdeform

@@ -1,0 +1,132 @@
+// The obstacle potential (29)-(30): shape, gradient against finite differences for every
+// model and inside mode, the k-d tree against a brute-force oracle, the bound potential.
+
+#include <gtest/gtest.h>
+
+#include "test_support.hpp"
+
+namespace pathdeform {
+namespace {
+
+TEST(PotentialShape, IsC1AndForceIsMinusSlope) {
+  const PotentialShape v{0.1, 0.6};
+  EXPECT_NEAR(v.value(0.6 - 1e-9), 0.0, 1e-8);
+  EXPECT_NEAR(v.force(0.6 - 1e-9), 0.0, 1e-7);
+  EXPECT_EQ(v.value(0.7), 0.0);
+  EXPECT_NEAR(v.force(0.0), 1 / 0.01 - 1 / 0.49, 1e-12);  // |f(0)| = 1/d0^2 - 1/(d1+d0)^2
+  for (double d : {0.0, 0.05, 0.2, 0.45, 0.59}) {
+    const double e = 1e-7;
+    const double slope = (v.value(d + e) - v.value(std::max(0.0, d - e))) / (d + e - std::max(0.0, d - e));
+    EXPECT_NEAR(-slope, v.force(d), 1e-5 * (1 + v.force(d)));
+  }
+}
+
+struct Case {
+  std::shared_ptr<KinematicModel> model;
+  std::vector<Body> bodies;
+};
+
+std::vector<Case> cases() {
+  return {{std::make_shared<Unicycle>(), {Body(0, test::box(-0.4, -0.3, 0.4, 0.3))}},
+          {std::make_shared<Trailer>(0.5, 1.0), test::hilareBodies()},
+          {std::make_shared<Car>(0.33, 0.42), {Body(0, test::box(-0.125, -0.155, 0.455, 0.155))}}};
+}
+
+TEST(ObstaclePotential, GradientMatchesFiniteDifferences) {
+  std::mt19937 rng(test::seed());
+  for (const InsideMode mode : {InsideMode::Penetration, InsideMode::Zero}) {
+    for (const Case& c : cases()) {
+      const int n = c.model->n();
+      const ObstaclePotential U(*c.model, c.bodies, PotentialShape{0.1, 0.6}, mode);
+      int checked = 0;
+      for (int trial = 0; trial < 200; ++trial) {
+        Vec q = test::randomVector(rng, n, -0.5, 0.5);
+        const ObstaclePoints pts({Vec2(test::randomVector(rng, 2, -1.5, 1.5)),
+                                  Vec2(test::randomVector(rng, 2, -1.5, 1.5))});
+        Vec grad(n), scratch(n);
+        const PotentialValue pv = U.evaluate(pts, q, grad);
+        if (pv.U == 0.0) continue;
+        const Mat fd = test::numericJacobian(
+            [&](const Vec& x) { return Vec::Constant(1, U.evaluate(pts, x, scratch).U); }, q, 1e-7);
+        // Near an edge switch of the closest point the potential is only C0: skip those rare
+        // samples, detected as a central difference that disagrees with one-sided ones.
+        const Mat fd_coarse = test::numericJacobian(
+            [&](const Vec& x) { return Vec::Constant(1, U.evaluate(pts, x, scratch).U); }, q, 1e-5);
+        if ((fd - fd_coarse).norm() > 1e-4 * (1 + fd.norm())) continue;
+        EXPECT_LT((grad.transpose() - fd).norm(), 2e-6 * (1 + fd.norm()))
+            << c.model->name() << " trial " << trial << " seed " << test::seed();
+        ++checked;
+      }
+      EXPECT_GT(checked, 50) << c.model->name();
+    }
+  }
+}
+
+TEST(ObstaclePotential, InsideModes) {
+  const Unicycle model;
+  const std::vector<Body> bodies = {Body(0, test::box(-0.4, -0.3, 0.4, 0.3))};
+  const ObstaclePoints pts({Vec2(0.0, 0.2)});  // inside, 0.1 from the left edge y = 0.3
+  const Vec q = Vec::Zero(3);
+  Vec grad(3);
+  const ObstaclePotential paper(model, bodies, {0.1, 0.6}, InsideMode::Zero);
+  PotentialValue pv = paper.evaluate(pts, q, grad);
+  EXPECT_EQ(pv.U, 0.0);
+  EXPECT_EQ(grad.norm(), 0.0);
+  EXPECT_NEAR(pv.min_distance, -0.1, 1e-12);
+  const ObstaclePotential pen(model, bodies, {0.1, 0.6}, InsideMode::Penetration);
+  pv = pen.evaluate(pts, q, grad);
+  EXPECT_GT(pv.U, (PotentialShape{0.1, 0.6}.value(0.0)));
+  EXPECT_GT(grad[1], 0.0);  // descent moves the robot to -y: the point leaves through y = +0.3
+}
+
+TEST(ObstaclePotential, ClearanceMatchesBruteForce) {
+  std::mt19937 rng(test::seed() + 7);
+  const Trailer model(0.5, 1.0);
+  const auto bodies = test::hilareBodies();
+  const ObstaclePotential U(model, bodies, {0.1, 0.6}, InsideMode::Penetration);
+  std::vector<Vec2> raw;
+  for (int i = 0; i < 3000; ++i) raw.emplace_back(test::randomVector(rng, 2, -10.0, 10.0));
+  const ObstaclePoints pts(raw);
+  Mat3X J(3, 4);
+  for (int trial = 0; trial < 100; ++trial) {
+    Vec q = test::randomVector(rng, 4, -8.0, 8.0);
+    q[3] = test::randomVector(rng, 1, -1.0, 1.0)[0];
+    double brute = 1e300;
+    for (const Body& b : bodies) {
+      const Pose2 X = model.framePose(b.frame, q, J);
+      for (const Vec2& p : raw) {
+        const BoundaryPoint bp = closestBoundaryPoint(b.polygon, X.inverseApply(p));
+        brute = std::min(brute, bp.inside ? -bp.distance : bp.distance);
+      }
+    }
+    EXPECT_NEAR(U.clearance(pts, q, std::numeric_limits<double>::infinity()), brute, 1e-12);
+    EXPECT_NEAR(U.clearance(pts, q, 0.3), std::min(brute, 0.3), 1e-12);
+  }
+}
+
+TEST(BoundPotential, GradientAndBounds) {
+  const BoundPotential bp({{3, 0.42}}, PotentialShape{0.05, 0.25});
+  for (double phi : {-0.41, -0.3, 0.0, 0.25, 0.4}) {
+    Vec q = Vec::Zero(4);
+    q[3] = phi;
+    Vec g = Vec::Zero(4), s = Vec::Zero(4);
+    bp.evaluate(q, g);
+    const Mat fd = test::numericJacobian(
+        [&](const Vec& x) {
+          s.setZero();
+          return Vec::Constant(1, bp.evaluate(x, s));
+        },
+        q, 1e-7);
+    EXPECT_NEAR(g[3], fd(0, 3), 1e-4 * (1 + std::abs(fd(0, 3))));
+    EXPECT_TRUE(bp.satisfied(q));
+  }
+  Vec q = Vec::Zero(4);
+  q[3] = 0.5;
+  EXPECT_FALSE(bp.satisfied(q));
+  Vec g = Vec::Zero(4);
+  bp.evaluate(q, g);
+  EXPECT_GT(g[3], 0.0);  // descent brings phi back inside
+}
+
+}  // namespace
+}  // namespace pathdeform
