@@ -54,6 +54,31 @@ if(PATHDEFORM_BUILD_CLI)
   target_compile_options(pathdeform_render PRIVATE ${PATHDEFORM_WARNINGS})
   set_target_properties(pathdeform_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+  # --- maps: ROS map_server occupancy maps (YAML + PGM/PNG) -----------------------------
+  find_package(PNG REQUIRED)
+  add_library(pathdeform_maps src/maps/occupancy_map.cpp)
+  add_library(pathdeform::maps ALIAS pathdeform_maps)
+  target_link_libraries(pathdeform_maps PUBLIC pathdeform PRIVATE yaml-cpp PNG::PNG)
+  target_compile_options(pathdeform_maps PRIVATE ${PATHDEFORM_WARNINGS})
+  set_target_properties(pathdeform_maps PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+  # --- planning: initial paths with OMPL (Reeds-Shepp / Dubins) ----------------------------
+  find_package(ompl REQUIRED)
+  add_library(pathdeform_planning src/planning/planner.cpp)
+  add_library(pathdeform::planning ALIAS pathdeform_planning)
+  target_include_directories(pathdeform_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(pathdeform_planning PUBLIC pathdeform PRIVATE ${OMPL_LIBRARIES})
+  target_compile_options(pathdeform_planning PRIVATE ${PATHDEFORM_WARNINGS})
+  set_target_properties(pathdeform_planning PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+  # --- sim: world, laser, path follower, the reactive loop ---------------------------------
+  add_library(pathdeform_sim src/sim/world.cpp src/sim/sensor.cpp src/sim/follower.cpp
+    src/sim/navigator.cpp src/sim/simulation.cpp)
+  add_library(pathdeform::sim ALIAS pathdeform_sim)
+  target_link_libraries(pathdeform_sim PUBLIC pathdeform)
+  target_compile_options(pathdeform_sim PRIVATE ${PATHDEFORM_WARNINGS})
+  set_target_properties(pathdeform_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
   # --- the command-line tool --------------------------------------------------------------
   add_executable(pathdeform_cli src/cli/main.cpp)
   set_target_properties(pathdeform_cli PROPERTIES OUTPUT_NAME pathdeform)

@@ -11,15 +11,27 @@ add_executable(pathdeform_tests
   test_prototype.cpp)
 target_link_libraries(pathdeform_tests PRIVATE pathdeform GTest::gtest_main rapidcheck)
 target_include_directories(pathdeform_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(pathdeform_tests DISCOVERY_TIMEOUT 60)
+# RapidCheck draws from a fixed seed so that every run checks the same cases.
+gtest_discover_tests(pathdeform_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "RC_PARAMS=seed=20041201 max_success=200")
 
 if(PATHDEFORM_BUILD_CLI)
   add_executable(pathdeform_io_tests test_scenario.cpp test_result.cpp test_figures.cpp)
-  target_link_libraries(pathdeform_io_tests PRIVATE pathdeform_io pathdeform_render GTest::gtest_main)
+  target_link_libraries(pathdeform_io_tests PRIVATE pathdeform_io pathdeform_render PkgConfig::CAIRO GTest::gtest_main)
   target_compile_definitions(pathdeform_io_tests PRIVATE
     PATHDEFORM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
     PATHDEFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(pathdeform_io_tests DISCOVERY_TIMEOUT 60)
+
+  add_executable(pathdeform_maps_tests test_maps.cpp)
+  target_link_libraries(pathdeform_maps_tests PRIVATE pathdeform_maps GTest::gtest_main)
+  target_compile_definitions(pathdeform_maps_tests PRIVATE PATHDEFORM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+  gtest_discover_tests(pathdeform_maps_tests DISCOVERY_TIMEOUT 60)
+
+  add_executable(pathdeform_planning_tests test_planner.cpp)
+  target_link_libraries(pathdeform_planning_tests PRIVATE pathdeform_planning pathdeform_maps GTest::gtest_main)
+  target_compile_definitions(pathdeform_planning_tests PRIVATE PATHDEFORM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+  gtest_discover_tests(pathdeform_planning_tests DISCOVERY_TIMEOUT 60)
 
   # The command line, end to end: demo, bad input exit codes.
   add_test(NAME cli_demo COMMAND pathdeform_cli demo --out ${CMAKE_CURRENT_BINARY_DIR}/cli_demo)
@@ -29,3 +41,9 @@ if(PATHDEFORM_BUILD_CLI)
     -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.cmake)
 endif()
+
+# The installed CMake package, consumed by a tiny project (style.md §10).
+add_test(NAME install_and_consume COMMAND ${CMAKE_COMMAND}
+  -DSOURCE=${CMAKE_SOURCE_DIR} -DBINARY=${CMAKE_BINARY_DIR}
+  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)

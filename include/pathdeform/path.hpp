@@ -33,6 +33,8 @@ class Path {
   Vec at(double s) const;
   /// The same path resampled with `cells` uniform cells (linear interpolation).
   Path resampled(int cells) const;
+  /// The same configurations in reverse order: the motion played backward (inputs negated).
+  Path reversed() const;
 
  private:
   double length_ = 0.0;

@@ -94,6 +94,8 @@ Body::Body(int frame_index, Polygon vertices) : frame(frame_index), polygon(std:
     lo = lo.cwiseMin(v);
     hi = hi.cwiseMax(v);
   }
+  box_min = lo;
+  box_max = hi;
   center = 0.5 * (lo + hi);
   radius = 0.0;
   for (const Vec2& v : polygon) radius = std::max(radius, (v - center).norm());

@@ -29,6 +29,8 @@ Path Path::resampled(int new_cells) const {
   return Path(length_, std::move(out));
 }
 
+Path Path::reversed() const { return Path(length_, q_.rowwise().reverse()); }
+
 Path integrateInputs(const KinematicModel& model, const Vec& start,
                      const std::vector<InputSegment>& segments, double max_step) {
   const int n = model.n(), k = model.k();

@@ -100,14 +100,34 @@ ObstaclePotential::ObstaclePotential(const KinematicModel& model, const std::vec
     : model_(model), bodies_(bodies), shape_(shape), inside_(inside) {}
 
 namespace {
-// d p_WM / dq for a point M fixed in a frame with pose X and pose Jacobian J (spec §9.3):
-// the translation rows plus J_rot (p_WM - p_WF) times the heading row.
+
+// A body frame placed at a configuration: the rotation is computed once, not per point.
+struct Placed {
+  Vec2 o;
+  double c, s;
+  Vec2 toFrame(const Vec2& p_W) const {
+    const Vec2 d = p_W - o;
+    return Vec2(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  }
+  Vec2 rotate(const Vec2& v_F) const { return Vec2(c * v_F.x() - s * v_F.y(), s * v_F.x() + c * v_F.y()); }
+};
+
+Placed place(const Pose2& X) { return Placed{X.origin, std::cos(X.heading), std::sin(X.heading)}; }
+
+// True when p_F is farther than `margin` from the body's bounding box (a cheap rejection).
+bool outsideBox(const Body& body, const Vec2& p_F, double margin) {
+  return p_F.x() < body.box_min.x() - margin || p_F.x() > body.box_max.x() + margin ||
+         p_F.y() < body.box_min.y() - margin || p_F.y() > body.box_max.y() + margin;
+}
+
+// d p_WM / dq projected on a direction, for a point M fixed in a frame with pose X and pose
+// Jacobian J (spec §9.3): translation rows plus J_rot (p_WM - p_WF) times the heading row.
 inline Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxDimension> projectedJacobian(
-    const FrameJacobian& J, const Pose2& X, const Vec2& p_WM, const Vec2& direction) {
-  const Vec2 r = p_WM - X.origin;
-  const Vec2 perp(-r.y(), r.x());  // [[0, -1], [1, 0]] r
+    const FrameJacobian& J, const Vec2& r_WM, const Vec2& direction) {
+  const Vec2 perp(-r_WM.y(), r_WM.x());  // [[0, -1], [1, 0]] (p_WM - p_WF)
   return direction.x() * J.row(0) + direction.y() * J.row(1) + direction.dot(perp) * J.row(2);
 }
+
 }  // namespace
 
 PotentialValue ObstaclePotential::evaluate(const ObstaclePoints& points, ConstVecRef q,
@@ -117,27 +137,28 @@ PotentialValue ObstaclePotential::evaluate(const ObstaclePoints& points, ConstVe
   grad.setZero();
   if (points.empty()) return out;
   const int n = model_.n();
-  const double v0 = shape_.value(0.0), f0 = shape_.force(0.0);
+  const double v0 = shape_.value(0.0), f0 = shape_.force(0.0), d1 = shape_.d1;
   const auto& pts = points.points();
   FrameJacobian J(3, n);
   for (const Body& body : bodies_) {
-    const Pose2 X = model_.framePose(body.frame, q, J);
-    const Vec2 centre = X.apply(body.center);
-    points.forEachWithin(centre, body.radius + shape_.d1, [&](std::size_t i) {
-      const Vec2& p_WP = pts[i];
-      const BoundaryPoint bp = closestBoundaryPoint(body.polygon, X.inverseApply(p_WP));
-      const Vec2 p_WM = X.apply(bp.point);
+    const Placed X = place(model_.framePose(body.frame, q, J));
+    const Vec2 centre = X.o + X.rotate(body.center);
+    points.forEachWithin(centre, body.radius + d1, [&](std::size_t i) {
+      const Vec2 p_F = X.toFrame(pts[i]);
+      if (outsideBox(body, p_F, d1)) return;
+      const BoundaryPoint bp = closestBoundaryPoint(body.polygon, p_F);
       const double d = bp.distance;
+      if (!bp.inside && d >= d1) return;
+      // Closest point M held fixed in the body frame; n = (M - P)/d in the world frame.
+      const Vec2 r_WM = X.rotate(bp.point);
+      const Vec2 n_W = d > 1e-12 ? Vec2(X.rotate(bp.point - p_F) / d) : Vec2::Zero();
       if (!bp.inside) {
-        if (d >= shape_.d1) return;
         out.min_distance = std::min(out.min_distance, d);
         const double v = shape_.value(d);
         out.U += v;
         out.U_monitor += v;
-        if (d > 1e-12) {
-          // grad v(M) = -|f| (M - P)/d, (29); chain rule through dM/dq.
-          grad -= shape_.force(d) * projectedJacobian(J, X, p_WM, (p_WM - p_WP) / d).transpose();
-        }
+        // grad v(M) = -|f| (M - P)/d, (29); chain rule through dM/dq.
+        if (d > 1e-12) grad -= shape_.force(d) * projectedJacobian(J, r_WM, n_W).transpose();
         return;
       }
       out.min_distance = std::min(out.min_distance, -d);
@@ -146,7 +167,7 @@ PotentialValue ObstaclePotential::evaluate(const ObstaclePoints& points, ConstVe
       // [I] penetration: v(0) + |f(0)| depth, continuous with the outside branch; its
       // gradient pushes the body so that P leaves through the nearest edge.
       out.U += v0 + f0 * d;
-      if (d > 1e-12) grad += f0 * projectedJacobian(J, X, p_WM, (p_WM - p_WP) / d).transpose();
+      if (d > 1e-12) grad += f0 * projectedJacobian(J, r_WM, n_W).transpose();
     });
   }
   return out;
@@ -159,17 +180,20 @@ double ObstaclePotential::clearance(const ObstaclePoints& points, ConstVecRef q,
   const auto& pts = points.points();
   FrameJacobian J(3, model_.n());
   for (const Body& body : bodies_) {
-    const Pose2 X = model_.framePose(body.frame, q, J);
-    const Vec2 centre = X.apply(body.center);
-    auto signedDistance = [&](const Vec2& p_WP) {
-      const BoundaryPoint bp = closestBoundaryPoint(body.polygon, X.inverseApply(p_WP));
+    const Placed X = place(model_.framePose(body.frame, q, J));
+    const Vec2 centre = X.o + X.rotate(body.center);
+    auto signedDistance = [&](const Vec2& p_F) {
+      const BoundaryPoint bp = closestBoundaryPoint(body.polygon, p_F);
       return bp.inside ? -bp.distance : bp.distance;
     };
     // Every point closer to the body than `bound` lies within radius + bound of its centre.
     double bound = best;
-    if (!std::isfinite(bound)) bound = signedDistance(pts[points.nearest(centre)]);
-    points.forEachWithin(centre, body.radius + std::max(bound, 0.0),
-                         [&](std::size_t i) { best = std::min(best, signedDistance(pts[i])); });
+    if (!std::isfinite(bound)) bound = signedDistance(X.toFrame(pts[points.nearest(centre)]));
+    points.forEachWithin(centre, body.radius + std::max(bound, 0.0), [&](std::size_t i) {
+      const Vec2 p_F = X.toFrame(pts[i]);
+      if (outsideBox(body, p_F, std::max(best, 0.0))) return;
+      best = std::min(best, signedDistance(p_F));
+    });
   }
   return best;
 }

@@ -1,0 +1,687 @@
+// Scenario files: YAML (and JSON-style YAML) read with yaml-cpp, validated field by field.
+// Every rejection is a ScenarioError whose message names the field by its full path.
+
+#include "pathdeform/io/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <string_view>
+#include <tuple>
+
+namespace pathdeform::io {
+
+namespace {
+
+/// Resource guards: a scenario may not ask for more than this.
+constexpr double kMaxPathSamples = 1'000'000;      // S / step, or rows of path.samples
+constexpr double kMaxBoundarySamples = 1'000'000;  // sum of polygon perimeters / spacing
+constexpr int kMaxFourierOrder = 50;
+constexpr int kMaxIterations = 1'000'000;              // history is kept per iteration
+constexpr std::size_t kMaxPolygonVertices = 10'000;    // simplicity test is quadratic
+constexpr std::size_t kMaxObstacleVertices = 100'000;  // all obstacle polygons together
+constexpr std::size_t kMaxBodyVertices = 1'000;
+constexpr std::size_t kMaxBodies = 100;
+constexpr std::size_t kMaxFileBytes = std::size_t{256} << 20;
+
+[[noreturn]] void fail(const std::string& field, const std::string& reason) {
+  throw ScenarioError(field + ": " + reason);
+}
+
+std::string child(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+std::string index(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+/// Text for a one-line message: control characters become spaces, long text is cut.
+std::string oneLine(std::string text) {
+  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  for (char& c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  return text;
+}
+
+/// Short, one-line rendering of a node for "(got ...)".
+std::string describe(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Null:
+      return "null";
+    case YAML::NodeType::Sequence:
+      return "a sequence";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    case YAML::NodeType::Scalar:
+      return "\"" + oneLine(node.Scalar()) + "\"";
+    default:
+      return "nothing";
+  }
+}
+
+std::string formatNumber(double value) {
+  std::ostringstream out;
+  out.precision(6);
+  out << value;
+  return out.str();
+}
+
+/// yaml-cpp tags quoted scalars "!" and plain ones "?".
+bool isPlainScalar(const YAML::Node& node) { return node.IsScalar() && node.Tag() != "!"; }
+
+/// A mapping's entries after checking that every key is known and given once.
+class Fields {
+ public:
+  Fields(const YAML::Node& node, std::string path, std::initializer_list<const char*> allowed)
+      : path_(std::move(path)) {
+    if (!node.IsMap()) fail(path_, "expected a mapping (got " + describe(node) + ")");
+    for (const auto& entry : node) {
+      if (!entry.first.IsScalar())
+        fail(path_, "keys must be strings (got " + describe(entry.first) + ")");
+      const std::string key = entry.first.Scalar();
+      const std::string field = child(path_, oneLine(key));
+      if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) ==
+          allowed.end())
+        fail(field, "unknown key");
+      if (!entries_.emplace(key, entry.second).second) fail(field, "duplicate key");
+    }
+  }
+
+  std::optional<YAML::Node> get(const std::string& key) const {
+    auto it = entries_.find(key);
+    if (it == entries_.end()) return std::nullopt;
+    return it->second;
+  }
+  YAML::Node require(const std::string& key) const {
+    auto node = get(key);
+    if (!node) fail(child(path_, key), "missing required key");
+    return *node;
+  }
+  bool has(const std::string& key) const { return entries_.count(key) != 0; }
+  std::string field(const std::string& key) const { return child(path_, key); }
+
+ private:
+  std::string path_;
+  std::map<std::string, YAML::Node> entries_;
+};
+
+double toNumber(const YAML::Node& node, const std::string& field) {
+  if (!isPlainScalar(node)) {
+    std::string hint;
+    if (node.IsScalar()) {  // a quoted scalar: say so when the quotes are all that is wrong
+      double ignored = 0.0;
+      const std::string& text = node.Scalar();
+      const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), ignored);
+      if (ec == std::errc() && ptr == text.data() + text.size()) hint = "; remove the quotes";
+    }
+    fail(field, "expected a number (got " + describe(node) + ")" + hint);
+  }
+  const std::string& text = node.Scalar();
+  std::string lower = text;
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (lower == ".nan" || lower == ".inf" || lower == "+.inf" || lower == "-.inf")
+    fail(field, "not a finite number (got " + text + ")");
+  std::string_view view = text;
+  if (!view.empty() && view.front() == '+') view.remove_prefix(1);
+  double value = 0.0;
+  const auto [ptr, ec] = std::from_chars(view.data(), view.data() + view.size(), value);
+  if (ec == std::errc::invalid_argument || ptr != view.data() + view.size())
+    fail(field, "expected a number (got " + describe(node) + ")");
+  if (ec == std::errc::result_out_of_range) {
+    // Overflow is an error; underflow (1e-400) is a tiny number.
+    value = std::strtod(std::string(view).c_str(), nullptr);
+  }
+  if (!std::isfinite(value)) fail(field, "not a finite number (got " + text + ")");
+  return value;
+}
+
+int toInt(const YAML::Node& node, const std::string& field) {
+  const double value = toNumber(node, field);
+  if (value != std::floor(value)) fail(field, "expected an integer (got " + node.Scalar() + ")");
+  if (value < std::numeric_limits<int>::min() || value > std::numeric_limits<int>::max())
+    fail(field, "integer out of range (got " + node.Scalar() + ")");
+  return static_cast<int>(value);
+}
+
+double toPositive(const YAML::Node& node, const std::string& field) {
+  const double value = toNumber(node, field);
+  if (!(value > 0.0)) fail(field, "must be positive (got " + node.Scalar() + ")");
+  return value;
+}
+
+/// A number in the open interval (0, upper).
+double toOpenInterval(const YAML::Node& node, const std::string& field, double upper,
+                      const std::string& upper_text) {
+  const double value = toNumber(node, field);
+  if (!(value > 0.0 && value < upper))
+    fail(field, "must be in (0, " + upper_text + ") (got " + node.Scalar() + ")");
+  return value;
+}
+
+bool toBool(const YAML::Node& node, const std::string& field) {
+  bool value = false;
+  if (!isPlainScalar(node) || !YAML::convert<bool>::decode(node, value))
+    fail(field, "expected true or false (got " + describe(node) + ")");
+  return value;
+}
+
+std::string toString(const YAML::Node& node, const std::string& field) {
+  if (!node.IsScalar()) fail(field, "expected a string (got " + describe(node) + ")");
+  return node.Scalar();
+}
+
+std::vector<double> toNumbers(const YAML::Node& node, const std::string& field, std::size_t count,
+                              const std::string& note) {
+  if (!node.IsSequence())
+    fail(field, "expected a sequence of " + std::to_string(count) + " numbers" + note + " (got " +
+                    describe(node) + ")");
+  if (node.size() != count)
+    fail(field, "expected " + std::to_string(count) + " numbers" + note + " (got " +
+                    std::to_string(node.size()) + ")");
+  std::vector<double> values(count);
+  std::size_t i = 0;
+  for (const auto& element : node) {
+    values[i] = toNumber(element, index(field, i));
+    ++i;
+  }
+  return values;
+}
+
+Vec toVec(const YAML::Node& node, const std::string& field, int count, const std::string& note) {
+  const auto values = toNumbers(node, field, static_cast<std::size_t>(count), note);
+  return Eigen::Map<const Vec>(values.data(), count);
+}
+
+Vec2 toPoint(const YAML::Node& node, const std::string& field) {
+  const auto xy = toNumbers(node, field, 2, " [x, y]");
+  return {xy[0], xy[1]};
+}
+
+template <class Fn>
+void forEach(const YAML::Node& node, const std::string& field, Fn&& fn) {
+  if (!node.IsSequence()) fail(field, "expected a sequence (got " + describe(node) + ")");
+  std::size_t i = 0;  // iterators: yaml-cpp's node[i] is not constant-time
+  for (const auto& element : node) {
+    fn(element, index(field, i), i);
+    ++i;
+  }
+}
+
+Polygon toPolygon(const YAML::Node& node, const std::string& field, std::size_t max_vertices) {
+  if (node.IsSequence() && node.size() > max_vertices)
+    fail(field, "too many vertices (got " + std::to_string(node.size()) + ", at most " +
+                    std::to_string(max_vertices) + ")");
+  Polygon polygon;
+  forEach(node, field, [&](const YAML::Node& vertex, const std::string& vertex_field, std::size_t) {
+    polygon.push_back(toPoint(vertex, vertex_field));
+  });
+  if (polygon.size() < 3)
+    fail(field, "needs at least 3 vertices (got " + std::to_string(polygon.size()) + ")");
+  return polygon;
+}
+
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// Squared diagonal of the bounding box: the scale for area tolerances.
+double scale2(const Polygon& polygon) {
+  Vec2 lo = polygon.front(), hi = polygon.front();
+  for (const auto& v : polygon) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  return (hi - lo).squaredNorm();
+}
+
+void checkNoRepeatedVertex(const Polygon& polygon, const std::string& field) {
+  std::vector<std::size_t> order(polygon.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  auto key = [&](std::size_t i) { return std::tuple(polygon[i].x(), polygon[i].y(), i); };
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return key(a) < key(b); });
+  for (std::size_t r = 1; r < order.size(); ++r)
+    if (polygon[order[r]] == polygon[order[r - 1]])
+      fail(field, "vertex " + std::to_string(order[r]) + " repeats vertex " +
+                      std::to_string(order[r - 1]));
+}
+
+void checkNonzeroArea(const Polygon& polygon, const std::string& field) {
+  if (std::abs(signedArea(polygon)) <= 1e-12 * scale2(polygon)) fail(field, "zero area");
+}
+
+/// Plain-double 2-D point: the simplicity sweep runs on thousands of edges, also in debug
+/// builds where Eigen expressions are slow.
+struct P2 {
+  double x, y;
+};
+
+double cross3(const P2& o, const P2& a, const P2& b) {  // (a - o) x (b - o)
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+/// True when segments [a, b] and [c, d] share a point.
+bool segmentsMeet(const P2& a, const P2& b, const P2& c, const P2& d) {
+  const double d1 = cross3(a, b, c), d2 = cross3(a, b, d);
+  const double d3 = cross3(c, d, a), d4 = cross3(c, d, b);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
+    return true;
+  auto onSegment = [](const P2& p, const P2& q, const P2& r) {  // r on [p, q], collinear
+    return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y &&
+           r.y <= std::max(p.y, q.y);
+  };
+  return (d1 == 0 && onSegment(a, b, c)) || (d2 == 0 && onSegment(a, b, d)) ||
+         (d3 == 0 && onSegment(c, d, a)) || (d4 == 0 && onSegment(c, d, b));
+}
+
+/// A simple polygon: no two edges meet except adjacent ones at their shared vertex. Edges are
+/// swept in order of their smallest x, so only pairs whose x ranges overlap are tested.
+void checkSimple(const Polygon& polygon, const std::string& field) {
+  const std::size_t m = polygon.size();
+  std::vector<P2> v(m);
+  for (std::size_t i = 0; i < m; ++i) v[i] = {polygon[i].x(), polygon[i].y()};
+  auto next = [m](std::size_t i) { return (i + 1) % m; };
+  auto fault = [&](std::size_t i, std::size_t j, const char* what) {
+    fail(field, "not a simple polygon (edges " + std::to_string(std::min(i, j)) + " and " +
+                    std::to_string(std::max(i, j)) + " " + what + ")");
+  };
+  for (std::size_t i = 0; i < m; ++i) {
+    // Adjacent edges that fold back on themselves (a zero-width spike).
+    const P2 &a = v[i], &b = v[next(i)], &c = v[next(next(i))];
+    if (cross3(a, b, c) == 0 && (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y) < 0)
+      fault(i, next(i), "overlap");
+  }
+  std::vector<std::size_t> order(m);
+  for (std::size_t i = 0; i < m; ++i) order[i] = i;
+  auto xmin = [&](std::size_t i) { return std::min(v[i].x, v[next(i)].x); };
+  auto xmax = [&](std::size_t i) { return std::max(v[i].x, v[next(i)].x); };
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return xmin(a) < xmin(b); });
+  for (std::size_t r = 0; r < m; ++r) {
+    const std::size_t i = order[r];
+    const double y0 = std::min(v[i].y, v[next(i)].y), y1 = std::max(v[i].y, v[next(i)].y);
+    for (std::size_t t = r + 1; t < m && xmin(order[t]) <= xmax(i); ++t) {
+      const std::size_t j = order[t];
+      if (next(i) == j || next(j) == i) continue;  // adjacent: they share a vertex
+      if (std::max(v[j].y, v[next(j)].y) < y0 || std::min(v[j].y, v[next(j)].y) > y1) continue;
+      if (segmentsMeet(v[i], v[next(i)], v[j], v[next(j)])) fault(i, j, "cross");
+    }
+  }
+}
+
+/// A body polygon: convex, counter-clockwise after reversing a clockwise one.
+Polygon toBodyPolygon(const YAML::Node& node, const std::string& field) {
+  Polygon polygon = toPolygon(node, field, kMaxBodyVertices);
+  checkNoRepeatedVertex(polygon, field);
+  checkNonzeroArea(polygon, field);
+  if (signedArea(polygon) < 0) std::reverse(polygon.begin(), polygon.end());
+  // Every turn to the left and one full turn in all: also rejects star polygons.
+  const std::size_t m = polygon.size();
+  const double tolerance = 1e-12 * scale2(polygon);
+  double turning = 0.0;
+  for (std::size_t i = 0; i < m; ++i) {
+    const Vec2 e1 = polygon[(i + 1) % m] - polygon[i];
+    const Vec2 e2 = polygon[(i + 2) % m] - polygon[(i + 1) % m];
+    if (cross(e1, e2) < -tolerance) fail(field, "not convex");
+    turning += std::atan2(cross(e1, e2), e1.dot(e2));
+  }
+  if (std::abs(turning - 2.0 * std::numbers::pi) > 1e-6 || !isConvexCounterClockwise(polygon))
+    fail(field, "not convex");
+  return polygon;
+}
+
+// --- robot -----------------------------------------------------------------------------------
+
+std::vector<Body> defaultBodies(const KinematicModel& model) {
+  auto box = [](double x0, double x1, double y0, double y1) {
+    return Polygon{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+  };
+  if (model.name() == "car") return {Body(0, box(-0.125, 0.455, -0.155, 0.155))};
+  std::vector<Body> bodies{Body(0, box(-0.4, 0.4, -0.3, 0.3))};
+  if (model.name() == "trailer") bodies.emplace_back(1, box(-1.3, -0.2, -0.35, 0.35));
+  return bodies;
+}
+
+std::string frameList(const KinematicModel& model) {
+  std::string list;
+  for (int f = 0; f < model.frameCount(); ++f) list += (f ? ", " : "") + model.frameName(f);
+  return list;
+}
+
+void readRobot(const YAML::Node& node, Scenario& scenario) {
+  const std::string path = "robot";
+  const Fields fields(
+      node, path,
+      {"model", "l_r", "l_t", "max_hitch_angle", "wheelbase", "max_steering", "bodies"});
+  const std::string model_field = fields.field("model");
+  const YAML::Node model_node = fields.require("model");
+  if (!model_node.IsScalar())
+    fail(model_field, "expected unicycle, trailer or car (got " + describe(model_node) + ")");
+  const std::string model = model_node.Scalar();
+  if (model != "unicycle" && model != "trailer" && model != "car")
+    fail(model_field,
+         "unknown model " + describe(model_node) + " (expected unicycle, trailer or car)");
+
+  auto onlyFor = [&](const char* key, const char* owner) {
+    if (fields.has(key) && model != owner)
+      fail(fields.field(key),
+           std::string("unknown key for model ") + model + " (only for " + owner + ")");
+  };
+  for (const char* key : {"l_r", "l_t", "max_hitch_angle"}) onlyFor(key, "trailer");
+  for (const char* key : {"wheelbase", "max_steering"}) onlyFor(key, "car");
+
+  if (model == "unicycle") {
+    scenario.model = std::make_shared<Unicycle>();
+  } else if (model == "trailer") {
+    const Trailer defaults;
+    auto l_r = fields.get("l_r"), l_t = fields.get("l_t"),
+         max_hitch = fields.get("max_hitch_angle");
+    scenario.model = std::make_shared<Trailer>(
+        l_r ? toPositive(*l_r, fields.field("l_r")) : defaults.l_r(),
+        l_t ? toPositive(*l_t, fields.field("l_t")) : defaults.l_t(),
+        max_hitch
+            ? toOpenInterval(*max_hitch, fields.field("max_hitch_angle"), std::numbers::pi, "pi")
+            : defaults.maxHitchAngle());
+  } else {
+    const Car defaults;
+    auto wheelbase = fields.get("wheelbase"), max_steering = fields.get("max_steering");
+    scenario.model = std::make_shared<Car>(
+        wheelbase ? toPositive(*wheelbase, fields.field("wheelbase")) : defaults.wheelbase(),
+        max_steering ? toOpenInterval(*max_steering, fields.field("max_steering"),
+                                      std::numbers::pi / 2, "pi/2")
+                     : defaults.maxSteering());
+  }
+
+  const auto bodies = fields.get("bodies");
+  if (!bodies) {
+    scenario.bodies = defaultBodies(*scenario.model);
+    return;
+  }
+  const std::string bodies_field = fields.field("bodies");
+  if (bodies->IsSequence() && bodies->size() > kMaxBodies)
+    fail(bodies_field, "too many bodies (got " + std::to_string(bodies->size()) + ", at most " +
+                           std::to_string(kMaxBodies) + ")");
+  forEach(*bodies, bodies_field,
+          [&](const YAML::Node& body, const std::string& body_field, std::size_t) {
+            const Fields body_fields(body, body_field, {"frame", "polygon"});
+            int frame = 0;
+            if (const auto frame_node = body_fields.get("frame")) {
+              const std::string name = toString(*frame_node, body_fields.field("frame"));
+              frame = findFrame(*scenario.model, name);
+              if (frame < 0)
+                fail(body_fields.field("frame"),
+                     "unknown frame " + describe(*frame_node) + " for model " + model +
+                         " (frames: " + frameList(*scenario.model) + ")");
+            }
+            scenario.bodies.emplace_back(
+                frame, toBodyPolygon(body_fields.require("polygon"), body_fields.field("polygon")));
+          });
+  if (scenario.bodies.empty()) fail(bodies_field, "needs at least one body");
+}
+
+// --- path ------------------------------------------------------------------------------------
+
+void readPath(const YAML::Node& node, Scenario& scenario) {
+  const KinematicModel& model = *scenario.model;
+  const int n = model.n(), k = model.k();
+  const std::string n_note = " for model " + model.name();
+  const Fields fields(node, "path", {"start", "segments", "samples", "length", "step"});
+  const bool has_segments = fields.has("segments"), has_samples = fields.has("samples");
+  if (has_segments && has_samples)
+    fail(fields.field("samples"), "give either path.segments or path.samples, not both");
+  if (!has_segments && !has_samples)
+    fail(fields.field("segments"), "missing required key (or give path.samples)");
+
+  double step = 0.04;
+  if (const auto step_node = fields.get("step"))
+    step = toPositive(*step_node, fields.field("step"));
+
+  if (has_segments) {
+    if (fields.has("length"))
+      fail(fields.field("length"),
+           "only allowed with path.samples (segments give their own lengths)");
+    const Vec start = toVec(fields.require("start"), fields.field("start"), n, n_note);
+    std::vector<InputSegment> segments;
+    double total_length = 0.0;
+    const std::string segments_field = fields.field("segments");
+    forEach(fields.require("segments"), segments_field,
+            [&](const YAML::Node& segment, const std::string& segment_field, std::size_t) {
+              const Fields segment_fields(segment, segment_field, {"inputs", "length"});
+              InputSegment s;
+              s.inputs = toVec(segment_fields.require("inputs"), segment_fields.field("inputs"), k,
+                               n_note);
+              s.length =
+                  toPositive(segment_fields.require("length"), segment_fields.field("length"));
+              total_length += s.length;
+              segments.push_back(std::move(s));
+            });
+    if (segments.empty()) fail(segments_field, "needs at least one segment");
+    const double cells = std::ceil(total_length / step);  // the uniform grid of integrateInputs
+    if (cells > kMaxPathSamples)
+      fail(fields.field("step"), "too many samples (S/step = " + formatNumber(cells) +
+                                     ", at most " + formatNumber(kMaxPathSamples) + ")");
+    try {
+      scenario.initial_path = integrateInputs(model, start, segments, step);
+    } catch (const std::exception& e) {
+      fail(segments_field, std::string("cannot integrate: ") + e.what());
+    }
+    if (!scenario.initial_path.samples().allFinite())
+      fail(segments_field, "integration gives a non-finite configuration");
+    return;
+  }
+
+  if (fields.has("start"))
+    fail(fields.field("start"), "not allowed with path.samples (the first sample is the start)");
+  const std::string samples_field = fields.field("samples");
+  const YAML::Node samples_node = fields.require("samples");
+  if (!samples_node.IsSequence())
+    fail(samples_field, "expected a sequence (got " + describe(samples_node) + ")");
+  const std::size_t count = samples_node.size();
+  if (count < 2)
+    fail(samples_field, "needs at least 2 samples (got " + std::to_string(count) + ")");
+  if (static_cast<double>(count) > kMaxPathSamples + 1)
+    fail(samples_field, "too many samples (got " + std::to_string(count) + ", at most " +
+                            formatNumber(kMaxPathSamples + 1) + ")");
+  Mat samples(n, static_cast<Eigen::Index>(count));
+  forEach(samples_node, samples_field,
+          [&](const YAML::Node& row, const std::string& row_field, std::size_t j) {
+            samples.col(static_cast<Eigen::Index>(j)) = toVec(row, row_field, n, n_note);
+          });
+  unwrapAngles(model, samples);
+
+  double length = 0.0;
+  if (const auto length_node = fields.get("length")) {
+    length = toPositive(*length_node, fields.field("length"));
+  } else {
+    for (Eigen::Index j = 1; j < samples.cols(); ++j)
+      length += (samples.block<2, 1>(0, j) - samples.block<2, 1>(0, j - 1)).norm();
+    if (!(length > 0.0) || !std::isfinite(length))
+      fail(fields.field("length"),
+           "missing, and the x-y polyline of path.samples has no length to default to");
+  }
+  try {
+    scenario.initial_path = Path(length, std::move(samples));
+  } catch (const std::exception& e) {
+    fail(samples_field, e.what());
+  }
+}
+
+// --- obstacles -------------------------------------------------------------------------------
+
+void readObstacles(const YAML::Node& node, Scenario& scenario) {
+  const Fields fields(node, "obstacles", {"points", "polygons", "spacing"});
+  if (const auto points = fields.get("points"))
+    forEach(*points, fields.field("points"),
+            [&](const YAML::Node& point, const std::string& field, std::size_t) {
+              scenario.points.push_back(toPoint(point, field));
+            });
+  if (const auto spacing = fields.get("spacing"))
+    scenario.polygon_spacing = toPositive(*spacing, fields.field("spacing"));
+  double boundary_samples = 0.0;
+  std::size_t vertices = 0;
+  if (const auto polygons = fields.get("polygons"))
+    forEach(*polygons, fields.field("polygons"),
+            [&](const YAML::Node& polygon_node, const std::string& field, std::size_t) {
+              Polygon polygon = toPolygon(polygon_node, field, kMaxPolygonVertices);
+              vertices += polygon.size();
+              if (vertices > kMaxObstacleVertices)
+                fail(fields.field("polygons"), "too many vertices in all (at most " +
+                                                   std::to_string(kMaxObstacleVertices) + ")");
+              for (std::size_t i = 0; i < polygon.size(); ++i)
+                boundary_samples += 1.0 + (polygon[(i + 1) % polygon.size()] - polygon[i]).norm() /
+                                              scenario.polygon_spacing;
+              if (boundary_samples > kMaxBoundarySamples)
+                fail(fields.field("spacing"), "too many boundary samples (about " +
+                                                  formatNumber(boundary_samples) + ", at most " +
+                                                  formatNumber(kMaxBoundarySamples) + ")");
+              checkNonzeroArea(polygon, field);
+              checkSimple(polygon, field);
+              scenario.polygons.push_back(std::move(polygon));
+            });
+}
+
+// --- deformation -----------------------------------------------------------------------------
+
+void readDeformation(const YAML::Node& node, DeformationSettings& settings) {
+  const Fields fields(node, "deformation",
+                      {"fourier_order", "d0", "d1", "eta_max", "alpha", "clearance",
+                       "max_iterations", "time_budget", "stall_iterations", "direction", "inside",
+                       "decoupled_correction", "rank_tolerance", "bound_d0", "bound_d1"});
+  auto number = [&](const char* key, double& target) {
+    if (const auto value = fields.get(key)) target = toNumber(*value, fields.field(key));
+  };
+  auto integer = [&](const char* key, int& target) {
+    if (const auto value = fields.get(key)) target = toInt(*value, fields.field(key));
+  };
+  integer("fourier_order", settings.fourier_order);
+  if (settings.fourier_order > kMaxFourierOrder)
+    fail(fields.field("fourier_order"), "at most " + std::to_string(kMaxFourierOrder) + " (got " +
+                                            std::to_string(settings.fourier_order) + ")");
+  number("d0", settings.d0);
+  number("d1", settings.d1);
+  number("eta_max", settings.eta_max);
+  number("alpha", settings.alpha);
+  number("clearance", settings.clearance);
+  integer("max_iterations", settings.max_iterations);
+  if (settings.max_iterations > kMaxIterations)
+    fail(fields.field("max_iterations"), "at most " + std::to_string(kMaxIterations) + " (got " +
+                                             std::to_string(settings.max_iterations) + ")");
+  if (const auto value = fields.get("time_budget")) {
+    // null means unlimited, as in result.json.
+    settings.time_budget = value->IsNull() ? std::numeric_limits<double>::infinity()
+                                           : toPositive(*value, fields.field("time_budget"));
+  }
+  integer("stall_iterations", settings.stall_iterations);
+  if (const auto value = fields.get("direction")) {
+    const std::string text = toString(*value, fields.field("direction"));
+    if (text == "optimal")
+      settings.direction = Direction::Optimal;
+    else if (text == "simple")
+      settings.direction = Direction::Simple;
+    else
+      fail(fields.field("direction"),
+           "unknown direction " + describe(*value) + " (expected optimal or simple)");
+  }
+  if (const auto value = fields.get("inside")) {
+    const std::string text = toString(*value, fields.field("inside"));
+    if (text == "penetration")
+      settings.inside = InsideMode::Penetration;
+    else if (text == "zero")
+      settings.inside = InsideMode::Zero;
+    else
+      fail(fields.field("inside"),
+           "unknown inside mode " + describe(*value) + " (expected penetration or zero)");
+  }
+  if (const auto value = fields.get("decoupled_correction"))
+    settings.decoupled_correction = toBool(*value, fields.field("decoupled_correction"));
+  number("rank_tolerance", settings.rank_tolerance);
+  number("bound_d0", settings.bound_d0);
+  number("bound_d1", settings.bound_d1);
+
+  if (const std::string problem = settings.validate(); !problem.empty())
+    throw ScenarioError("deformation." + problem);
+}
+
+Scenario parseDocument(const YAML::Node& root, const std::string& source,
+                       const std::string& default_name) {
+  if (root.IsNull()) fail(source, "empty document");
+  if (!root.IsMap())
+    fail(source, "expected a mapping at the top level (got " + describe(root) + ")");
+  const Fields fields(root, "", {"name", "robot", "path", "obstacles", "deformation"});
+  Scenario scenario;
+  scenario.name = default_name;
+  if (const auto name = fields.get("name")) {
+    scenario.name = toString(*name, "name");
+    if (scenario.name.empty()) fail("name", "must not be empty");
+  }
+  readRobot(fields.require("robot"), scenario);
+  readPath(fields.require("path"), scenario);
+  if (const auto obstacles = fields.get("obstacles")) readObstacles(*obstacles, scenario);
+  if (const auto deformation = fields.get("deformation"))
+    readDeformation(*deformation, scenario.settings);
+  else if (const std::string problem = scenario.settings.validate(); !problem.empty())
+    throw ScenarioError("deformation." + problem);
+  return scenario;
+}
+
+Scenario parse(const std::string& text, const std::string& source,
+               const std::string& default_name) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::Exception& e) {
+    if (e.mark.is_null()) fail(source, "YAML syntax error: " + e.msg);
+    fail(source, "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ", column " +
+                     std::to_string(e.mark.column + 1) + ": " + e.msg);
+  }
+  if (documents.empty()) fail(source, "empty document");
+  if (documents.size() > 1)
+    fail(source, "expected one YAML document (got " + std::to_string(documents.size()) + ")");
+  try {
+    return parseDocument(documents.front(), source, default_name);
+  } catch (const YAML::Exception& e) {  // conversions we did not foresee
+    fail(source, e.msg);
+  }
+}
+
+}  // namespace
+
+std::vector<Vec2> Scenario::obstaclePoints() const {
+  std::vector<Vec2> all = points;
+  for (const auto& polygon : polygons) {
+    const auto boundary = sampleBoundary(polygon, polygon_spacing);
+    all.insert(all.end(), boundary.begin(), boundary.end());
+  }
+  return all;
+}
+
+Scenario parseScenario(const std::string& text, const std::string& source) {
+  return parse(text, source, std::filesystem::path(source).stem().string());
+}
+
+Scenario loadScenario(const std::string& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) fail(file, "cannot read file (a directory)");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail(file, "cannot read file");
+  std::string text;
+  char buffer[1 << 16];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxFileBytes)
+      fail(file, "file too large (more than " + std::to_string(kMaxFileBytes >> 20) + " MiB)");
+  }
+  if (in.bad()) fail(file, "cannot read file");
+  return parse(text, file, std::filesystem::path(file).stem().string());
+}
+
+}  // namespace pathdeform::io

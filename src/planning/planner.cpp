@@ -1,0 +1,673 @@
+#include "pathdeform/planning/planner.hpp"
+
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/StateSampler.h>
+#include <ompl/base/spaces/DubinsStateSpace.h>
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+
+#include <Eigen/QR>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <sstream>
+
+namespace pathdeform::planning {
+
+std::string to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::Planned:
+      return "planned";
+    case PlanStatus::StartInvalid:
+      return "start_invalid";
+    case PlanStatus::GoalInvalid:
+      return "goal_invalid";
+    case PlanStatus::NoPath:
+      return "no_path";
+    case PlanStatus::InvalidInput:
+      return "invalid_input";
+  }
+  return "unknown";
+}
+
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kPi = std::numbers::pi;
+/// Largest displacement of any body point between two states OMPL checks on a motion [m].
+/// The OMPL checker asks for this much clearance on top of settings.clearance, so that the
+/// motion between checks, and the ~1e-4 m by which the integrated path differs from OMPL's
+/// curves, stay clear: the full check of the result then rarely rejects a plan.
+constexpr double kMotionResolution = 0.01;
+/// Steering rate of the car's standstill steering segments [rad per unit s].
+constexpr double kSteeringRate = 1.0;
+/// Tolerances on the end reached by integrateInputs against the goal.
+constexpr double kEndPositionTolerance = 1e-3;  // [m]
+constexpr double kEndHeadingTolerance = 1e-6;   // [rad]
+
+enum class Kind { Unicycle, Car, Trailer };
+
+double wrapAngle(double a) { return std::remainder(a, 2.0 * kPi); }
+
+/// splitmix64: independent 32-bit seeds for every random stream of every attempt.
+std::uint_fast32_t mixSeed(unsigned seed, std::uint64_t stream) {
+  std::uint64_t z = (std::uint64_t{seed} << 32) + stream + 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return static_cast<std::uint_fast32_t>((z ^ (z >> 31)) & 0xFFFFFFFFull);
+}
+
+/// OMPL logs through a process-wide handler; planning is quiet unless something is wrong.
+class ScopedOmplLogLevel {
+ public:
+  explicit ScopedOmplLogLevel(ompl::msg::LogLevel level) : saved_(ompl::msg::getLogLevel()) {
+    ompl::msg::setLogLevel(level);
+  }
+  ~ScopedOmplLogLevel() { ompl::msg::setLogLevel(saved_); }
+  ScopedOmplLogLevel(const ScopedOmplLogLevel&) = delete;
+  ScopedOmplLogLevel& operator=(const ScopedOmplLogLevel&) = delete;
+
+ private:
+  ompl::msg::LogLevel saved_;
+};
+
+// ---------------------------------------------------------------------------------------
+// Validity of a configuration.
+
+/// Clearance of every body, free space at every body's frame origin and centre, the model's
+/// coordinate bounds and the world bounds for the reference point. `robot_only` restricts
+/// the test to the bodies of frame 0 and skips the coordinate bounds: what OMPL can check
+/// from (x, y, theta) alone.
+class Validity {
+ public:
+  Validity(const KinematicModel& model, const std::vector<Body>& bodies, const PlanningWorld& world,
+           double clearance)
+      : model_(model), world_(world), clearance_(clearance), bounds_(model.bounds()) {
+    for (const Body& body : bodies)
+      checks_.push_back(
+          {body, ObstaclePotential(model, {body}, PotentialShape{}, InsideMode::Penetration)});
+  }
+
+  bool valid(ConstVecRef q, bool robot_only, double margin) const {
+    if (!inWorld(q)) return false;
+    if (!robot_only)
+      for (const auto& b : bounds_)
+        if (!(std::abs(q[b.index]) <= b.max_abs)) return false;
+    FrameJacobian J(3, model_.n());
+    if (world_.is_free)
+      for (const auto& c : checks_) {
+        if (robot_only && c.body.frame != 0) continue;
+        const Pose2 X = model_.framePose(c.body.frame, q, J);
+        if (!world_.is_free(X.origin) || !world_.is_free(X.apply(c.body.center))) return false;
+      }
+    if (hasObstacles()) {
+      const double need = clearance_ + margin;
+      for (const auto& c : checks_) {
+        if (robot_only && c.body.frame != 0) continue;
+        if (c.potential.clearance(*world_.obstacles, q, need) < need) return false;
+      }
+    }
+    return true;
+  }
+
+  /// Smallest clearance over the (robot-only) bodies [m]; +inf without obstacles or bodies.
+  double clearance(ConstVecRef q, bool robot_only) const {
+    double best = std::numeric_limits<double>::infinity();
+    if (!hasObstacles()) return best;
+    for (const auto& c : checks_) {
+      if (robot_only && c.body.frame != 0) continue;
+      best = std::min(best, c.potential.clearance(*world_.obstacles, q,
+                                                  std::numeric_limits<double>::infinity()));
+    }
+    return best;
+  }
+
+  /// Why q is not valid, or "" when it is.
+  std::string explain(ConstVecRef q, bool robot_only) const {
+    std::ostringstream why;
+    if (!inWorld(q)) {
+      why << "reference point (" << q[0] << ", " << q[1] << ") outside the world bounds";
+      return why.str();
+    }
+    if (!robot_only)
+      for (const auto& b : bounds_)
+        if (!(std::abs(q[b.index]) <= b.max_abs)) {
+          why << coordinateName(b.index) << " = " << q[b.index] << " rad outside the bound +-"
+              << b.max_abs << " rad";
+          return why.str();
+        }
+    FrameJacobian J(3, model_.n());
+    for (std::size_t i = 0; i < checks_.size(); ++i) {
+      const auto& c = checks_[i];
+      if (robot_only && c.body.frame != 0) continue;
+      const Pose2 X = model_.framePose(c.body.frame, q, J);
+      if (world_.is_free && !world_.is_free(X.origin)) {
+        why << "frame '" << model_.frameName(c.body.frame) << "' origin (" << X.origin.x() << ", "
+            << X.origin.y() << ") is not in free space";
+        return why.str();
+      }
+      if (world_.is_free && !world_.is_free(X.apply(c.body.center))) {
+        why << bodyName(i) << ": its centre is not in free space";
+        return why.str();
+      }
+      if (hasObstacles()) {
+        const double d = c.potential.clearance(*world_.obstacles, q, clearance_);
+        if (d < clearance_) {
+          why << bodyName(i) << " collides: clearance " << d << " m < required " << clearance_
+              << " m";
+          return why.str();
+        }
+      }
+    }
+    return {};
+  }
+
+ private:
+  struct BodyCheck {
+    Body body;
+    ObstaclePotential potential;
+  };
+
+  bool hasObstacles() const { return world_.obstacles && !world_.obstacles->empty(); }
+  bool inWorld(ConstVecRef q) const {
+    const auto& b = world_.bounds;
+    return q[0] >= b[0] && q[0] <= b[2] && q[1] >= b[1] && q[1] <= b[3];
+  }
+  std::string coordinateName(int i) const {
+    const auto names = model_.coordinateNames();
+    return i < static_cast<int>(names.size()) ? names[i] : "q[" + std::to_string(i) + "]";
+  }
+  std::string bodyName(std::size_t i) const {
+    return "body " + std::to_string(i) + " (frame '" + model_.frameName(checks_[i].body.frame) +
+           "')";
+  }
+
+  const KinematicModel& model_;
+  const PlanningWorld& world_;
+  double clearance_;
+  std::vector<CoordinateBound> bounds_;
+  std::vector<BodyCheck> checks_;
+};
+
+// ---------------------------------------------------------------------------------------
+// Seeded OMPL components. OMPL seeds every RNG from one process-wide generator whose seed
+// can be set once, before the first RNG exists (ompl::RNG::setSeed), so a second plan() in
+// the same process would draw other numbers. Instead every random stream the planner uses
+// (the state sampler, RRTConnect's own RNG, the path simplifier) gets a local seed derived
+// from settings.seed: same seed, same path, whatever else the process did with OMPL.
+
+/// Uniform (x, y, theta) sampler for the SE(2) spaces, on its own seeded RNG.
+class SeededSE2Sampler : public ob::StateSampler {
+ public:
+  SeededSE2Sampler(const ob::StateSpace* space, std::uint_fast32_t seed)
+      : ob::StateSampler(space), bounds_(space->as<ob::SE2StateSpace>()->getBounds()) {
+    rng_.setLocalSeed(seed);
+  }
+
+  void sampleUniform(ob::State* state) override {
+    set(state, rng_.uniformReal(bounds_.low[0], bounds_.high[0]),
+        rng_.uniformReal(bounds_.low[1], bounds_.high[1]), rng_.uniformReal(-kPi, kPi));
+  }
+  void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
+    const auto* c = near->as<ob::SE2StateSpace::StateType>();
+    set(state, c->getX() + rng_.uniformReal(-distance, distance),
+        c->getY() + rng_.uniformReal(-distance, distance),
+        c->getYaw() + rng_.uniformReal(-distance, distance));
+  }
+  void sampleGaussian(ob::State* state, const ob::State* mean, double stdDev) override {
+    const auto* c = mean->as<ob::SE2StateSpace::StateType>();
+    set(state, rng_.gaussian(c->getX(), stdDev), rng_.gaussian(c->getY(), stdDev),
+        rng_.gaussian(c->getYaw(), stdDev));
+  }
+
+ private:
+  void set(ob::State* state, double x, double y, double yaw) const {
+    auto* s = state->as<ob::SE2StateSpace::StateType>();
+    s->setXY(x, y);
+    s->setYaw(yaw);
+    space_->enforceBounds(state);
+  }
+  const ob::RealVectorBounds& bounds_;
+};
+
+/// A planner whose own RNG (RRT's goal bias; unused by RRTConnect today) is seeded.
+template <class Planner>
+class Seeded : public Planner {
+ public:
+  Seeded(const ob::SpaceInformationPtr& si, std::uint_fast32_t seed) : Planner(si) {
+    this->rng_.setLocalSeed(seed);
+  }
+};
+
+class SeededPathSimplifier : public og::PathSimplifier {
+ public:
+  SeededPathSimplifier(const ob::SpaceInformationPtr& si, const ob::GoalPtr& goal,
+                       std::uint_fast32_t seed)
+      : og::PathSimplifier(si, goal) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+// ---------------------------------------------------------------------------------------
+// From OMPL's geometric path to inputs.
+
+/// One arc or straight of a Reeds-Shepp or Dubins path.
+struct Piece {
+  double kappa = 0.0;   ///< signed curvature of the reference point [1/m]
+  double length = 0.0;  ///< signed length [m], negative backwards
+};
+
+std::vector<Piece> piecesOf(const ob::StateSpacePtr& space, bool reverse, double rho,
+                            const std::vector<ob::State*>& states) {
+  std::vector<Piece> pieces;
+  for (std::size_t i = 0; i + 1 < states.size(); ++i) {
+    if (reverse) {
+      using RS = ob::ReedsSheppStateSpace;
+      const auto path = space->as<RS>()->reedsShepp(states[i], states[i + 1]);
+      for (int j = 0; j < 5; ++j) {
+        const auto type = path.type_[j];
+        if (type == RS::RS_NOP || path.length_[j] == 0.0) continue;
+        const double kappa = type == RS::RS_LEFT    ? 1.0 / rho
+                             : type == RS::RS_RIGHT ? -1.0 / rho
+                                                    : 0.0;
+        pieces.push_back({kappa, path.length_[j] * rho});
+      }
+    } else {
+      using DS = ob::DubinsStateSpace;
+      const auto path = space->as<DS>()->dubins(states[i], states[i + 1]);
+      // Built with isSymmetric = false, so the path is never followed in reverse.
+      for (int j = 0; j < 3; ++j) {
+        if (path.length_[j] == 0.0) continue;
+        const auto type = path.type_[j];
+        const double kappa = type == DS::DUBINS_LEFT    ? 1.0 / rho
+                             : type == DS::DUBINS_RIGHT ? -1.0 / rho
+                                                        : 0.0;
+        pieces.push_back({kappa, path.length_[j] * rho});
+      }
+    }
+  }
+  return pieces;
+}
+
+void append(std::vector<InputSegment>& segments, double u1, double u2, double length) {
+  if (!(length > 1e-12)) return;
+  if (!segments.empty() && segments.back().inputs[0] == u1 && segments.back().inputs[1] == u2) {
+    segments.back().length += length;
+    return;
+  }
+  InputSegment seg;
+  seg.inputs = Eigen::Vector2d(u1, u2);
+  seg.length = length;
+  segments.push_back(std::move(seg));
+}
+
+/// Unicycle and trailer: u_1 = +-1, u_2 = u_1 kappa. Car: steering at standstill
+/// (u_1 = 0, u_2 = +-kSteeringRate) to phi = atan(wheelbase kappa) before every piece, then
+/// u_1 = +-1, u_2 = 0; from the start's phi at the beginning, to the goal's phi at the end.
+std::vector<InputSegment> segmentsOf(Kind kind, const std::vector<Piece>& pieces, const Vec& start,
+                                     const Vec& goal, double wheelbase, double max_steering) {
+  std::vector<InputSegment> segments;
+  double phi = kind == Kind::Car ? start[3] : 0.0;
+  auto steerTo = [&](double target) {
+    const double dphi = target - phi;
+    if (dphi != 0.0)
+      append(segments, 0.0, std::copysign(kSteeringRate, dphi), std::abs(dphi) / kSteeringRate);
+    phi = target;
+  };
+  for (const Piece& p : pieces) {
+    const double u1 = p.length > 0.0 ? 1.0 : -1.0;
+    if (kind == Kind::Car) {
+      steerTo(std::clamp(std::atan(wheelbase * p.kappa), -max_steering, max_steering));
+      append(segments, u1, 0.0, std::abs(p.length));
+    } else {
+      append(segments, u1, u1 * p.kappa, std::abs(p.length));
+    }
+  }
+  if (kind == Kind::Car) steerTo(goal[3]);
+  return segments;
+}
+
+/// End of a path minus the goal in (x, y, theta), theta modulo 2 pi.
+Eigen::Vector3d endError(const Path& path, const Vec& goal) {
+  const auto end = path.back();
+  return {end[0] - goal[0], end[1] - goal[1], wrapAngle(end[2] - goal[2])};
+}
+
+/// integrateInputs, with the lengths of the motion segments (u_1 != 0) corrected so that the
+/// end reaches the goal's (x, y, theta). The midpoint integrator shortens arcs by
+/// ~ L h^2 kappa^2 / 24 and cells that straddle a switch of inputs mix them (the car's theta
+/// drifts by up to ~1e-4 rad at every steering stop), so the uncorrected end misses the goal by up
+/// to ~1e-3 m. Newton's method on relative length changes r_i (len_i (1 + r_i), least norm,
+/// finite-difference Jacobian of the discrete map on a fixed grid) removes this; the
+/// segments stay exact inputs, so the path stays exactly admissible.
+Path integrateToGoal(const KinematicModel& model, const Vec& start, const Vec& goal,
+                     std::vector<InputSegment>& segments, double max_step) {
+  std::vector<std::size_t> moving;
+  for (std::size_t i = 0; i < segments.size(); ++i)
+    if (segments[i].inputs[0] != 0.0) moving.push_back(i);
+  auto total = [](const std::vector<InputSegment>& segs) {
+    double S = 0.0;
+    for (const auto& seg : segs) S += seg.length;
+    return S;
+  };
+  auto small = [](const Eigen::Vector3d& F) {
+    return F.head<2>().norm() < 1e-10 && std::abs(F[2]) < 1e-12;
+  };
+  const int m = static_cast<int>(moving.size());
+  const std::vector<InputSegment> original = segments;
+  int N = std::max(1, static_cast<int>(std::ceil(total(segments) / max_step - 1e-9)));
+  for (int grid = 0;; ++grid) {
+    // A fixed number of cells N keeps the discrete map smooth in the lengths.
+    auto integrate = [&](const std::vector<InputSegment>& segs) {
+      return integrateInputs(model, start, segs, total(segs) / N);
+    };
+    std::vector<InputSegment> best_segments = original;
+    Path best = integrate(best_segments);
+    Eigen::Vector3d best_F = endError(best, goal);
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(m);
+    auto withLengths = [&](const Eigen::VectorXd& rel) {
+      std::vector<InputSegment> segs = original;
+      for (int k = 0; k < m; ++k) segs[moving[k]].length *= 1.0 + rel[k];
+      return segs;
+    };
+    constexpr double kFdStep = 1e-6;  // relative length change of the finite differences
+    for (int it = 0; it < 6 && m > 0 && !small(best_F); ++it) {
+      Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, m);
+      for (int k = 0; k < m; ++k) {
+        Eigen::VectorXd rk = r;
+        rk[k] += kFdStep;
+        J.col(k) = (endError(integrate(withLengths(rk)), goal) - best_F) / kFdStep;
+      }
+      const Eigen::VectorXd next = r - J.completeOrthogonalDecomposition().solve(best_F);
+      if (!next.allFinite() || next.minCoeff() <= -0.5) break;
+      std::vector<InputSegment> segs = withLengths(next);
+      Path p = integrate(segs);
+      const Eigen::Vector3d F = endError(p, goal);
+      if (!(F.norm() < best_F.norm())) break;
+      r = next;
+      best = std::move(p);
+      best_F = F;
+      best_segments = std::move(segs);
+    }
+    if (best.step() <= max_step || grid > 0) {
+      segments = std::move(best_segments);
+      return best;
+    }
+    ++N;  // the corrections lengthened the path past the step: one more cell
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+
+std::string checkInputs(const KinematicModel& model, const std::vector<Body>& bodies,
+                        const PlanningWorld& world, const Vec& start, const Vec& goal,
+                        const PlannerSettings& settings) {
+  std::ostringstream why;
+  auto finitePositive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!finitePositive(settings.time_limit))
+    why << "planner.time_limit: must be a positive number of seconds (got " << settings.time_limit
+        << ")";
+  else if (!finitePositive(settings.turning_radius))
+    why << "planner.turning_radius: must be positive (got " << settings.turning_radius << ")";
+  else if (!finitePositive(settings.step))
+    why << "planner.step: must be positive (got " << settings.step << ")";
+  else if (!(std::isfinite(settings.clearance) && settings.clearance >= 0.0))
+    why << "planner.clearance: must be zero or positive (got " << settings.clearance << ")";
+  else if (start.size() != model.n())
+    why << "start: needs " << model.n() << " coordinates for the " << model.name() << " (got "
+        << start.size() << ")";
+  else if (goal.size() != model.n())
+    why << "goal: needs " << model.n() << " coordinates for the " << model.name() << " (got "
+        << goal.size() << ")";
+  else if (!start.allFinite())
+    why << "start: coordinates must be finite";
+  else if (!goal.allFinite())
+    why << "goal: coordinates must be finite";
+  else if (!world.bounds.allFinite() || !(world.bounds[0] < world.bounds[2]) ||
+           !(world.bounds[1] < world.bounds[3]))
+    why << "world.bounds: must be finite with min x < max x and min y < max y (got "
+        << world.bounds.transpose() << ")";
+  if (!why.str().empty()) return why.str();
+  for (std::size_t i = 0; i < bodies.size(); ++i)
+    if (bodies[i].frame < 0 || bodies[i].frame >= model.frameCount() ||
+        !isConvexCounterClockwise(bodies[i].polygon)) {
+      why << "bodies[" << i << "]: needs a frame of the model and a convex counter-clockwise "
+          << "polygon";
+      return why.str();
+    }
+  if (const auto* car = dynamic_cast<const Car*>(&model)) {
+    const double r_min = car->wheelbase() / std::tan(car->maxSteering());
+    if (settings.turning_radius < r_min)
+      why << "planner.turning_radius: must be at least wheelbase / tan(max_steering) = " << r_min
+          << " m for this car (got " << settings.turning_radius << ")";
+  }
+  return why.str();
+}
+
+}  // namespace
+
+PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
+                const PlanningWorld& world, const Vec& start, const Vec& goal,
+                const PlannerSettings& settings) {
+  const auto t0 = Clock::now();
+  PlanResult result;
+  auto finish = [&](PlanStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    result.planning_time = std::chrono::duration<double>(Clock::now() - t0).count();
+    return result;
+  };
+
+  Kind kind;
+  double wheelbase = 0.0, max_steering = 0.0;
+  if (dynamic_cast<const Unicycle*>(&model)) {
+    kind = Kind::Unicycle;
+  } else if (const auto* car = dynamic_cast<const Car*>(&model)) {
+    kind = Kind::Car;
+    wheelbase = car->wheelbase();
+    max_steering = car->maxSteering();
+  } else if (dynamic_cast<const Trailer*>(&model)) {
+    kind = Kind::Trailer;
+  } else {
+    return finish(PlanStatus::InvalidInput,
+                  "model: the planner supports the unicycle, car and "
+                  "trailer models (got '" +
+                      model.name() + "')");
+  }
+  if (std::string why = checkInputs(model, bodies, world, start, goal, settings); !why.empty())
+    return finish(PlanStatus::InvalidInput, why);
+
+  {
+    const bool same_pose = std::abs(goal[0] - start[0]) < 1e-9 &&
+                           std::abs(goal[1] - start[1]) < 1e-9 &&
+                           std::abs(wrapAngle(goal[2] - start[2])) < 1e-9;
+    if (same_pose && (kind != Kind::Car || std::abs(goal[3] - start[3]) < 1e-9))
+      return finish(PlanStatus::InvalidInput,
+                    "goal: equals the start; a path needs a positive length");
+  }
+
+  const Validity validity(model, bodies, world, settings.clearance);
+  // The trailer angle at arrival is whatever the motion gives, so only the robot and its
+  // bounds are imposed at the goal; the trailer is checked along the path.
+  if (std::string why = validity.explain(start, false); !why.empty())
+    return finish(PlanStatus::StartInvalid, "start: " + why);
+  if (std::string why = validity.explain(goal, kind == Kind::Trailer); !why.empty())
+    return finish(PlanStatus::GoalInvalid, "goal: " + why);
+
+  const int n = model.n();
+  const double rho = settings.turning_radius;
+  // OMPL sees (x, y, theta); the other coordinates are 0 (car: the footprint does not
+  // depend on phi; trailer: only the robot is checked here, the trailer afterwards).
+  auto configurationOf = [n](const ob::State* state, Vec& q) {
+    const auto* s = state->as<ob::SE2StateSpace::StateType>();
+    q.setZero(n);
+    q[0] = s->getX();
+    q[1] = s->getY();
+    q[2] = s->getYaw();
+  };
+  // Extra clearance asked by the OMPL checker, reduced when start or goal is tighter.
+  double margin = kMotionResolution;
+  {
+    Vec qs = start, qg = goal;
+    qs.tail(n - 3).setZero();
+    qg.tail(n - 3).setZero();
+    const double tightest = std::min(validity.clearance(qs, true), validity.clearance(qg, true));
+    margin = std::clamp(tightest - settings.clearance, 0.0, kMotionResolution);
+  }
+  // Farthest body point of frame 0 from the reference point: sets how far the footprint
+  // moves per unit of s (at most 1 + reach / rho).
+  double reach = 0.0;
+  for (const Body& b : bodies)
+    if (b.frame == 0) reach = std::max(reach, b.center.norm() + b.radius);
+  const double segment_length = kMotionResolution / (1.0 + reach / rho);
+
+  // OMPL's log level is process-wide: concurrent plan() calls may leave it at LOG_ERROR.
+  const ScopedOmplLogLevel quiet(ompl::msg::LOG_ERROR);
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
+                                 std::chrono::duration<double>(settings.time_limit));
+  auto remaining = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
+
+  const char* planner_name = settings.reverse ? "RRTConnect" : "RRT";
+  int rejected = 0;
+  std::string last_rejection;
+  try {
+    for (std::uint64_t attempt = 0; remaining() > 0.0; ++attempt) {
+      // Random streams of this attempt: planner, simplifier, then one per sampler.
+      auto stream = [seed = settings.seed, attempt](std::uint64_t id) {
+        return mixSeed(seed, (attempt << 20) + id);
+      };
+      ob::StateSpacePtr space;
+      if (settings.reverse)
+        space = std::make_shared<ob::ReedsSheppStateSpace>(rho);
+      else
+        space = std::make_shared<ob::DubinsStateSpace>(rho, false);
+      ob::RealVectorBounds bounds(2);
+      bounds.setLow(0, world.bounds[0]);
+      bounds.setLow(1, world.bounds[1]);
+      bounds.setHigh(0, world.bounds[2]);
+      bounds.setHigh(1, world.bounds[3]);
+      space->as<ob::SE2StateSpace>()->setBounds(bounds);
+      auto sampler_count = std::make_shared<std::uint64_t>(0);
+      space->setStateSamplerAllocator([stream, sampler_count](const ob::StateSpace* s) {
+        return std::make_shared<SeededSE2Sampler>(s, stream(2 + (*sampler_count)++));
+      });
+
+      og::SimpleSetup setup(space);
+      const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
+      setup.setStateValidityChecker(
+          [&validity, &configurationOf, margin, q = Vec(n)](const ob::State* state) mutable {
+            configurationOf(state, q);
+            return validity.valid(q, true, margin);
+          });
+      si->setStateValidityCheckingResolution(segment_length / space->getMaximumExtent());
+
+      ob::ScopedState<ob::SE2StateSpace> s0(space), s1(space);
+      s0->setXY(start[0], start[1]);
+      s0->setYaw(wrapAngle(start[2]));
+      s1->setXY(goal[0], goal[1]);
+      s1->setYaw(wrapAngle(goal[2]));
+      space->enforceBounds(s0.get());  // SO(2) is [-pi, pi): a heading of pi becomes -pi
+      space->enforceBounds(s1.get());
+      setup.setStartAndGoalStates(s0, s1);
+      // RRTConnect grows its goal tree forwards from the goal, which is only right when
+      // motions are reversible; forward-only (Dubins) plans use RRT, whose goal bias connects
+      // to the goal in the direction of travel.
+      if (settings.reverse)
+        setup.setPlanner(std::make_shared<Seeded<og::RRTConnect>>(si, stream(0)));
+      else
+        setup.setPlanner(std::make_shared<Seeded<og::RRT>>(si, stream(0)));
+      setup.setup();
+
+      const ob::PlannerStatus solved =
+          setup.solve(ob::timedPlannerTerminationCondition(std::max(remaining(), 1e-3)));
+      if (solved != ob::PlannerStatus::EXACT_SOLUTION) break;
+
+      og::PathGeometric path = setup.getSolutionPath();
+      SeededPathSimplifier simplifier(si, setup.getProblemDefinition()->getGoal(), stream(1));
+      simplifier.simplify(path, ob::timedPlannerTerminationCondition(std::max(remaining(), 1e-3)));
+      // No path.interpolate(): the inputs come from the Reeds-Shepp / Dubins words between
+      // the simplified path's states, which describe the same curves exactly.
+
+      const std::vector<Piece> pieces = piecesOf(space, settings.reverse, rho, path.getStates());
+      std::vector<InputSegment> segments =
+          segmentsOf(kind, pieces, start, goal, wheelbase, max_steering);
+      if (segments.empty()) {
+        // Start and goal coincide: a single sample would not be a path.
+        ++rejected;
+        last_rejection = "start and goal coincide";
+        break;
+      }
+      Path candidate = integrateToGoal(model, start, goal, segments, settings.step);
+      const Eigen::Vector3d end_error = endError(candidate, goal);
+      const double end_position = end_error.head<2>().norm();
+      const double end_heading = std::abs(end_error[2]);
+      std::string rejection;
+      if (!(end_position < kEndPositionTolerance) || !(end_heading < kEndHeadingTolerance)) {
+        std::ostringstream why;
+        why << "integrated end misses the goal by " << end_position << " m, " << end_heading
+            << " rad";
+        rejection = why.str();
+      }
+
+      // The full check: every body and bound, on the samples and 4x finer. For the trailer
+      // this is where its footprint and hitch angle are first tested: a geometric plan for
+      // the robot with the trailer integrated along it and checked in full is fast, and the
+      // deformation repairs small residual problems later.
+      double min_clearance = std::numeric_limits<double>::infinity();
+      if (rejection.empty()) {
+        const Path fine = candidate.resampled(4 * candidate.cells());
+        for (const Path* p : {static_cast<const Path*>(&candidate), &fine}) {
+          for (int j = 0; j < p->sampleCount() && rejection.empty(); ++j) {
+            const Vec q = p->sample(j);
+            if (std::string why = validity.explain(q, false); !why.empty()) {
+              std::ostringstream at;
+              at << "at s = " << p->s(j) << " m: " << why;
+              rejection = at.str();
+            }
+            min_clearance = std::min(min_clearance, validity.clearance(q, false));
+          }
+        }
+      }
+      if (!rejection.empty()) {
+        ++rejected;
+        last_rejection = rejection;
+        continue;
+      }
+
+      result.path = std::move(candidate);
+      result.segments = segments;
+      result.min_clearance = min_clearance;
+      std::ostringstream msg;
+      msg << "planned with " << (settings.reverse ? "RRTConnect (Reeds-Shepp" : "RRT (Dubins")
+          << ", turning radius " << rho << " m) in " << attempt + 1 << " attempt"
+          << (attempt ? "s" : "") << ": length " << result.path.length() << " m, "
+          << result.segments.size() << " input segments, end off the goal by " << end_position
+          << " m, " << end_heading << " rad";
+      return finish(PlanStatus::Planned, msg.str());
+    }
+  } catch (const std::exception& e) {
+    return finish(PlanStatus::NoPath, std::string("planning failed: ") + e.what());
+  }
+
+  std::ostringstream msg;
+  msg << "no collision-free admissible path within the time limit of " << settings.time_limit
+      << " s";
+  if (rejected == 0) msg << " (" << planner_name << " found none)";
+  if (rejected > 0)
+    msg << " (" << rejected << " OMPL solution" << (rejected > 1 ? "s" : "")
+        << " rejected; last: " << last_rejection << ")";
+  return finish(PlanStatus::NoPath, msg.str());
+}
+
+}  // namespace pathdeform::planning

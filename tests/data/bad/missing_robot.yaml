@@ -1,0 +1,5 @@
+# expect: robot: missing required key
+path:
+  start: [0.0, 0.0, 0.0, 0.0]
+  segments:
+    - {inputs: [1.0, 0.0], length: 8.0}

@@ -1,0 +1,7 @@
+# made by us for pathdeform tests (tests/data/maps/make_fixtures.py)
+image: ../tiny.pgm
+resolution: 0.5
+origin: [1.0, 2.0, 0.0]
+negate: 2
+occupied_thresh: 0.65
+free_thresh: 0.196

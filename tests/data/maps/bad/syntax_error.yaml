@@ -1,0 +1,5 @@
+# made by us for pathdeform tests
+image: ../tiny.pgm
+resolution: 0.05
+origin: [0.0, 0.0, 0.0
+negate: 0

@@ -1,0 +1,2 @@
+# made by us for pathdeform tests
+- image: ../tiny.pgm

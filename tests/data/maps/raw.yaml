@@ -1,0 +1,8 @@
+# made by us for pathdeform tests (tests/data/maps/make_fixtures.py)
+image: raw.pgm
+resolution: 0.5
+origin: [1.0, 2.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
+mode: raw

@@ -1,0 +1,10 @@
+# made by us for pathdeform tests (tests/data/maps/make_fixtures.py)
+image: tiny.pgm
+resolution: 0.5
+origin: [1.0, 2.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
+# keys map_server does not know are ignored
+extra_key: [1, 2, 3]
+sampling: {x: 1}

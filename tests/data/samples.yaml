@@ -1,0 +1,9 @@
+# A path given as samples (uniform in s); theta jumps by 2 pi and is unwrapped on load.
+robot:
+  model: unicycle
+path:
+  samples:
+    - [0.0, 0.0, 3.1]
+    - [-1.0, 0.01, -3.1]
+    - [-2.0, 0.02, 3.1]
+  length: 2.0

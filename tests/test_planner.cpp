@@ -1,0 +1,473 @@
+// The OMPL initial-path planner: admissible, collision-free (checked independently), ends at
+// the goal, deterministic for a seed, and the right status for every kind of failure.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "pathdeform/maps/occupancy_map.hpp"
+#include "pathdeform/planning/planner.hpp"
+
+namespace pathdeform::planning {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Polygon box(double x0, double y0, double x1, double y1) {
+  return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+}
+
+/// Walls as polygons, their boundaries sampled every 0.05 m, free space = outside every wall.
+/// Not movable: the PlanningWorld points at the obstacle points.
+struct World {
+  std::vector<Polygon> walls;
+  ObstaclePoints points;
+  PlanningWorld world;
+
+  World(std::vector<Polygon> w, const Eigen::Vector4d& bounds) : walls(std::move(w)) {
+    std::vector<Vec2> p;
+    for (const Polygon& wall : walls)
+      for (const Vec2& v : sampleBoundary(wall, 0.05)) p.push_back(v);
+    points = ObstaclePoints(std::move(p));
+    world.obstacles = &points;
+    world.is_free = [this](const Vec2& q) {
+      for (const Polygon& wall : walls)
+        if (pointInPolygon(wall, q)) return false;
+      return true;
+    };
+    world.bounds = bounds;
+  }
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+};
+
+/// A rectangle [0, W] x [0, H] closed by walls 0.2 m thick, plus `inner` walls.
+std::unique_ptr<World> walledWorld(double W, double H, std::vector<Polygon> inner) {
+  std::vector<Polygon> walls = {box(0, 0, W, 0.2), box(0, H - 0.2, W, H), box(0, 0.2, 0.2, H - 0.2),
+                                box(W - 0.2, 0.2, W, H - 0.2)};
+  for (auto& p : inner) walls.push_back(std::move(p));
+  return std::make_unique<World>(std::move(walls), Eigen::Vector4d(0, 0, W, H));
+}
+
+/// An L-shaped corridor 2.4 m wide: the bottom strip and the right strip of a 6 m x 6 m room.
+std::unique_ptr<World> lCorridor() { return walledWorld(6, 6, {box(0.2, 2.6, 3.4, 5.8)}); }
+
+/// A wall across the room at x = x_wall with a gap [y0, y1].
+std::unique_ptr<World> wallWithGap(double W, double H, double x_wall, double y0, double y1) {
+  return walledWorld(
+      W, H,
+      {box(x_wall - 0.1, 0.2, x_wall + 0.1, y0), box(x_wall - 0.1, y1, x_wall + 0.1, H - 0.2)});
+}
+
+enum class Kind { Unicycle, Car, Trailer };
+
+struct Robot {
+  Kind kind;
+  std::unique_ptr<KinematicModel> model;
+  std::vector<Body> bodies;
+  double l_r = 0.0;  // trailer only
+};
+
+Robot unicycle() {
+  return {Kind::Unicycle, std::make_unique<Unicycle>(), {Body(0, box(-0.4, -0.3, 0.4, 0.3))}};
+}
+Robot trailer() {
+  return {Kind::Trailer,
+          std::make_unique<Trailer>(0.65, 0.90),
+          {Body(0, box(-0.4, -0.3, 0.4, 0.3)), Body(1, box(-1.3, -0.35, -0.2, 0.35))},
+          0.65};
+}
+Robot car() {
+  return {Kind::Car,
+          std::make_unique<Car>(0.3302, 0.4189),
+          {Body(0, box(-0.125, -0.155, 0.455, 0.155))}};
+}
+
+Vec config(std::initializer_list<double> v) {
+  Vec q(static_cast<Eigen::Index>(v.size()));
+  int i = 0;
+  for (double x : v) q[i++] = x;
+  return q;
+}
+
+double distanceToSegment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 d = b - a;
+  const double t = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+  return (p - (a + t * d)).norm();
+}
+
+/// Independent clearance of a configuration: the bodies placed with their own trigonometry
+/// (not the model's frame poses), every obstacle point tested against every polygon. Returns
+/// a negative number when a point is inside a body.
+double independentClearance(const Robot& robot, const std::vector<Vec2>& points, const Vec& q) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Body& body : robot.bodies) {
+    double ox = q[0], oy = q[1], heading = q[2];
+    if (body.frame == 1) {  // trailer frame: origin at the hitch, heading theta + phi
+      ox = q[0] - robot.l_r * std::cos(q[2]);
+      oy = q[1] - robot.l_r * std::sin(q[2]);
+      heading = q[2] + q[3];
+    }
+    const double c = std::cos(heading), s = std::sin(heading);
+    Polygon placed;
+    for (const Vec2& v : body.polygon)
+      placed.emplace_back(ox + c * v.x() - s * v.y(), oy + s * v.x() + c * v.y());
+    for (const Vec2& p : points) {
+      if (pointInPolygon(placed, p)) return -1.0;
+      for (std::size_t i = 0; i < placed.size(); ++i)
+        best = std::min(best, distanceToSegment(p, placed[i], placed[(i + 1) % placed.size()]));
+    }
+  }
+  return best;
+}
+
+/// Every property a Planned result must have.
+void expectValidPlan(const Robot& robot, const std::vector<Vec2>& points, const Vec& start,
+                     const Vec& goal, const PlannerSettings& settings, const PlanResult& r) {
+  ASSERT_EQ(r.status, PlanStatus::Planned) << r.message;
+  const KinematicModel& model = *robot.model;
+  const Path& path = r.path;
+  ASSERT_EQ(path.n(), model.n());
+  EXPECT_LE(path.step(), settings.step * (1 + 1e-12));
+
+  // Admissible: u_perp of the recovered inputs vanishes to round-off.
+  Mat u;
+  recoverInputs(model, path, u);
+  const double u_perp = u.bottomRows(model.n() - model.k()).cwiseAbs().maxCoeff();
+  EXPECT_LT(u_perp, 1e-9);
+
+  // The segments integrate to the path.
+  const Path again = integrateInputs(model, start, r.segments, settings.step);
+  ASSERT_EQ(again.sampleCount(), path.sampleCount());
+  EXPECT_LT((again.samples() - path.samples()).cwiseAbs().maxCoeff(), 1e-12);
+
+  // Endpoints: the start exactly; the goal to 1e-3 as the planner promises, and in fact to
+  // 1e-6 m / 1e-9 rad since it corrects the segment lengths for the integration error.
+  for (int i = 0; i < model.n(); ++i) EXPECT_EQ(path.front()[i], start[i]) << "coordinate " << i;
+  const Vec end = path.back();
+  EXPECT_LT(std::abs(end[0] - goal[0]), 1e-6);
+  EXPECT_LT(std::abs(end[1] - goal[1]), 1e-6);
+  EXPECT_LT(std::abs(std::remainder(end[2] - goal[2], 2 * kPi)), 1e-9);
+  if (robot.kind == Kind::Car) {
+    EXPECT_NEAR(end[3], goal[3], 1e-9);
+  }
+
+  // Collision-free with the clearance on the samples and 4x finer, checked independently.
+  double min_clearance = std::numeric_limits<double>::infinity();
+  for (const Path& p : {path, path.resampled(4 * path.cells())}) {
+    for (int j = 0; j < p.sampleCount(); ++j) {
+      const double d = independentClearance(robot, points, p.sample(j));
+      ASSERT_GE(d, settings.clearance - 1e-9) << "at s = " << p.s(j);
+      min_clearance = std::min(min_clearance, d);
+    }
+  }
+  EXPECT_NEAR(r.min_clearance, min_clearance, 1e-9);
+  EXPECT_GE(r.min_clearance, settings.clearance);
+
+  // Coordinate bounds on every sample.
+  for (int j = 0; j < path.sampleCount(); ++j) {
+    if (robot.kind == Kind::Car) {
+      EXPECT_LE(std::abs(path.sample(j)[3]), 0.4189);
+    } else if (robot.kind == Kind::Trailer) {
+      EXPECT_LE(std::abs(path.sample(j)[3]), 70.0 * kPi / 180.0);
+    }
+  }
+  std::cout << "  " << model.name() << ": " << r.message << "; planning time "
+            << 1e3 * r.planning_time << " ms, min clearance " << r.min_clearance << " m, "
+            << path.sampleCount() << " samples\n";
+}
+
+PlannerSettings fastSettings() {
+  PlannerSettings s;
+  s.time_limit = 1.0;
+  return s;
+}
+
+TEST(Planner, StatusNames) {
+  EXPECT_EQ(to_string(PlanStatus::Planned), "planned");
+  EXPECT_EQ(to_string(PlanStatus::StartInvalid), "start_invalid");
+  EXPECT_EQ(to_string(PlanStatus::GoalInvalid), "goal_invalid");
+  EXPECT_EQ(to_string(PlanStatus::NoPath), "no_path");
+  EXPECT_EQ(to_string(PlanStatus::InvalidInput), "invalid_input");
+}
+
+TEST(Planner, UnicycleLCorridorReedsShepp) {
+  const auto world = lCorridor();
+  const Robot robot = unicycle();
+  const Vec start = config({1.2, 1.4, 0.0}), goal = config({4.6, 4.8, kPi / 2});
+  const auto settings = fastSettings();
+  expectValidPlan(robot, world->points.points(), start, goal, settings,
+                  plan(*robot.model, robot.bodies, world->world, start, goal, settings));
+}
+
+TEST(Planner, UnicycleDubinsIsForwardOnly) {
+  const auto world = lCorridor();
+  const Robot robot = unicycle();
+  const Vec start = config({1.2, 1.4, 0.0}), goal = config({4.6, 4.8, kPi / 2});
+  auto settings = fastSettings();
+  settings.reverse = false;
+  const PlanResult r = plan(*robot.model, robot.bodies, world->world, start, goal, settings);
+  expectValidPlan(robot, world->points.points(), start, goal, settings, r);
+  if (HasFatalFailure()) return;
+  for (const auto& seg : r.segments) EXPECT_EQ(seg.inputs[0], 1.0);
+  Mat u;
+  recoverInputs(*robot.model, r.path, u);
+  EXPECT_GT(u.row(0).minCoeff(), 0.0);
+}
+
+TEST(Planner, CarThroughAGap) {
+  const auto world = wallWithGap(6, 4, 3.0, 1.4, 2.6);
+  const Robot robot = car();
+  const Vec start = config({1.0, 1.0, 0.0, 0.0}), goal = config({5.0, 3.0, 0.0, 0.1});
+  const auto settings = fastSettings();
+  const PlanResult r = plan(*robot.model, robot.bodies, world->world, start, goal, settings);
+  expectValidPlan(robot, world->points.points(), start, goal, settings, r);
+  // Steering happens at standstill: every segment moves or steers, never both.
+  for (const auto& seg : r.segments) EXPECT_TRUE(seg.inputs[0] == 0.0 || seg.inputs[1] == 0.0);
+}
+
+TEST(Planner, CarRejectsATurningRadiusBelowTheSteeringLimit) {
+  const auto world = wallWithGap(6, 4, 3.0, 1.4, 2.6);
+  const Robot robot = car();
+  auto settings = fastSettings();
+  settings.turning_radius = 0.5;  // below 0.3302 / tan(0.4189) = 0.742 m
+  const PlanResult r = plan(*robot.model, robot.bodies, world->world, config({1, 1, 0, 0}),
+                            config({5, 3, 0, 0}), settings);
+  EXPECT_EQ(r.status, PlanStatus::InvalidInput);
+  EXPECT_NE(r.message.find("planner.turning_radius"), std::string::npos) << r.message;
+}
+
+TEST(Planner, TrailerThroughAGap) {
+  const auto world = wallWithGap(12, 7, 6.0, 2.5, 4.5);
+  const Robot robot = trailer();
+  const Vec start = config({3.0, 2.0, 0.0, 0.0}), goal = config({10.0, 5.0, 0.0, 0.0});
+  const auto settings = fastSettings();
+  expectValidPlan(robot, world->points.points(), start, goal, settings,
+                  plan(*robot.model, robot.bodies, world->world, start, goal, settings));
+}
+
+TEST(Planner, TrailerDubins) {
+  const auto world = wallWithGap(12, 7, 6.0, 2.5, 4.5);
+  const Robot robot = trailer();
+  const Vec start = config({3.0, 2.0, 0.0, 0.2}), goal = config({10.0, 5.0, 0.0, 0.0});
+  auto settings = fastSettings();
+  settings.reverse = false;
+  const PlanResult r = plan(*robot.model, robot.bodies, world->world, start, goal, settings);
+  expectValidPlan(robot, world->points.points(), start, goal, settings, r);
+  if (HasFatalFailure()) return;
+  for (const auto& seg : r.segments) EXPECT_EQ(seg.inputs[0], 1.0);
+}
+
+TEST(Planner, TrailerLCorridorRetriesUntilTheTrailerFits) {
+  // The robot's Reeds-Shepp plans often swing the trailer into a wall or past the hitch
+  // bound when reversing; the planner re-plans with another random stream until the
+  // integrated trailer passes the full check.
+  const auto world = walledWorld(10, 10, {box(0.2, 3.8, 6.2, 9.8)});
+  const Robot robot = trailer();
+  const Vec start = config({3.0, 2.0, 0.0, 0.0}), goal = config({8.0, 8.0, kPi / 2, 0.0});
+  auto settings = fastSettings();
+  settings.seed = 4;
+  expectValidPlan(robot, world->points.points(), start, goal, settings,
+                  plan(*robot.model, robot.bodies, world->world, start, goal, settings));
+}
+
+TEST(Planner, SameSeedSamePath) {
+  const auto world = lCorridor();
+  const Robot robot = unicycle();
+  const Vec start = config({1.2, 1.4, 0.0}), goal = config({4.6, 4.8, kPi / 2});
+  auto settings = fastSettings();
+  settings.seed = 7;
+  const PlanResult a = plan(*robot.model, robot.bodies, world->world, start, goal, settings);
+  const PlanResult b = plan(*robot.model, robot.bodies, world->world, start, goal, settings);
+  ASSERT_EQ(a.status, PlanStatus::Planned) << a.message;
+  ASSERT_EQ(b.status, PlanStatus::Planned) << b.message;
+  ASSERT_EQ(a.path.sampleCount(), b.path.sampleCount());
+  EXPECT_EQ(a.path.length(), b.path.length());
+  EXPECT_TRUE(a.path.samples() == b.path.samples());
+  ASSERT_EQ(a.segments.size(), b.segments.size());
+  for (std::size_t i = 0; i < a.segments.size(); ++i) {
+    EXPECT_EQ(a.segments[i].length, b.segments[i].length);
+    EXPECT_TRUE(a.segments[i].inputs == b.segments[i].inputs);
+  }
+  settings.seed = 8;
+  const PlanResult c = plan(*robot.model, robot.bodies, world->world, start, goal, settings);
+  EXPECT_EQ(c.status, PlanStatus::Planned) << c.message;
+  std::cout << "  seed 7: length " << a.path.length() << " m; seed 8: length " << c.path.length()
+            << " m\n";
+}
+
+TEST(Planner, TrailerSameSeedSamePath) {
+  const auto world = wallWithGap(12, 7, 6.0, 2.5, 4.5);
+  const Robot robot = trailer();
+  const Vec start = config({3.0, 2.0, 0.0, 0.0}), goal = config({10.0, 5.0, 0.0, 0.0});
+  const auto settings = fastSettings();
+  const PlanResult a = plan(*robot.model, robot.bodies, world->world, start, goal, settings);
+  const PlanResult b = plan(*robot.model, robot.bodies, world->world, start, goal, settings);
+  ASSERT_EQ(a.status, PlanStatus::Planned) << a.message;
+  ASSERT_EQ(b.status, PlanStatus::Planned) << b.message;
+  EXPECT_TRUE(a.path.samples() == b.path.samples());
+}
+
+TEST(Planner, StartInsideAWall) {
+  const auto world = lCorridor();
+  const Robot robot = unicycle();
+  // Deep inside the block: no obstacle point is near, free space rules it out.
+  const PlanResult r = plan(*robot.model, robot.bodies, world->world, config({1.8, 4.2, 0}),
+                            config({4.6, 4.8, kPi / 2}), fastSettings());
+  EXPECT_EQ(r.status, PlanStatus::StartInvalid);
+  EXPECT_NE(r.message.find("start"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("free space"), std::string::npos) << r.message;
+}
+
+TEST(Planner, GoalAcrossAWall) {
+  const auto world = lCorridor();
+  const Robot robot = unicycle();
+  // The reference point is free, the body overlaps the block's edge.
+  const PlanResult r = plan(*robot.model, robot.bodies, world->world, config({1.2, 1.4, 0}),
+                            config({2.0, 2.5, 0}), fastSettings());
+  EXPECT_EQ(r.status, PlanStatus::GoalInvalid);
+  EXPECT_NE(r.message.find("goal: body 0"), std::string::npos) << r.message;
+}
+
+TEST(Planner, GoalInsideAWall) {
+  const auto world = lCorridor();
+  const Robot robot = unicycle();
+  const PlanResult r = plan(*robot.model, robot.bodies, world->world, config({1.2, 1.4, 0}),
+                            config({1.8, 4.2, 0}), fastSettings());
+  EXPECT_EQ(r.status, PlanStatus::GoalInvalid);
+  EXPECT_NE(r.message.find("goal: frame 'robot' origin"), std::string::npos) << r.message;
+}
+
+TEST(Planner, WithoutObstaclesOrFreeSpace) {
+  PlanningWorld world;  // no obstacle points, no free-space predicate: only the bounds
+  world.bounds = Eigen::Vector4d(-5, -5, 5, 5);
+  const Robot robot = unicycle();
+  const PlanResult r = plan(*robot.model, robot.bodies, world, config({0, 0, 0}),
+                            config({2, 1, kPi}), fastSettings());
+  ASSERT_EQ(r.status, PlanStatus::Planned) << r.message;
+  EXPECT_EQ(r.min_clearance, std::numeric_limits<double>::infinity());
+  for (int j = 0; j < r.path.sampleCount(); ++j) {
+    EXPECT_LE(std::abs(r.path.sample(j)[0]), 5.0);
+    EXPECT_LE(std::abs(r.path.sample(j)[1]), 5.0);
+  }
+  Mat u;
+  recoverInputs(*robot.model, r.path, u);
+  EXPECT_LT(u.row(2).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(Planner, TrailerStartWithTheTrailerInAWall) {
+  const auto world = wallWithGap(12, 7, 6.0, 2.5, 4.5);
+  const Robot robot = trailer();
+  // The robot is clear; the trailer, 1.95 m behind, crosses the left wall.
+  const PlanResult r = plan(*robot.model, robot.bodies, world->world, config({1.2, 2.0, 0, 0}),
+                            config({10, 5, 0, 0}), fastSettings());
+  EXPECT_EQ(r.status, PlanStatus::StartInvalid);
+  EXPECT_NE(r.message.find("trailer"), std::string::npos) << r.message;
+}
+
+TEST(Planner, StartBeyondTheHitchBound) {
+  const auto world = wallWithGap(12, 7, 6.0, 2.5, 4.5);
+  const Robot robot = trailer();
+  const PlanResult r = plan(*robot.model, robot.bodies, world->world, config({3, 2, 0, 1.3}),
+                            config({10, 5, 0, 0}), fastSettings());
+  EXPECT_EQ(r.status, PlanStatus::StartInvalid);
+  EXPECT_NE(r.message.find("phi"), std::string::npos) << r.message;
+}
+
+TEST(Planner, EnclosedGoalGivesNoPathAtTheTimeLimit) {
+  const Robot robot = unicycle();
+  const auto world = walledWorld(8, 4,
+                                 {box(5.0, 1.0, 7.0, 1.1), box(5.0, 2.9, 7.0, 3.0),
+                                  box(5.0, 1.1, 5.1, 2.9), box(6.9, 1.1, 7.0, 2.9)});
+  auto settings = fastSettings();
+  settings.time_limit = 0.5;
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanResult r = plan(*robot.model, robot.bodies, world->world, config({1.5, 2.0, 0}),
+                            config({6.0, 2.0, 0}), settings);
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.status, PlanStatus::NoPath);
+  EXPECT_NE(r.message.find("time limit"), std::string::npos) << r.message;
+  EXPECT_LT(elapsed, 3.0);  // it returns; the budget itself is not timed here
+  EXPECT_GE(r.planning_time, 0.0);
+}
+
+TEST(Planner, RejectsBadInput) {
+  const auto world = lCorridor();
+  const Robot robot = unicycle();
+  const Vec start = config({1.2, 1.4, 0.0}), goal = config({4.6, 4.8, kPi / 2});
+  auto expectRejected = [&](PlannerSettings s, const Vec& a, const Vec& b, const PlanningWorld& w,
+                            const std::string& field) {
+    const PlanResult r = plan(*robot.model, robot.bodies, w, a, b, s);
+    EXPECT_EQ(r.status, PlanStatus::InvalidInput) << field;
+    EXPECT_NE(r.message.find(field), std::string::npos) << r.message;
+  };
+  const PlannerSettings ok = fastSettings();
+  const PlanningWorld& w = world->world;
+  auto with = [&](auto change) {
+    PlannerSettings s = ok;
+    change(s);
+    return s;
+  };
+  expectRejected(with([](auto& s) { s.time_limit = 0; }), start, goal, w, "planner.time_limit");
+  expectRejected(with([](auto& s) { s.turning_radius = 0; }), start, goal, w,
+                 "planner.turning_radius");
+  expectRejected(with([](auto& s) { s.step = 0; }), start, goal, w, "planner.step");
+  expectRejected(with([](auto& s) { s.clearance = -0.1; }), start, goal, w, "planner.clearance");
+  expectRejected(with([](auto& s) { s.step = std::numeric_limits<double>::quiet_NaN(); }), start,
+                 goal, w, "planner.step");
+  expectRejected(ok, config({1.2, 1.4}), goal, w, "start");
+  expectRejected(ok, start, config({4.6, 4.8, 0, 0}), w, "goal");
+  expectRejected(ok, config({1.2, std::numeric_limits<double>::infinity(), 0}), goal, w, "start");
+  PlanningWorld empty = w;
+  empty.bounds = Eigen::Vector4d(0, 0, 0, 6);
+  expectRejected(ok, start, goal, empty, "world.bounds");
+  std::vector<Body> clockwise = {Body(0, {{-0.4, -0.3}, {-0.4, 0.3}, {0.4, 0.3}, {0.4, -0.3}})};
+  const PlanResult r = plan(*robot.model, clockwise, w, start, goal, ok);
+  EXPECT_EQ(r.status, PlanStatus::InvalidInput);
+  EXPECT_NE(r.message.find("bodies[0]"), std::string::npos) << r.message;
+}
+
+TEST(Planner, GoalEqualToTheStart) {
+  const auto world = lCorridor();
+  const Robot robot = unicycle();
+  const PlanResult r = plan(*robot.model, robot.bodies, world->world, config({1.2, 1.4, 0}),
+                            config({1.2, 1.4, 2 * kPi}), fastSettings());
+  EXPECT_EQ(r.status, PlanStatus::InvalidInput);
+  EXPECT_NE(r.message.find("goal"), std::string::npos) << r.message;
+}
+
+TEST(Planner, GoalOutsideTheWorldBounds) {
+  const auto world = lCorridor();
+  const Robot robot = unicycle();
+  const PlanResult r = plan(*robot.model, robot.bodies, world->world, config({1.2, 1.4, 0}),
+                            config({7.0, 1.4, 0}), fastSettings());
+  EXPECT_EQ(r.status, PlanStatus::GoalInvalid);
+  EXPECT_NE(r.message.find("world bounds"), std::string::npos) << r.message;
+}
+
+// A real map: the Nav2 depot (30.2 m x 15.35 m, 0.05 m cells), obstacles = the outline of
+// its blocking cells, free space = its free cells.
+TEST(Planner, UnicycleInTheNav2Depot) {
+  const maps::OccupancyMap map =
+      maps::loadMap(std::string(PATHDEFORM_SHARED_DIR) + "/data/maps/nav2_depot/depot.yaml");
+  const ObstaclePoints points(map.boundaryPoints());
+  PlanningWorld world;
+  world.obstacles = &points;
+  world.is_free = [&map](const Vec2& p) { return map.isFree(p); };
+  world.bounds = map.bounds();
+  const Robot robot = unicycle();
+  const Vec start = config({3.0, 3.0, 0.0}), goal = config({26.5, 8.0, kPi / 2});
+  const auto settings = fastSettings();
+  expectValidPlan(robot, points.points(), start, goal, settings,
+                  plan(*robot.model, robot.bodies, world, start, goal, settings));
+}
+
+}  // namespace
+}  // namespace pathdeform::planning
