@@ -1,0 +1,74 @@
+#pragma once
+/// The reactive loop of the paper (spec §13): find the first configuration of the remaining
+/// path in collision, deform an interval around it that keeps clear of the robot, splice it
+/// back, and ask for a stop before the interval while it is still in collision.
+
+#include <deque>
+#include <memory>
+#include <vector>
+
+#include "pathdeform/deformer.hpp"
+
+namespace pathdeform::sim {
+
+struct ReactiveSettings {
+  double half_width = 2.5;       ///< W: half the interval length [units of s]
+  double stop_distance = 1.0;    ///< delta_stop: the interval starts at least this far ahead [s]
+  double min_length = 1.5;       ///< an interval shorter than this is widened backward [s]
+  int iterations_per_cycle = 40; ///< deformation budget per perception cycle
+  double memory = 4.0;           ///< scan points older than this are forgotten [s]
+  double point_spacing = 0.03;   ///< scan points closer than this to a kept one are merged [m]
+};
+
+/// What one perception cycle did.
+struct CycleReport {
+  bool deformed = false;        ///< an interval was deformed this cycle
+  double sigma_a = 0.0, sigma_b = 0.0;  ///< the interval [units of s along the global path]
+  int iterations = 0;
+  Status status = Status::CollisionFree;  ///< of the interval after this cycle
+  double compute_time = 0.0;    ///< [s]
+  bool new_interval = false;    ///< a new first collision changed the interval
+  bool blocked = false;         ///< the interval stays in collision and no longer improves
+};
+
+class ReactiveNavigator {
+ public:
+  /// static_points: obstacles known beforehand (the map the path was planned on).
+  ReactiveNavigator(const KinematicModel& model, std::vector<Body> bodies,
+                    DeformationSettings deformation, ReactiveSettings reactive, Path global,
+                    std::vector<Vec2> static_points);
+
+  /// One perception cycle at time t with the robot at sigma_robot and a fresh scan.
+  CycleReport cycle(double t, double sigma_robot, const std::vector<Vec2>& scan_points);
+
+  const Path& path() const { return path_; }
+  /// True while an interval in collision lies ahead: the robot must not pass sigma_a.
+  bool intervalActive() const { return active_; }
+  double intervalStart() const { return sigma_a_; }
+  /// The obstacle points in use (static and remembered scan points).
+  const std::vector<Vec2>& points() const { return points_; }
+
+ private:
+  bool collides(int j) const;
+  int firstCollision(int from) const;
+  void rebuildPoints(double t);
+
+  const KinematicModel& model_;
+  std::vector<Body> bodies_;
+  DeformationSettings deformation_;
+  ReactiveSettings reactive_;
+  Path path_;
+  std::vector<Vec2> static_points_;
+  std::deque<std::pair<double, Vec2>> remembered_;
+  std::vector<Vec2> points_;
+  std::unique_ptr<ObstaclePoints> index_;
+  std::unique_ptr<Deformer> checker_;   // clearance tests on the whole path
+  std::unique_ptr<Deformer> deformer_;  // the interval deformation
+  bool active_ = false;
+  int ja_ = 0, jb_ = 0;  // interval sample indices
+  double sigma_a_ = 0.0;
+  int stall_cycles_ = 0;
+  int best_colliding_ = 0;
+};
+
+}  // namespace pathdeform::sim

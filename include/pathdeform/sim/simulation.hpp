@@ -1,0 +1,78 @@
+#pragma once
+/// A closed-loop run: the robot follows its path while the laser finds obstacles that the
+/// plan did not know about and the path ahead is deformed on the fly (spec §13).
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "pathdeform/sim/follower.hpp"
+#include "pathdeform/sim/navigator.hpp"
+#include "pathdeform/sim/sensor.hpp"
+#include "pathdeform/sim/world.hpp"
+
+namespace pathdeform::sim {
+
+struct SimulationSettings {
+  double dt = 0.02;              ///< simulation step [s]
+  double timeout = 120.0;        ///< [s]
+  double speed = 0.5;            ///< nominal speed [m/s]
+  double goal_tolerance = 0.15;  ///< position error at the goal [m]
+  double blocked_timeout = 6.0;  ///< stopped this long in front of a blocked interval [s]
+  double stop_margin = 0.2;      ///< the robot stops this far before the interval [units of s]
+  double slow_down = 0.6;        ///< the reference slows over this distance before a stop [s]
+  unsigned seed = 1;             ///< sensor noise
+  int snapshot_count = 6;        ///< paths kept at several moments for the figures
+};
+
+enum class SimStatus { GoalReached, StoppedBlocked, Timeout, Collision };
+/// "goal_reached", "stopped_blocked", "timeout", "collision".
+std::string to_string(SimStatus status);
+
+struct DeformationEvent {
+  double t = 0.0;                       ///< [s]
+  double sigma_a = 0.0, sigma_b = 0.0;  ///< interval on the global path [units of s]
+  int iterations = 0;
+  Status status = Status::CollisionFree;
+  double compute_time = 0.0;            ///< [s]
+};
+
+struct SimulationInput {
+  std::shared_ptr<const KinematicModel> model;
+  std::vector<Body> bodies;
+  Path planned;                      ///< the initial path, planned on what was known
+  std::vector<Vec2> static_points;   ///< the known obstacles, as points
+  World world;                       ///< the true obstacles
+  LaserSettings laser;
+  Localization localization;
+  DeformationSettings deformation;
+  ReactiveSettings reactive;
+  FollowerSettings follower;
+  SimulationSettings simulation;
+};
+
+struct Trace {
+  SimStatus status = SimStatus::Timeout;
+  std::string message;
+  std::vector<double> t;   ///< simulation times [s]
+  Mat q;                   ///< true configurations, n x t.size()
+  Mat q_estimated;         ///< the robot's estimates, n x t.size()
+  std::vector<double> speed_scale;  ///< 0 while stopped
+  Path planned;
+  Path final_path;
+  std::vector<DeformationEvent> deformations;
+  std::vector<std::pair<double, Path>> snapshots;  ///< (time, current path)
+  std::vector<Vec2> scan_points;    ///< every scan point seen, thinned to 5 cm [m]
+  double min_clearance = 0.0;       ///< true footprints against the true obstacles [m]
+  double time_to_goal = 0.0;        ///< [s], the end time when the goal is not reached
+  double max_tracking_error = 0.0;  ///< estimated position against the reference [m]
+  double max_abs_bound_ratio = 0.0; ///< max |q_i| / bound over the bounded coordinates
+  int stops = 0;                    ///< times the robot was brought to a stop
+  double compute_time = 0.0;        ///< deformation time in total [s]
+};
+
+/// Runs the simulation. progress(fraction of the path done, time) is called now and then.
+Trace simulate(const SimulationInput& input,
+               const std::function<void(double, double)>& progress = {});
+
+}  // namespace pathdeform::sim

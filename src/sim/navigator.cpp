@@ -1,0 +1,137 @@
+#include "pathdeform/sim/navigator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <unordered_map>
+
+namespace pathdeform::sim {
+
+ReactiveNavigator::ReactiveNavigator(const KinematicModel& model, std::vector<Body> bodies,
+                                     DeformationSettings deformation, ReactiveSettings reactive,
+                                     Path global, std::vector<Vec2> static_points)
+    : model_(model),
+      bodies_(std::move(bodies)),
+      deformation_(deformation),
+      reactive_(reactive),
+      path_(std::move(global)),
+      static_points_(std::move(static_points)) {
+  deformation_.max_iterations = std::max(1, reactive_.iterations_per_cycle);
+  deformation_.stall_iterations = std::max(deformation_.stall_iterations, deformation_.max_iterations + 1);
+  checker_ = std::make_unique<Deformer>(model_, bodies_, deformation_);
+  index_ = std::make_unique<ObstaclePoints>(static_points_);
+  points_ = static_points_;
+}
+
+void ReactiveNavigator::rebuildPoints(double t) {
+  // Forget scan points older than `memory`; merge points closer than `point_spacing`.
+  while (!remembered_.empty() && remembered_.front().first < t - reactive_.memory)
+    remembered_.pop_front();
+  points_ = static_points_;
+  std::unordered_map<long long, std::size_t> cells;
+  const double c = reactive_.point_spacing;
+  // Newest first, so the kept representative of a cell is the latest sighting.
+  for (auto it = remembered_.rbegin(); it != remembered_.rend(); ++it) {
+    const long long key = (static_cast<long long>(std::floor(it->second.x() / c)) << 32) ^
+                          (static_cast<long long>(std::floor(it->second.y() / c)) & 0xffffffffLL);
+    if (cells.emplace(key, points_.size()).second) points_.push_back(it->second);
+  }
+  index_ = std::make_unique<ObstaclePoints>(points_);
+}
+
+// Detection uses half the clearance margin: a deformed interval is left with at least the
+// margin (or what its endpoints allow), so it is not picked again at once (hysteresis).
+bool ReactiveNavigator::collides(int j) const {
+  const auto q = path_.sample(j);
+  if (checker_->clearance(q, *index_, deformation_.d1) < 0.5 * deformation_.clearance) return true;
+  for (const auto& b : model_.bounds())
+    if (!(std::abs(q[b.index]) <= b.max_abs)) return true;
+  return false;
+}
+
+int ReactiveNavigator::firstCollision(int from) const {
+  for (int j = std::max(from, 0); j < path_.sampleCount(); ++j)
+    if (collides(j)) return j;
+  return -1;
+}
+
+CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
+                                     const std::vector<Vec2>& scan_points) {
+  CycleReport rep;
+  for (const Vec2& p : scan_points) remembered_.emplace_back(t, p);
+  rebuildPoints(t);
+
+  const double h = path_.step();
+  const int N = path_.cells();
+  const int j_robot = std::clamp(static_cast<int>(std::ceil(sigma_robot / h)), 0, N);
+  const int j_min = std::min(N, j_robot + 1);  // the interval never contains the robot
+  const int jc = firstCollision(j_min);
+  if (jc < 0) {
+    active_ = false;
+    return rep;
+  }
+  // A new first collision (none active, or outside the active interval) sets the interval
+  // [sigma_c - W, sigma_c + W] with sigma_a >= sigma_robot + delta_stop (spec §13).
+  if (!active_ || jc < ja_ || jc > jb_) {
+    const int w = static_cast<int>(std::ceil(reactive_.half_width / h));
+    const int j_stop = std::min(N, j_robot + static_cast<int>(std::ceil(reactive_.stop_distance / h)));
+    int ja = std::max(jc - w, j_stop);
+    if (ja >= jc) ja = std::max(j_min, jc - 1);  // too close to centre: start just ahead
+    int jb = std::min(N, jc + w);
+    const int min_cells = static_cast<int>(std::ceil(reactive_.min_length / h));
+    if (jb - ja < min_cells) ja = std::max(j_min, jb - min_cells);
+    // The interval's ends cannot move: slide them onto free samples.
+    while (ja > j_min && collides(ja)) --ja;
+    while (jb < N && collides(jb)) ++jb;
+    if (jb - ja < 2 || collides(ja) || collides(jb)) {
+      rep.blocked = true;  // the collision is at the robot or at the goal itself
+      active_ = true;
+      ja_ = ja, jb_ = jb;
+      sigma_a_ = ja * h;
+      rep.status = Status::EndpointInCollision;
+      rep.sigma_a = ja * h;
+      rep.sigma_b = jb * h;
+      return rep;
+    }
+    ja_ = ja, jb_ = jb;
+    sigma_a_ = ja * h;
+    active_ = true;
+    rep.new_interval = true;
+    stall_cycles_ = 0;
+    best_colliding_ = std::numeric_limits<int>::max();
+  }
+  rep.sigma_a = ja_ * h;
+  rep.sigma_b = jb_ * h;
+
+  // Deform the interval within the cycle's budget, then splice it back: its first and last
+  // samples are unchanged, so the global path stays continuous.
+  Path local(path_.step() * (jb_ - ja_), path_.samples().middleCols(ja_, jb_ - ja_ + 1));
+  if (!deformer_ || deformer_->settings().max_iterations != deformation_.max_iterations)
+    deformer_ = std::make_unique<Deformer>(model_, bodies_, deformation_);
+  const auto t0 = std::chrono::steady_clock::now();
+  const DeformationResult res = deformer_->deform(local, *index_);
+  rep.compute_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rep.iterations = res.iterations;
+  rep.status = res.status;
+  rep.deformed = res.iterations > 0;
+  if (res.iterations > 0) path_.samples().middleCols(ja_ + 1, jb_ - ja_ - 1) =
+      local.samples().middleCols(1, jb_ - ja_ - 1);
+
+  if (res.status == Status::CollisionFree) {
+    active_ = false;
+    return rep;
+  }
+  const int colliding = deformer_->collidingSamples(local, *index_);
+  if (colliding < best_colliding_) {
+    best_colliding_ = colliding;
+    stall_cycles_ = 0;
+  } else {
+    ++stall_cycles_;
+  }
+  const bool hopeless = res.status == Status::EndpointInCollision || res.status == Status::RankDeficient ||
+                        res.status == Status::NumericalFailure;
+  rep.blocked = hopeless || stall_cycles_ >= 10;
+  return rep;
+}
+
+}  // namespace pathdeform::sim
