@@ -82,6 +82,7 @@ if(PATHDEFORM_BUILD_CLI)
   # --- the command-line tool --------------------------------------------------------------
   add_executable(pathdeform_cli src/cli/main.cpp)
   set_target_properties(pathdeform_cli PROPERTIES OUTPUT_NAME pathdeform)
+  target_compile_definitions(pathdeform_cli PRIVATE PATHDEFORM_VERSION="${PROJECT_VERSION}")
   target_link_libraries(pathdeform_cli PRIVATE pathdeform_io pathdeform_render CLI11::CLI11)
   target_compile_options(pathdeform_cli PRIVATE ${PATHDEFORM_WARNINGS})
 endif()

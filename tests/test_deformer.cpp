@@ -12,9 +12,9 @@ namespace pathdeform {
 namespace {
 
 Path bumpedPath(const KinematicModel& model, double bump) {
-  Path path = integrateInputs(model, Vec::Zero(model.n()),
-                              {{Vec2(1.0, 0.0), 3.0}, {Vec2(1.0, 0.4), 2.0}, {Vec2(1.0, -0.2), 3.0}},
-                              0.04);
+  Path path =
+      integrateInputs(model, Vec::Zero(model.n()),
+                      {{Vec2(1.0, 0.0), 3.0}, {Vec2(1.0, 0.4), 2.0}, {Vec2(1.0, -0.2), 3.0}}, 0.04);
   for (int j = 1; j < path.cells(); ++j)  // a non-admissible bump: u_perp != 0
     path.samples()(1, j) += bump * std::sin(M_PI * path.s(j) / path.length());
   return path;
@@ -99,10 +99,12 @@ struct RandomCase {
 
 std::vector<RandomCase> randomCases() {
   return {{"unicycle", std::make_shared<Unicycle>(), {Body(0, test::box(-0.4, -0.3, 0.4, 0.3))}},
-          {"trailer", std::make_shared<Trailer>(0.65, 0.90),
+          {"trailer",
+           std::make_shared<Trailer>(0.65, 0.90),
            {Body(0, test::box(-0.4, -0.3, 0.4, 0.3)), Body(1, test::box(-1.3, -0.35, -0.2, 0.35))},
            0.65},
-          {"car", std::make_shared<Car>(0.33, 0.42),
+          {"car",
+           std::make_shared<Car>(0.33, 0.42),
            {Body(0, test::box(-0.125, -0.155, 0.455, 0.155))}}};
 }
 
@@ -121,29 +123,34 @@ TEST(Deformer, RandomScenariosKeepEndpointsAndAreReallyFree) {
                                         {Vec2(1.0, 0.0), 1.5 + uni(rng)}};
       if (c.name == "car") {  // the car steers through phi: steer, hold, steer back
         const double rate = (uni(rng) - 0.5) * 0.4;
-        segs = {{Vec2(1.0, 0.0), 1.5}, {Vec2(1.0, rate), 1.0}, {Vec2(1.0, 0.0), 2.0 + uni(rng)},
-                {Vec2(1.0, -rate), 1.0}, {Vec2(1.0, 0.0), 1.5}};
+        segs = {{Vec2(1.0, 0.0), 1.5},
+                {Vec2(1.0, rate), 1.0},
+                {Vec2(1.0, 0.0), 2.0 + uni(rng)},
+                {Vec2(1.0, -rate), 1.0},
+                {Vec2(1.0, 0.0), 1.5}};
       }
       const Path initial = integrateInputs(*c.model, Vec::Zero(c.model->n()), segs, 0.04);
       // A box of 0.2 - 0.4 m near the middle of the path, offset sideways by up to 0.3 m.
       const Vec mid = initial.at(initial.length() * (0.4 + 0.2 * uni(rng)));
       const double size = 0.2 + 0.2 * uni(rng), off = (uni(rng) - 0.5) * 0.6;
       const Vec2 centre = mid.head<2>() + off * Vec2(-std::sin(mid[2]), std::cos(mid[2]));
-      const std::vector<Vec2> pts = sampleBoundary(
-          test::box(centre.x() - size / 2, centre.y() - size / 2, centre.x() + size / 2,
-                    centre.y() + size / 2),
-          0.05);
+      const std::vector<Vec2> pts =
+          sampleBoundary(test::box(centre.x() - size / 2, centre.y() - size / 2,
+                                   centre.x() + size / 2, centre.y() + size / 2),
+                         0.05);
       const ObstaclePoints obstacles(pts);
       DeformationSettings settings;
       settings.max_iterations = 300;
       Deformer deformer(*c.model, c.bodies, settings);
       Path path = initial;
-      const auto result = deformer.deform(path, obstacles, [&](const IterationReport& r, const Path& p) {
-        EXPECT_LT((p.front() - initial.front()).norm(), 1e-9);
-        EXPECT_LT((p.back() - initial.back()).norm(), 1e-9);
-        EXPECT_LT(r.boundary_residual, 1e-9) << c.name << " trial " << trial << " it " << r.iteration;
-        EXPECT_TRUE(p.samples().allFinite());
-      });
+      const auto result =
+          deformer.deform(path, obstacles, [&](const IterationReport& r, const Path& p) {
+            EXPECT_LT((p.front() - initial.front()).norm(), 1e-9);
+            EXPECT_LT((p.back() - initial.back()).norm(), 1e-9);
+            EXPECT_LT(r.boundary_residual, 1e-9)
+                << c.name << " trial " << trial << " it " << r.iteration;
+            EXPECT_TRUE(p.samples().allFinite());
+          });
       ++runs;
       if (result.status == Status::CollisionFree) {
         ++successes;
@@ -193,7 +200,8 @@ TEST(Deformer, TypedStatuses) {
     Deformer d(model, bodies, settings);
     Path path = integrateInputs(model, Vec::Zero(3), {{Vec2(1.0, 0.0), 6.0}}, 0.04);
     const auto r = d.deform(path, ObstaclePoints(sampleBoundary(test::box(2.9, -5, 3.1, 5), 0.05)));
-    EXPECT_TRUE(r.status == Status::MaxIterations || r.status == Status::Stalled) << to_string(r.status);
+    EXPECT_TRUE(r.status == Status::MaxIterations || r.status == Status::Stalled)
+        << to_string(r.status);
     EXPECT_FALSE(r.message.empty());
   }
   {  // already free: no iteration

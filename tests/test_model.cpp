@@ -34,14 +34,14 @@ std::shared_ptr<KinematicModel> twoTrailers() {
     B.col(4) << 0, 0, 0, 0, 1;
     return B;
   };
-  return std::make_shared<FieldModel>("two_trailers", 5, 2, fields, std::vector<FieldModel::Frame>{},
-                                      std::vector<int>{2, 3, 4});
+  return std::make_shared<FieldModel>("two_trailers", 5, 2, fields,
+                                      std::vector<FieldModel::Frame>{}, std::vector<int>{2, 3, 4});
 }
 
 std::vector<std::shared_ptr<KinematicModel>> allModels() {
-  return {std::make_shared<Unicycle>(), std::make_shared<Trailer>(0.65, 0.90),
+  return {std::make_shared<Unicycle>(),        std::make_shared<Trailer>(0.65, 0.90),
           std::make_shared<Trailer>(0.5, 1.0), std::make_shared<Car>(0.3302, 0.4189),
-          std::make_shared<Car>(2.79, 0.70), twoTrailers()};
+          std::make_shared<Car>(2.79, 0.70),   twoTrailers()};
 }
 
 Vec randomConfiguration(std::mt19937& rng, const KinematicModel& m) {
@@ -180,20 +180,23 @@ TEST(Car, DeterminantIsOne) {
 
 TEST(FieldModel, ImitatesTheBuiltInTrailer) {
   const Trailer builtin(0.65, 0.90);
-  FieldModel imitation(
-      "trailer_fd", 4, 2,
-      [&](const Vec& q) {
-        Mat B(4, 4);
-        builtin.fields(q, B);
-        return B;
-      },
-      {{"robot", [](const Vec& q) { return Pose2{Vec2(q[0], q[1]), q[2]}; }},
-       {"trailer",
-        [](const Vec& q) {
-          return Pose2{Vec2(q[0] - 0.65 * std::cos(q[2]), q[1] - 0.65 * std::sin(q[2])),
-                       q[2] + q[3]};
-        }}},
-      {2, 3});
+  FieldModel imitation("trailer_fd", 4, 2,
+                       [&](const Vec& q) {
+                         Mat B(4, 4);
+                         builtin.fields(q, B);
+                         return B;
+                       },
+                       {{"robot",
+                         [](const Vec& q) {
+                           return Pose2{Vec2(q[0], q[1]), q[2]};
+                         }},
+                        {"trailer",
+                         [](const Vec& q) {
+                           return Pose2{
+                               Vec2(q[0] - 0.65 * std::cos(q[2]), q[1] - 0.65 * std::sin(q[2])),
+                               q[2] + q[3]};
+                         }}},
+                       {2, 3});
   std::mt19937 rng(test::seed() + 5);
   for (int trial = 0; trial < 20; ++trial) {
     const Vec q = randomVector(rng, 4, -2.0, 2.0), u = randomVector(rng, 4, -1.0, 1.0);

@@ -10,8 +10,8 @@ namespace {
 TEST(Path, IntegratedInputsAreRecoveredExactly) {
   const Trailer model(0.65, 0.90);
   // Segment ends deliberately off the grid: cells straddling them get the mean input.
-  const std::vector<InputSegment> segs = {{Vec2(1.0, 0.0), 2.01}, {Vec2(1.0, 0.3), 3.0},
-                                          {Vec2(-0.5, -0.2), 1.5}};
+  const std::vector<InputSegment> segs = {
+      {Vec2(1.0, 0.0), 2.01}, {Vec2(1.0, 0.3), 3.0}, {Vec2(-0.5, -0.2), 1.5}};
   const Path path = integrateInputs(model, Vec::Zero(4), segs, 0.04);
   EXPECT_NEAR(path.length(), 6.51, 1e-12);
   EXPECT_LE(path.step(), 0.04);
@@ -29,7 +29,8 @@ TEST(Path, IntegratedInputsAreRecoveredExactly) {
 TEST(Path, UnicycleCircleCloses) {
   const Unicycle model;
   const double r = 2.0;
-  const Path path = integrateInputs(model, Vec::Zero(3), {{Vec2(1.0, 1.0 / r), 2 * M_PI * r}}, 0.01);
+  const Path path =
+      integrateInputs(model, Vec::Zero(3), {{Vec2(1.0, 1.0 / r), 2 * M_PI * r}}, 0.01);
   EXPECT_NEAR(path.back()[2], 2 * M_PI, 1e-9);  // heading exact, and unwrapped
   EXPECT_LT(path.back().head<2>().norm(), 1e-4);
   EXPECT_NEAR(path.samples().row(1).maxCoeff(), 2 * r, 1e-4);

@@ -16,7 +16,8 @@ TEST(PotentialShape, IsC1AndForceIsMinusSlope) {
   EXPECT_NEAR(v.force(0.0), 1 / 0.01 - 1 / 0.49, 1e-12);  // |f(0)| = 1/d0^2 - 1/(d1+d0)^2
   for (double d : {0.0, 0.05, 0.2, 0.45, 0.59}) {
     const double e = 1e-7;
-    const double slope = (v.value(d + e) - v.value(std::max(0.0, d - e))) / (d + e - std::max(0.0, d - e));
+    const double slope =
+        (v.value(d + e) - v.value(std::max(0.0, d - e))) / (d + e - std::max(0.0, d - e));
     EXPECT_NEAR(-slope, v.force(d), 1e-5 * (1 + v.force(d)));
   }
 }

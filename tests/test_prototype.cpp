@@ -24,18 +24,19 @@ DeformationSettings paperSettings() {
   return s;
 }
 
-Outcome run(const DeformationSettings& settings, const std::vector<Vec2>& points, double speed = 1.0,
-        double turn = 0.0) {
+Outcome run(const DeformationSettings& settings, const std::vector<Vec2>& points,
+            double speed = 1.0, double turn = 0.0) {
   const Trailer model(0.5, 1.0);
   Deformer deformer(model, test::hilareBodies(), settings);
   Vec start = Vec::Zero(4);
   Outcome r;
   r.path = integrateInputs(model, start, {{Vec2(speed, turn), 8.0}}, 0.04);
-  r.result = deformer.deform(r.path, ObstaclePoints(points), [&](const IterationReport& rep, const Path& p) {
-    r.max_residual = std::max(r.max_residual, rep.boundary_residual);
-    r.max_u_perp = std::max(r.max_u_perp, rep.max_u_perp);
-    r.max_abs_y = std::max(r.max_abs_y, p.samples().row(1).cwiseAbs().maxCoeff());
-  });
+  r.result = deformer.deform(
+      r.path, ObstaclePoints(points), [&](const IterationReport& rep, const Path& p) {
+        r.max_residual = std::max(r.max_residual, rep.boundary_residual);
+        r.max_u_perp = std::max(r.max_u_perp, rep.max_u_perp);
+        r.max_abs_y = std::max(r.max_abs_y, p.samples().row(1).cwiseAbs().maxCoeff());
+      });
   return r;
 }
 
@@ -49,7 +50,8 @@ TEST(Prototype, BoxClearsInAboutADozenIterations) {
   EXPECT_EQ(r.result.status, Status::CollisionFree);
   EXPECT_GE(r.result.iterations, 9);
   EXPECT_LE(r.result.iterations, 15);  // spec §14: 12
-  const Path initial = integrateInputs(Trailer(0.5, 1.0), Vec::Zero(4), {{Vec2(1.0, 0.0), 8.0}}, 0.04);
+  const Path initial =
+      integrateInputs(Trailer(0.5, 1.0), Vec::Zero(4), {{Vec2(1.0, 0.0), 8.0}}, 0.04);
   EXPECT_LT((r.path.back() - initial.back()).norm(), 1e-12);
   EXPECT_LT((r.path.front() - initial.front()).norm(), 1e-12);
   EXPECT_LT(r.max_residual, 1e-11);  // spec: <= 6e-13

@@ -80,8 +80,9 @@ inline std::vector<Body> hilareBodies() {
 /// Independent collision check: footprints are placed with their own trigonometry (not the
 /// model's frame functions) and tested with the even-odd rule against every point, on a path
 /// resampled `refine` times finer. Returns the number of colliding resampled configurations.
-inline int independentCollisions(const std::string& model, double l_r, const std::vector<Body>& bodies,
-                                 const Path& path, const std::vector<Vec2>& points, int refine = 4) {
+inline int independentCollisions(const std::string& model, double l_r,
+                                 const std::vector<Body>& bodies, const Path& path,
+                                 const std::vector<Vec2>& points, int refine = 4) {
   const Path fine = path.resampled(path.cells() * refine);
   int count = 0;
   for (int j = 0; j < fine.sampleCount(); ++j) {

@@ -13,7 +13,7 @@ class FourierBasis {
   FourierBasis(int k, int order);
 
   int k() const { return k_; }
-  int order() const { return order_; }  ///< q
+  int order() const { return order_; }                ///< q
   int size() const { return k_ * (2 * order_ + 1); }  ///< p
 
   /// Input component that e_i drives (0-based i).

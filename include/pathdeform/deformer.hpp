@@ -37,17 +37,20 @@ enum class Direction {
   Simple,   ///< projected steepest descent with L^+ (spec §5.2)
 };
 
+/// "optimal", "simple".
+std::string to_string(Direction direction);
+
 /// Every parameter of the deformation, with its unit and default.
 struct DeformationSettings {
-  int fourier_order = 3;        ///< q: p = k (2q+1) basis functions
-  double d0 = 0.1;              ///< potential: force bound at contact [m]
-  double d1 = 0.6;              ///< potential: range of influence [m]
-  double eta_max = 0.03;        ///< largest displacement of a configuration per iteration
-  double alpha = 1.0;           ///< nonholonomic correction gain, 0 < alpha <= 1 (spec §6)
-  double clearance = 0.05;      ///< stop-test margin: success needs this distance [m]
-  int max_iterations = 500;     ///< iteration budget
+  int fourier_order = 3;     ///< q: p = k (2q+1) basis functions
+  double d0 = 0.1;           ///< potential: force bound at contact [m]
+  double d1 = 0.6;           ///< potential: range of influence [m]
+  double eta_max = 0.03;     ///< largest displacement of a configuration per iteration
+  double alpha = 1.0;        ///< nonholonomic correction gain, 0 < alpha <= 1 (spec §6)
+  double clearance = 0.05;   ///< stop-test margin: success needs this distance [m]
+  int max_iterations = 500;  ///< iteration budget
   double time_budget = std::numeric_limits<double>::infinity();  ///< wall-clock budget [s]
-  int stall_iterations = 100;   ///< stop as Stalled after this many iterations without progress
+  int stall_iterations = 100;  ///< stop as Stalled after this many iterations without progress
   Direction direction = Direction::Optimal;
   InsideMode inside = InsideMode::Penetration;  ///< [I] default; Zero is the paper's
   bool decoupled_correction = true;  ///< [I] separate step for the correction (spec §7.3)
@@ -61,18 +64,18 @@ struct DeformationSettings {
 
 /// Diagnostics of one iteration (spec §17), all computed without I/O.
 struct IterationReport {
-  int iteration = 0;               ///< 1-based
-  double potential = 0.0;          ///< V = int U ds before the update
-  double potential_monitor = 0.0;  ///< V_c (inside points count v(0)) before the update
-  double step = 0.0;               ///< delta tau (the obstacle part's step when decoupled)
-  double correction_step = 0.0;    ///< step of the correction part (decoupled only)
-  double eta_norm = 0.0;           ///< |eta|_inf before scaling
-  int colliding_samples = 0;       ///< samples closer than `clearance` (after the update)
-  double min_clearance = 0.0;      ///< smallest signed clearance over the samples [m] (after)
-  double boundary_residual = 0.0;  ///< |L lambda + eta_1(S)|
-  double sigma_min = 0.0;          ///< smallest singular value of LP
-  double max_u_perp = 0.0;         ///< max over cells of |u_perp| before the update
-  double predicted_decrease = 0.0; ///< mu^T lambda_obstacle (<= 0)
+  int iteration = 0;                ///< 1-based
+  double potential = 0.0;           ///< V = int U ds before the update
+  double potential_monitor = 0.0;   ///< V_c (inside points count v(0)) before the update
+  double step = 0.0;                ///< delta tau (the obstacle part's step when decoupled)
+  double correction_step = 0.0;     ///< step of the correction part (decoupled only)
+  double eta_norm = 0.0;            ///< |eta|_inf before scaling
+  int colliding_samples = 0;        ///< samples closer than `clearance` (after the update)
+  double min_clearance = 0.0;       ///< smallest signed clearance over the samples [m] (after)
+  double boundary_residual = 0.0;   ///< |L lambda + eta_1(S)|
+  double sigma_min = 0.0;           ///< smallest singular value of LP
+  double max_u_perp = 0.0;          ///< max over cells of |u_perp| before the update
+  double predicted_decrease = 0.0;  ///< mu^T lambda_obstacle (<= 0)
   bool updated = true;  ///< false when the step was refused (rank deficiency, non-finite)
 };
 

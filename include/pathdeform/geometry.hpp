@@ -34,12 +34,12 @@ std::vector<Vec2> sampleBoundary(const Polygon& polygon, double spacing);
 
 /// A rigid body of the robot: a convex polygon fixed in a body frame of the model.
 struct Body {
-  int frame = 0;    ///< frame index in the model (0 = robot)
-  Polygon polygon;  ///< vertices p_FV in the frame [m], counter-clockwise
+  int frame = 0;                ///< frame index in the model (0 = robot)
+  Polygon polygon;              ///< vertices p_FV in the frame [m], counter-clockwise
   Vec2 box_min = Vec2::Zero();  ///< bounding box of the polygon, in the frame [m]
   Vec2 box_max = Vec2::Zero();
-  Vec2 center = Vec2::Zero();   ///< centre of the bounding box, in the frame [m]
-  double radius = 0.0;          ///< bounding circle about `center` [m]
+  Vec2 center = Vec2::Zero();  ///< centre of the bounding box, in the frame [m]
+  double radius = 0.0;         ///< bounding circle about `center` [m]
 
   Body() = default;
   Body(int frame, Polygon polygon);

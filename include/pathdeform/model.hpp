@@ -75,7 +75,8 @@ class Trailer final : public KinematicModel {
  public:
   /// l_r: robot centre to hitch [m]; l_t: hitch to trailer axle [m];
   /// max_hitch_angle: bound on |phi| [rad] (Move3D's Hilare 2: 70 deg).
-  explicit Trailer(double l_r = 0.65, double l_t = 0.90, double max_hitch_angle = 1.2217304763960306);
+  explicit Trailer(double l_r = 0.65, double l_t = 0.90,
+                   double max_hitch_angle = 1.2217304763960306);
 
   std::string name() const override { return "trailer"; }
   int n() const override { return 4; }

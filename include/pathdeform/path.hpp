@@ -17,10 +17,10 @@ class Path {
   Path(double length, Mat samples);
 
   int n() const { return static_cast<int>(q_.rows()); }
-  int cells() const { return static_cast<int>(q_.cols()) - 1; }  ///< N
+  int cells() const { return static_cast<int>(q_.cols()) - 1; }    ///< N
   int sampleCount() const { return static_cast<int>(q_.cols()); }  ///< N+1
-  double length() const { return length_; }                         ///< S
-  double step() const { return length_ / cells(); }                 ///< h = S/N
+  double length() const { return length_; }                        ///< S
+  double step() const { return length_ / cells(); }                ///< h = S/N
   double s(int j) const { return j * step(); }
 
   const Mat& samples() const { return q_; }

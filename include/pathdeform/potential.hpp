@@ -51,6 +51,9 @@ enum class InsideMode {
   Zero,         ///< the paper: no value and no gradient
 };
 
+/// "penetration", "zero".
+std::string to_string(InsideMode inside);
+
 /// Shape of one point's potential v(d) and force |f(d)| = -dv/dd, (29), spec §11, with the
 /// far-field constant subtracted so that v = 0 beyond d_1 (spec §16.4; same gradient).
 struct PotentialShape {
@@ -63,10 +66,10 @@ struct PotentialShape {
 
 /// Per-configuration evaluation of the obstacle potential.
 struct PotentialValue {
-  double U = 0.0;              ///< potential with the chosen inside mode
-  double U_monitor = 0.0;      ///< V_c's integrand: inside points count v(0) (spec §15.2)
-  double min_distance = 0.0;   ///< signed distance of the nearest point to any body [m]
-                               ///< (negative inside), capped at d_1
+  double U = 0.0;             ///< potential with the chosen inside mode
+  double U_monitor = 0.0;     ///< V_c's integrand: inside points count v(0) (spec §15.2)
+  double min_distance = 0.0;  ///< signed distance of the nearest point to any body [m]
+                              ///< (negative inside), capped at d_1
 };
 
 /// U(q) = sum_i sum_bodies v_i(closest point of the body), (30), with its gradient obtained

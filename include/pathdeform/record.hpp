@@ -11,8 +11,8 @@ namespace pathdeform {
 
 /// Quality figures of a deformed path.
 struct PathMetrics {
-  double min_clearance = 0.0;  ///< smallest signed clearance over the samples [m]
-  double endpoint_error = 0.0; ///< largest change of the first and last configuration
+  double min_clearance = 0.0;               ///< smallest signed clearance over the samples [m]
+  double endpoint_error = 0.0;              ///< largest change of the first and last configuration
   double max_nonholonomic_deviation = 0.0;  ///< max over cells of |u_perp|
   bool bounds_satisfied = true;             ///< every coordinate bound holds on every sample
 };

@@ -12,35 +12,55 @@ namespace pathdeform {
 
 std::string to_string(Status status) {
   switch (status) {
-    case Status::CollisionFree: return "collision_free";
-    case Status::MaxIterations: return "max_iterations";
-    case Status::TimeBudget: return "time_budget";
-    case Status::Stalled: return "stalled";
-    case Status::EndpointInCollision: return "endpoint_in_collision";
-    case Status::RankDeficient: return "rank_deficient";
-    case Status::NumericalFailure: return "numerical_failure";
-    case Status::InvalidInput: return "invalid_input";
+    case Status::CollisionFree:
+      return "collision_free";
+    case Status::MaxIterations:
+      return "max_iterations";
+    case Status::TimeBudget:
+      return "time_budget";
+    case Status::Stalled:
+      return "stalled";
+    case Status::EndpointInCollision:
+      return "endpoint_in_collision";
+    case Status::RankDeficient:
+      return "rank_deficient";
+    case Status::NumericalFailure:
+      return "numerical_failure";
+    case Status::InvalidInput:
+      return "invalid_input";
   }
   return "unknown";
+}
+
+std::string to_string(Direction direction) {
+  return direction == Direction::Optimal ? "optimal" : "simple";
 }
 
 std::string DeformationSettings::validate() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   std::ostringstream why;
-  if (fourier_order < 1) why << "fourier_order: must be at least 1 (got " << fourier_order << ")";
-  else if (!positive(d0)) why << "d0: must be a positive number (got " << d0 << ")";
-  else if (!positive(d1) || d1 <= d0) why << "d1: must be a number greater than d0 (got " << d1 << ")";
-  else if (!positive(eta_max)) why << "eta_max: must be a positive number (got " << eta_max << ")";
+  if (fourier_order < 1)
+    why << "fourier_order: must be at least 1 (got " << fourier_order << ")";
+  else if (!positive(d0))
+    why << "d0: must be a positive number (got " << d0 << ")";
+  else if (!positive(d1) || d1 <= d0)
+    why << "d1: must be a number greater than d0 (got " << d1 << ")";
+  else if (!positive(eta_max))
+    why << "eta_max: must be a positive number (got " << eta_max << ")";
   else if (!(std::isfinite(alpha) && alpha >= 0.0 && alpha <= 1.0))
     why << "alpha: must be in [0, 1] (got " << alpha << ")";
   else if (!(std::isfinite(clearance) && clearance >= 0.0 && clearance < d1))
     why << "clearance: must be in [0, d1) (got " << clearance << ")";
-  else if (max_iterations < 1) why << "max_iterations: must be at least 1 (got " << max_iterations << ")";
-  else if (!(time_budget > 0.0)) why << "time_budget: must be positive (got " << time_budget << ")";
-  else if (stall_iterations < 1) why << "stall_iterations: must be at least 1 (got " << stall_iterations << ")";
+  else if (max_iterations < 1)
+    why << "max_iterations: must be at least 1 (got " << max_iterations << ")";
+  else if (!(time_budget > 0.0))
+    why << "time_budget: must be positive (got " << time_budget << ")";
+  else if (stall_iterations < 1)
+    why << "stall_iterations: must be at least 1 (got " << stall_iterations << ")";
   else if (!(std::isfinite(rank_tolerance) && rank_tolerance >= 0.0 && rank_tolerance < 1.0))
     why << "rank_tolerance: must be in [0, 1) (got " << rank_tolerance << ")";
-  else if (!positive(bound_d0)) why << "bound_d0: must be a positive number (got " << bound_d0 << ")";
+  else if (!positive(bound_d0))
+    why << "bound_d0: must be a positive number (got " << bound_d0 << ")";
   else if (!positive(bound_d1) || bound_d1 <= bound_d0)
     why << "bound_d1: must be a number greater than bound_d0 (got " << bound_d1 << ")";
   return why.str();
@@ -49,23 +69,23 @@ std::string DeformationSettings::validate() const {
 // Every buffer of one iteration of Table I (spec §12), sized once per path size.
 struct Deformer::Workspace {
   int n = 0, k = 0, N = 0, p = 0;
-  double margin = 0.0;  // stop-test margin in use
-  Mat u;                // n x N cell inputs
-  Mat Phi, Gamma;       // n x (n N): propagators of the implicit midpoint scheme (spec §8)
-  Mat E;                // n (N+1) x p: E_i(s_j), node j in rows j n .. j n + n - 1
-  Mat W;                // n (N+1) x p: sqrt(omega_j) E_i(s_j)
-  Mat eta1;             // n x (N+1)
-  Mat eta_c, eta_o;     // n x (N+1): correction and obstacle parts of eta
-  Mat grad;             // n x (N+1): grad U(q_j)
-  Vec omega;            // N+1 trapezoid weights
-  Mat basis;            // k x p basis values at a cell midpoint
+  double margin = 0.0;      // stop-test margin in use
+  Mat u;                    // n x N cell inputs
+  Mat Phi, Gamma;           // n x (n N): propagators of the implicit midpoint scheme (spec §8)
+  Mat E;                    // n (N+1) x p: E_i(s_j), node j in rows j n .. j n + n - 1
+  Mat W;                    // n (N+1) x p: sqrt(omega_j) E_i(s_j)
+  Mat eta1;                 // n x (N+1)
+  Mat eta_c, eta_o;         // n x (N+1): correction and obstacle parts of eta
+  Mat grad;                 // n x (N+1): grad U(q_j)
+  Vec omega;                // N+1 trapezoid weights
+  Mat basis;                // k x p basis values at a cell midpoint
   Mat B, A, I, Mlhs, Mrhs;  // n x n scratch
   Vec m, w, gradj;
-  Mat L;                // n x p
-  Mat LPt;              // p x n: (L P)^T = R^{-T} L^T
-  Mat R;                // p x p, upper triangular with positive diagonal, P = R^{-1}
-  Mat pinvLP;           // p x n
-  Mat pinvL;            // p x n (simple direction)
+  Mat L;       // n x p
+  Mat LPt;     // p x n: (L P)^T = R^{-T} L^T
+  Mat R;       // p x p, upper triangular with positive diagonal, P = R^{-1}
+  Mat pinvLP;  // p x n
+  Mat pinvL;   // p x n (simple direction)
   Vec mu, lambda0_perp, lambda_c, lambda_o, lambda, tmp_p, tmp_n, eta1_end;
   Eigen::PartialPivLU<Mat> lu;
   Eigen::HouseholderQR<Mat> qr;
@@ -111,7 +131,8 @@ Deformer::Deformer(const KinematicModel& model, std::vector<Body> bodies,
     throw std::invalid_argument("model: n above " + std::to_string(kMaxDimension));
   for (const Body& b : bodies_)
     if (b.frame < 0 || b.frame >= model.frameCount() || !isConvexCounterClockwise(b.polygon))
-      throw std::invalid_argument("body: needs a valid frame and a convex counter-clockwise polygon");
+      throw std::invalid_argument(
+          "body: needs a valid frame and a convex counter-clockwise polygon");
   ws_->margin = settings_.clearance;
 }
 
@@ -205,7 +226,7 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
   ws.R = ws.qr.matrixQR().topRows(p).triangularView<Eigen::Upper>();
   for (int i = 0; i < p; ++i)
     if (ws.R(i, i) < 0.0) ws.R.row(i) *= -1.0;
-  const auto Rup = ws.R.triangularView<Eigen::Upper>();            // R
+  const auto Rup = ws.R.triangularView<Eigen::Upper>();                // R
   const auto RtLow = ws.R.transpose().triangularView<Eigen::Lower>();  // R^T
 
   // 7. L = [E_1(S) .. E_p(S)], (LP)^T = R^{-T} L^T, its SVD and pseudo-inverse.
@@ -218,22 +239,24 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
   rep.sigma_min = sv.minCoeff();
   const double sigma_max = sv.maxCoeff();
   const double r_diag_min = ws.R.diagonal().minCoeff(), r_diag_max = ws.R.diagonal().maxCoeff();
-  if (!(rep.sigma_min > settings_.rank_tolerance * sigma_max) || !(r_diag_min > 1e-14 * r_diag_max)) {
+  if (!(rep.sigma_min > settings_.rank_tolerance * sigma_max) ||
+      !(r_diag_min > 1e-14 * r_diag_max)) {
     rep.updated = false;  // the endpoints cannot be held (spec §5.5)
     return rep;
   }
   // (LP)^+ = U S^{-1} V^T where LP^T = U S V^T (thin).
-  ws.pinvLP.noalias() = ws.svd.matrixU() * sv.cwiseInverse().asDiagonal() * ws.svd.matrixV().transpose();
+  ws.pinvLP.noalias() =
+      ws.svd.matrixU() * sv.cwiseInverse().asDiagonal() * ws.svd.matrixV().transpose();
 
   // 8. lambda = lambda_c + lambda_o (spec §5.4, §7.3).
   if (settings_.direction == Direction::Optimal) {
     ws.lambda0_perp = -ws.mu;  // lambda^0 = -mu; lambda^perp_0 = P^T lambda^0 = R^{-T} lambda^0
     RtLow.solveInPlace(ws.lambda0_perp);
-    ws.lambda_c.noalias() = -ws.pinvLP * ws.eta1_end;          // -(LP)^+ eta_1(S)
+    ws.lambda_c.noalias() = -ws.pinvLP * ws.eta1_end;           // -(LP)^+ eta_1(S)
     ws.tmp_n.noalias() = ws.LPt.transpose() * ws.lambda0_perp;  // (LP) lambda^perp_0
     ws.lambda_o = ws.lambda0_perp;
-    ws.lambda_o.noalias() -= ws.pinvLP * ws.tmp_n;              // (I - (LP)^+ LP) lambda^perp_0
-    Rup.solveInPlace(ws.lambda_c);                               // back to E-coordinates: P = R^{-1}
+    ws.lambda_o.noalias() -= ws.pinvLP * ws.tmp_n;  // (I - (LP)^+ LP) lambda^perp_0
+    Rup.solveInPlace(ws.lambda_c);                  // back to E-coordinates: P = R^{-1}
     Rup.solveInPlace(ws.lambda_o);
   } else {
     // Simple projected direction with the raw L^+ (spec §5.2).
@@ -245,7 +268,8 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
       rep.updated = false;
       return rep;
     }
-    ws.pinvL.noalias() = ws.svd.matrixU() * s2.cwiseInverse().asDiagonal() * ws.svd.matrixV().transpose();
+    ws.pinvL.noalias() =
+        ws.svd.matrixU() * s2.cwiseInverse().asDiagonal() * ws.svd.matrixV().transpose();
     ws.lambda_c.noalias() = -ws.pinvL * ws.eta1_end;
     ws.tmp_n.noalias() = ws.L * ws.mu;
     ws.lambda_o = -ws.mu;

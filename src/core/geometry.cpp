@@ -32,7 +32,7 @@ bool isConvexCounterClockwise(const Polygon& polygon) {
     const Vec2 e0 = polygon[(i + 1) % m] - polygon[i];
     const Vec2 e1 = polygon[(i + 2) % m] - polygon[(i + 1) % m];
     if (e0.norm() <= std::sqrt(eps)) return false;  // repeated vertex
-    if (cross(e0, e1) < -eps) return false;          // a right turn
+    if (cross(e0, e1) < -eps) return false;         // a right turn
     turning += std::atan2(cross(e0, e1), e0.dot(e1));
   }
   // A convex polygon turns exactly once around (rules out star-shaped self-intersections).

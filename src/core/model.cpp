@@ -72,9 +72,9 @@ void Trailer::fields(ConstVecRef q, MatRef B) const {
   const double cp = std::cos(q[3]), sp = std::sin(q[3]);
   const double ctp = std::cos(q[2] + q[3]), stp = std::sin(q[2] + q[3]);
   // Columns X_1, X_2 [P], X_3 [P/R], X_4 [R] of spec §9.1.
-  B << ct, 0, -st, -stp,                               //
-      st, 0, ct, ctp,                                  //
-      0, 1, 0, -(l_t_ + l_r_ * cp),                    //
+  B << ct, 0, -st, -stp,             //
+      st, 0, ct, ctp,                //
+      0, 1, 0, -(l_t_ + l_r_ * cp),  //
       -sp / l_t_, -1.0 - (l_r_ / l_t_) * cp, 0, -l_t_;
 }
 
@@ -150,8 +150,8 @@ Car::Car(double wheelbase, double max_steering)
 
 void Car::fields(ConstVecRef q, MatRef B) const {
   const double c = std::cos(q[2]), s = std::sin(q[2]);
-  B << c, 0, -s, 0,                        //
-      s, 0, c, 0,                          //
+  B << c, 0, -s, 0,                          //
+      s, 0, c, 0,                            //
       std::tan(q[3]) / wheelbase_, 0, 0, 1,  //
       0, 1, 0, 0;
 }

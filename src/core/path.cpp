@@ -39,7 +39,8 @@ Path integrateInputs(const KinematicModel& model, const Vec& start,
   if (!(max_step > 0.0)) throw std::invalid_argument("path: step must be positive");
   double S = 0.0;
   for (const auto& seg : segments) {
-    if (seg.inputs.size() != k) throw std::invalid_argument("path: segment inputs have the wrong size");
+    if (seg.inputs.size() != k)
+      throw std::invalid_argument("path: segment inputs have the wrong size");
     if (!(seg.length > 0.0)) throw std::invalid_argument("path: segment length must be positive");
     S += seg.length;
   }

@@ -60,8 +60,8 @@ ObstaclePoints& ObstaclePoints::operator=(ObstaclePoints&&) noexcept = default;
 
 const std::vector<Vec2>& ObstaclePoints::points() const { return index_->pts; }
 
-void ObstaclePoints::radiusQuery(const Vec2& centre, double radius,
-                                 void (*cb)(void*, std::size_t), void* ctx) const {
+void ObstaclePoints::radiusQuery(const Vec2& centre, double radius, void (*cb)(void*, std::size_t),
+                                 void* ctx) const {
   if (!index_->tree) return;
   CallbackResultSet set{radius * radius, cb, ctx};
   const double query[2] = {centre.x(), centre.y()};
@@ -77,6 +77,10 @@ int ObstaclePoints::nearest(const Vec2& centre) const {
   const double query[2] = {centre.x(), centre.y()};
   index_->tree->findNeighbors(set, query, nanoflann::SearchParams());
   return static_cast<int>(index);
+}
+
+std::string to_string(InsideMode inside) {
+  return inside == InsideMode::Penetration ? "penetration" : "zero";
 }
 
 // ---------------------------------------------------------------------------------------
@@ -109,7 +113,9 @@ struct Placed {
     const Vec2 d = p_W - o;
     return Vec2(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
   }
-  Vec2 rotate(const Vec2& v_F) const { return Vec2(c * v_F.x() - s * v_F.y(), s * v_F.x() + c * v_F.y()); }
+  Vec2 rotate(const Vec2& v_F) const {
+    return Vec2(c * v_F.x() - s * v_F.y(), s * v_F.x() + c * v_F.y());
+  }
 };
 
 Placed place(const Pose2& X) { return Placed{X.origin, std::cos(X.heading), std::sin(X.heading)}; }
@@ -122,8 +128,8 @@ bool outsideBox(const Body& body, const Vec2& p_F, double margin) {
 
 // d p_WM / dq projected on a direction, for a point M fixed in a frame with pose X and pose
 // Jacobian J (spec §9.3): translation rows plus J_rot (p_WM - p_WF) times the heading row.
-inline Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxDimension> projectedJacobian(
-    const FrameJacobian& J, const Vec2& r_WM, const Vec2& direction) {
+inline Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxDimension>
+projectedJacobian(const FrameJacobian& J, const Vec2& r_WM, const Vec2& direction) {
   const Vec2 perp(-r_WM.y(), r_WM.x());  // [[0, -1], [1, 0]] (p_WM - p_WF)
   return direction.x() * J.row(0) + direction.y() * J.row(1) + direction.dot(perp) * J.row(2);
 }
@@ -173,8 +179,7 @@ PotentialValue ObstaclePotential::evaluate(const ObstaclePoints& points, ConstVe
   return out;
 }
 
-double ObstaclePotential::clearance(const ObstaclePoints& points, ConstVecRef q,
-                                    double cap) const {
+double ObstaclePotential::clearance(const ObstaclePoints& points, ConstVecRef q, double cap) const {
   double best = cap;
   if (points.empty()) return best;
   const auto& pts = points.points();

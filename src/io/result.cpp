@@ -14,26 +14,6 @@ nlohmann::json number(double value) {
   return value;
 }
 
-std::string to_string(Direction direction) {
-  switch (direction) {
-    case Direction::Optimal:
-      return "optimal";
-    case Direction::Simple:
-      return "simple";
-  }
-  return "unknown";
-}
-
-std::string to_string(InsideMode inside) {
-  switch (inside) {
-    case InsideMode::Penetration:
-      return "penetration";
-    case InsideMode::Zero:
-      return "zero";
-  }
-  return "unknown";
-}
-
 nlohmann::json settingsJson(const DeformationSettings& s) {
   return {
       {"fourier_order", s.fourier_order},

@@ -22,7 +22,8 @@ PathFollower::PathFollower(const KinematicModel& model, FollowerSettings setting
 
 double PathFollower::progressRate(const Path& path, const Mat& inputs, double s) const {
   const Vec u = inputsAt(path, inputs, s);
-  const double need = std::max({std::abs(u[0]) / settings_.speed, std::abs(u[1]) / settings_.turn_rate, 1e-9});
+  const double need =
+      std::max({std::abs(u[0]) / settings_.speed, std::abs(u[1]) / settings_.turn_rate, 1e-9});
   return 1.0 / need;
 }
 

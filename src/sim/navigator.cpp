@@ -17,7 +17,8 @@ ReactiveNavigator::ReactiveNavigator(const KinematicModel& model, std::vector<Bo
       path_(std::move(global)),
       static_points_(std::move(static_points)) {
   deformation_.max_iterations = std::max(1, reactive_.iterations_per_cycle);
-  deformation_.stall_iterations = std::max(deformation_.stall_iterations, deformation_.max_iterations + 1);
+  deformation_.stall_iterations =
+      std::max(deformation_.stall_iterations, deformation_.max_iterations + 1);
   checker_ = std::make_unique<Deformer>(model_, bodies_, deformation_);
   index_ = std::make_unique<ObstaclePoints>(static_points_);
   points_ = static_points_;
@@ -74,7 +75,8 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
   // [sigma_c - W, sigma_c + W] with sigma_a >= sigma_robot + delta_stop (spec §13).
   if (!active_ || jc < ja_ || jc > jb_) {
     const int w = static_cast<int>(std::ceil(reactive_.half_width / h));
-    const int j_stop = std::min(N, j_robot + static_cast<int>(std::ceil(reactive_.stop_distance / h)));
+    const int j_stop =
+        std::min(N, j_robot + static_cast<int>(std::ceil(reactive_.stop_distance / h)));
     int ja = std::max(jc - w, j_stop);
     if (ja >= jc) ja = std::max(j_min, jc - 1);  // too close to centre: start just ahead
     int jb = std::min(N, jc + w);
@@ -114,8 +116,9 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
   rep.iterations = res.iterations;
   rep.status = res.status;
   rep.deformed = res.iterations > 0;
-  if (res.iterations > 0) path_.samples().middleCols(ja_ + 1, jb_ - ja_ - 1) =
-      local.samples().middleCols(1, jb_ - ja_ - 1);
+  if (res.iterations > 0)
+    path_.samples().middleCols(ja_ + 1, jb_ - ja_ - 1) =
+        local.samples().middleCols(1, jb_ - ja_ - 1);
 
   if (res.status == Status::CollisionFree) {
     active_ = false;
@@ -128,7 +131,8 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
   } else {
     ++stall_cycles_;
   }
-  const bool hopeless = res.status == Status::EndpointInCollision || res.status == Status::RankDeficient ||
+  const bool hopeless = res.status == Status::EndpointInCollision ||
+                        res.status == Status::RankDeficient ||
                         res.status == Status::NumericalFailure;
   rep.blocked = hopeless || stall_cycles_ >= 10;
   return rep;

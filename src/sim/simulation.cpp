@@ -8,10 +8,14 @@ namespace pathdeform::sim {
 
 std::string to_string(SimStatus status) {
   switch (status) {
-    case SimStatus::GoalReached: return "goal_reached";
-    case SimStatus::StoppedBlocked: return "stopped_blocked";
-    case SimStatus::Timeout: return "timeout";
-    case SimStatus::Collision: return "collision";
+    case SimStatus::GoalReached:
+      return "goal_reached";
+    case SimStatus::StoppedBlocked:
+      return "stopped_blocked";
+    case SimStatus::Timeout:
+      return "timeout";
+    case SimStatus::Collision:
+      return "collision";
   }
   return "unknown";
 }
@@ -37,7 +41,8 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
   const SimulationSettings& cfg = in.simulation;
   Trace tr;
   tr.planned = in.planned;
-  ReactiveNavigator nav(model, in.bodies, in.deformation, in.reactive, in.planned, in.static_points);
+  ReactiveNavigator nav(model, in.bodies, in.deformation, in.reactive, in.planned,
+                        in.static_points);
   const Laser laser(model, in.laser);
   FollowerSettings follow = in.follower;
   follow.speed = cfg.speed;
@@ -68,7 +73,8 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
   };
   auto clearanceNow = [&]() {
     double c = 10.0;
-    for (const Polygon& fp : footprints(model, in.bodies, q)) c = std::min(c, in.world.clearance(fp, c));
+    for (const Polygon& fp : footprints(model, in.bodies, q))
+      c = std::min(c, in.world.clearance(fp, c));
     return c;
   };
 
@@ -92,10 +98,12 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
       const CycleReport rep = nav.cycle(t, sigma, scan);
       blocked = nav.intervalActive() && rep.blocked;
       if (rep.deformed || rep.new_interval) {
-        tr.deformations.push_back({t, rep.sigma_a, rep.sigma_b, rep.iterations, rep.status, rep.compute_time});
+        tr.deformations.push_back(
+            {t, rep.sigma_a, rep.sigma_b, rep.iterations, rep.status, rep.compute_time});
         tr.compute_time += rep.compute_time;
         recoverInputs(model, nav.path(), inputs);
-        if (rep.new_interval || rep.status == Status::CollisionFree) kept.emplace_back(t, nav.path());
+        if (rep.new_interval || rep.status == Status::CollisionFree)
+          kept.emplace_back(t, nav.path());
       }
     }
     // The reference advances unless an interval still in collision lies ahead.
@@ -125,7 +133,8 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
     const double c = clearanceNow();
     tr.min_clearance = std::min(tr.min_clearance, c);
     const Vec ref = nav.path().at(sigma);
-    tr.max_tracking_error = std::max(tr.max_tracking_error, (q_est_after.head<2>() - ref.head<2>()).norm());
+    tr.max_tracking_error =
+        std::max(tr.max_tracking_error, (q_est_after.head<2>() - ref.head<2>()).norm());
     for (const auto& b : model.bounds())
       tr.max_abs_bound_ratio = std::max(tr.max_abs_bound_ratio, std::abs(q[b.index]) / b.max_abs);
     if (c <= 0.0) {
@@ -133,7 +142,8 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
       tr.message = "the robot touched a true obstacle at t = " + std::to_string(t) + " s";
       break;
     }
-    if (sigma >= S && (q_est_after.head<2>() - nav.path().back().head<2>()).norm() < cfg.goal_tolerance) {
+    if (sigma >= S &&
+        (q_est_after.head<2>() - nav.path().back().head<2>()).norm() < cfg.goal_tolerance) {
       tr.status = SimStatus::GoalReached;
       tr.message.clear();
       break;

@@ -53,7 +53,8 @@ double polygonDistance(const Polygon& P, const Polygon& Q) {
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < P.size(); ++i)
     for (std::size_t j = 0; j < Q.size(); ++j) {
-      best = std::min(best, segmentDistance(P[i], P[(i + 1) % P.size()], Q[j], Q[(j + 1) % Q.size()]));
+      best =
+          std::min(best, segmentDistance(P[i], P[(i + 1) % P.size()], Q[j], Q[(j + 1) % Q.size()]));
       if (best == 0.0) return 0.0;
     }
   return best;
@@ -130,7 +131,8 @@ double World::clearance(const Polygon& footprint, double cap) const {
         return;
       }
       for (std::size_t e = 0; e < footprint.size(); ++e)
-        best = std::min(best, pointSegmentDistance(p, footprint[e], footprint[(e + 1) % footprint.size()]));
+        best = std::min(
+            best, pointSegmentDistance(p, footprint[e], footprint[(e + 1) % footprint.size()]));
     });
   }
   return best;

@@ -1,6 +1,5 @@
-#include <pathdeform/deformer.hpp>
-
 #include <iostream>
+#include <pathdeform/deformer.hpp>
 
 int main() {
   using namespace pathdeform;

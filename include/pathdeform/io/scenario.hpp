@@ -22,13 +22,13 @@ class ScenarioError : public std::runtime_error {
 
 /// A scenario after parsing and validation.
 struct Scenario {
-  std::string name;                              ///< file stem, or "demo"
-  std::shared_ptr<const KinematicModel> model;   ///< unicycle | trailer | car
+  std::string name;                             ///< file stem, or "demo"
+  std::shared_ptr<const KinematicModel> model;  ///< unicycle | trailer | car
   std::vector<Body> bodies;
   Path initial_path;
-  std::vector<Vec2> points;           ///< obstacles.points as given [m]
-  std::vector<Polygon> polygons;      ///< obstacles.polygons as given [m]
-  double polygon_spacing = 0.05;      ///< obstacles.spacing: boundary sampling [m]
+  std::vector<Vec2> points;       ///< obstacles.points as given [m]
+  std::vector<Polygon> polygons;  ///< obstacles.polygons as given [m]
+  double polygon_spacing = 0.05;  ///< obstacles.spacing: boundary sampling [m]
   DeformationSettings settings;
 
   /// points plus the polygons' boundaries sampled every polygon_spacing.

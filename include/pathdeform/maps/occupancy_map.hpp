@@ -31,7 +31,7 @@ class OccupancyMap {
   int width() const { return width_; }
   int height() const { return height_; }
   double resolution() const { return resolution_; }  ///< [m / cell]
-  const Pose2& origin() const { return origin_; }     ///< pose of cell (0, 0)'s corner [m, rad]
+  const Pose2& origin() const { return origin_; }    ///< pose of cell (0, 0)'s corner [m, rad]
 
   /// Unknown outside the grid.
   Cell at(int col, int row) const;

@@ -23,11 +23,11 @@ struct PlannerSettings {
 };
 
 enum class PlanStatus {
-  Planned,          ///< an admissible, collision-free path
-  StartInvalid,     ///< the start collides, violates a bound or lies outside free space
-  GoalInvalid,      ///< the same for the goal
-  NoPath,           ///< no admissible collision-free path found within the time limit
-  InvalidInput,     ///< settings or dimensions rejected
+  Planned,       ///< an admissible, collision-free path
+  StartInvalid,  ///< the start collides, violates a bound or lies outside free space
+  GoalInvalid,   ///< the same for the goal
+  NoPath,        ///< no admissible collision-free path found within the time limit
+  InvalidInput,  ///< settings or dimensions rejected
 };
 /// "planned", "start_invalid", "goal_invalid", "no_path", "invalid_input".
 std::string to_string(PlanStatus status);
@@ -44,10 +44,10 @@ struct PlanningWorld {
 
 struct PlanResult {
   PlanStatus status = PlanStatus::InvalidInput;
-  Path path;                      ///< N+1 samples, step <= settings.step, when Planned
+  Path path;                           ///< N+1 samples, step <= settings.step, when Planned
   std::vector<InputSegment> segments;  ///< the inputs that integrate to `path` from the start
-  double planning_time = 0.0;     ///< [s]
-  double min_clearance = 0.0;     ///< of the returned path, checked 4x finer than its samples [m]
+  double planning_time = 0.0;          ///< [s]
+  double min_clearance = 0.0;  ///< of the returned path, checked 4x finer than its samples [m]
   std::string message;
 };
 

@@ -16,7 +16,7 @@ namespace pathdeform::render {
 ///  - configuration: each coordinate over s across iterations (Fig. 2);
 ///  - convergence: potential, colliding samples, step and |u_perp| per iteration.
 /// Returns the paths of the files written.
-std::vector<std::string> writeFigures(const io::Scenario& scenario,
-                                      const DeformationRecord& record, const std::string& dir);
+std::vector<std::string> writeFigures(const io::Scenario& scenario, const DeformationRecord& record,
+                                      const std::string& dir);
 
 }  // namespace pathdeform::render

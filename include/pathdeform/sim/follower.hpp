@@ -9,10 +9,10 @@
 namespace pathdeform::sim {
 
 struct FollowerSettings {
-  double speed = 0.5;          ///< nominal speed of the reference point [m/s]
-  double turn_rate = 1.0;      ///< nominal rate of u_2 where the path turns on the spot [rad/s]
-  double horizon = 6.0;        ///< LQR horizon [s]: a few time constants of the reversing trailer
-  double lqr_step = 0.1;       ///< discretisation step of the horizon [s]
+  double speed = 0.5;      ///< nominal speed of the reference point [m/s]
+  double turn_rate = 1.0;  ///< nominal rate of u_2 where the path turns on the spot [rad/s]
+  double horizon = 6.0;    ///< LQR horizon [s]: a few time constants of the reversing trailer
+  double lqr_step = 0.1;   ///< discretisation step of the horizon [s]
   double position_weight = 20.0;  ///< Q on x, y [1/m^2]
   double angle_weight = 5.0;      ///< Q on every angle coordinate [1/rad^2]
   double input_weight = 1.0;      ///< R on the inputs

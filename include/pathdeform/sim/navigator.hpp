@@ -12,23 +12,23 @@
 namespace pathdeform::sim {
 
 struct ReactiveSettings {
-  double half_width = 2.5;       ///< W: half the interval length [units of s]
-  double stop_distance = 1.0;    ///< delta_stop: the interval starts at least this far ahead [s]
-  double min_length = 1.5;       ///< an interval shorter than this is widened backward [s]
-  int iterations_per_cycle = 40; ///< deformation budget per perception cycle
-  double memory = 4.0;           ///< scan points older than this are forgotten [s]
-  double point_spacing = 0.03;   ///< scan points closer than this to a kept one are merged [m]
+  double half_width = 2.5;        ///< W: half the interval length [units of s]
+  double stop_distance = 1.0;     ///< delta_stop: the interval starts at least this far ahead [s]
+  double min_length = 1.5;        ///< an interval shorter than this is widened backward [s]
+  int iterations_per_cycle = 40;  ///< deformation budget per perception cycle
+  double memory = 4.0;            ///< scan points older than this are forgotten [s]
+  double point_spacing = 0.03;    ///< scan points closer than this to a kept one are merged [m]
 };
 
 /// What one perception cycle did.
 struct CycleReport {
-  bool deformed = false;        ///< an interval was deformed this cycle
+  bool deformed = false;                ///< an interval was deformed this cycle
   double sigma_a = 0.0, sigma_b = 0.0;  ///< the interval [units of s along the global path]
   int iterations = 0;
   Status status = Status::CollisionFree;  ///< of the interval after this cycle
-  double compute_time = 0.0;    ///< [s]
-  bool new_interval = false;    ///< a new first collision changed the interval
-  bool blocked = false;         ///< the interval stays in collision and no longer improves
+  double compute_time = 0.0;              ///< [s]
+  bool new_interval = false;              ///< a new first collision changed the interval
+  bool blocked = false;  ///< the interval stays in collision and no longer improves
 };
 
 class ReactiveNavigator {

@@ -10,13 +10,13 @@
 namespace pathdeform::sim {
 
 struct LaserSettings {
-  int frame = 0;          ///< body frame it is mounted on (0 robot, 1 trailer)
-  Pose2 mount;            ///< pose in that frame [m, m, rad]
-  double fov = M_PI;      ///< field of view, centred on the mount's x axis [rad]
-  int beams = 181;        ///< number of beams
-  double range = 8.0;     ///< maximum range [m]; beams that hit nothing give no point
-  double noise = 0.01;    ///< range standard deviation [m]
-  double rate = 10.0;     ///< scans per second [Hz]
+  int frame = 0;        ///< body frame it is mounted on (0 robot, 1 trailer)
+  Pose2 mount;          ///< pose in that frame [m, m, rad]
+  double fov = M_PI;    ///< field of view, centred on the mount's x axis [rad]
+  int beams = 181;      ///< number of beams
+  double range = 8.0;   ///< maximum range [m]; beams that hit nothing give no point
+  double noise = 0.01;  ///< range standard deviation [m]
+  double rate = 10.0;   ///< scans per second [Hz]
 };
 
 class Laser {

@@ -34,15 +34,15 @@ struct DeformationEvent {
   double sigma_a = 0.0, sigma_b = 0.0;  ///< interval on the global path [units of s]
   int iterations = 0;
   Status status = Status::CollisionFree;
-  double compute_time = 0.0;            ///< [s]
+  double compute_time = 0.0;  ///< [s]
 };
 
 struct SimulationInput {
   std::shared_ptr<const KinematicModel> model;
   std::vector<Body> bodies;
-  Path planned;                      ///< the initial path, planned on what was known
-  std::vector<Vec2> static_points;   ///< the known obstacles, as points
-  World world;                       ///< the true obstacles
+  Path planned;                     ///< the initial path, planned on what was known
+  std::vector<Vec2> static_points;  ///< the known obstacles, as points
+  World world;                      ///< the true obstacles
   LaserSettings laser;
   Localization localization;
   DeformationSettings deformation;
@@ -54,21 +54,21 @@ struct SimulationInput {
 struct Trace {
   SimStatus status = SimStatus::Timeout;
   std::string message;
-  std::vector<double> t;   ///< simulation times [s]
-  Mat q;                   ///< true configurations, n x t.size()
-  Mat q_estimated;         ///< the robot's estimates, n x t.size()
+  std::vector<double> t;            ///< simulation times [s]
+  Mat q;                            ///< true configurations, n x t.size()
+  Mat q_estimated;                  ///< the robot's estimates, n x t.size()
   std::vector<double> speed_scale;  ///< 0 while stopped
   Path planned;
   Path final_path;
   std::vector<DeformationEvent> deformations;
   std::vector<std::pair<double, Path>> snapshots;  ///< (time, current path)
-  std::vector<Vec2> scan_points;    ///< every scan point seen, thinned to 5 cm [m]
-  double min_clearance = 0.0;       ///< true footprints against the true obstacles [m]
-  double time_to_goal = 0.0;        ///< [s], the end time when the goal is not reached
-  double max_tracking_error = 0.0;  ///< estimated position against the reference [m]
-  double max_abs_bound_ratio = 0.0; ///< max |q_i| / bound over the bounded coordinates
-  int stops = 0;                    ///< times the robot was brought to a stop
-  double compute_time = 0.0;        ///< deformation time in total [s]
+  std::vector<Vec2> scan_points;                   ///< every scan point seen, thinned to 5 cm [m]
+  double min_clearance = 0.0;        ///< true footprints against the true obstacles [m]
+  double time_to_goal = 0.0;         ///< [s], the end time when the goal is not reached
+  double max_tracking_error = 0.0;   ///< estimated position against the reference [m]
+  double max_abs_bound_ratio = 0.0;  ///< max |q_i| / bound over the bounded coordinates
+  int stops = 0;                     ///< times the robot was brought to a stop
+  double compute_time = 0.0;         ///< deformation time in total [s]
 };
 
 /// Runs the simulation. progress(fraction of the path done, time) is called now and then.
