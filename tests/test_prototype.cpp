@@ -21,6 +21,7 @@ DeformationSettings paperSettings() {
   s.clearance = 0.0;
   s.inside = InsideMode::Zero;
   s.decoupled_correction = false;
+  s.tangential_gradient = TangentialGradient::Keep;
   return s;
 }
 

@@ -40,6 +40,14 @@ enum class Direction {
 /// "optimal", "simple".
 std::string to_string(Direction direction);
 
+/// What to do with the component of grad U along the path (spec §15.1).
+enum class TangentialGradient {
+  Remove,  ///< [I] default: project it out, so re-parameterisation earns nothing
+  Keep,    ///< the paper: the full gradient, which lets samples crowd and reverse
+};
+/// "remove", "keep".
+std::string to_string(TangentialGradient mode);
+
 /// Every parameter of the deformation, with its unit and default.
 struct DeformationSettings {
   int fourier_order = 3;     ///< q: p = k (2q+1) basis functions
@@ -54,9 +62,10 @@ struct DeformationSettings {
   Direction direction = Direction::Optimal;
   InsideMode inside = InsideMode::Penetration;  ///< [I] default; Zero is the paper's
   bool decoupled_correction = true;  ///< [I] separate step for the correction (spec §7.3)
-  double rank_tolerance = 1e-10;     ///< min sigma_min(LP) / sigma_max(LP)
-  double bound_d0 = 0.05;            ///< coordinate-bound potential: d_0 [rad]
-  double bound_d1 = 0.25;            ///< coordinate-bound potential: range [rad]
+  TangentialGradient tangential_gradient = TangentialGradient::Remove;  ///< [I] spec §15.1
+  double rank_tolerance = 1e-10;  ///< min sigma_min(LP) / sigma_max(LP)
+  double bound_d0 = 0.05;         ///< coordinate-bound potential: d_0 [rad]
+  double bound_d1 = 0.25;         ///< coordinate-bound potential: range [rad]
 
   /// Empty when valid, otherwise "field: reason".
   std::string validate() const;

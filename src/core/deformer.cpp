@@ -36,6 +36,10 @@ std::string to_string(Direction direction) {
   return direction == Direction::Optimal ? "optimal" : "simple";
 }
 
+std::string to_string(TangentialGradient mode) {
+  return mode == TangentialGradient::Remove ? "remove" : "keep";
+}
+
 std::string DeformationSettings::validate() const {
   auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   std::ostringstream why;
@@ -214,6 +218,14 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
   for (int j = 0; j <= N; ++j) {
     const PotentialValue pv = potential_.evaluate(obstacles, q.col(j), ws.gradj);
     const double Ub = bound_potential_.evaluate(q.col(j), ws.gradj);
+    if (settings_.tangential_gradient == TangentialGradient::Remove && j > 0 && j < N) {
+      // [I] Remove the gradient's component along the path: moving samples along the path
+      // (re-parameterisation) then earns nothing, so the descent bends the geometry instead
+      // of crowding samples away from obstacles (spec §15.1).
+      ws.w = q.col(j + 1) - q.col(j - 1);
+      const double t2 = ws.w.squaredNorm();
+      if (t2 > 0.0) ws.gradj -= (ws.gradj.dot(ws.w) / t2) * ws.w;
+    }
     ws.grad.col(j) = ws.gradj;
     rep.potential += ws.omega[j] * (pv.U + Ub);
     rep.potential_monitor += ws.omega[j] * (pv.U_monitor + Ub);

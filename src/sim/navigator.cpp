@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <unordered_map>
+#include <unordered_set>
 
 namespace pathdeform::sim {
 
@@ -16,6 +16,9 @@ ReactiveNavigator::ReactiveNavigator(const KinematicModel& model, std::vector<Bo
       reactive_(reactive),
       path_(std::move(global)),
       static_points_(std::move(static_points)) {
+  detection_clearance_ = deformation_.clearance;
+  deformation_.clearance =
+      std::min(deformation_.clearance + reactive_.headroom, 0.9 * deformation_.d1);
   deformation_.max_iterations = std::max(1, reactive_.iterations_per_cycle);
   deformation_.stall_iterations =
       std::max(deformation_.stall_iterations, deformation_.max_iterations + 1);
@@ -29,22 +32,25 @@ void ReactiveNavigator::rebuildPoints(double t) {
   while (!remembered_.empty() && remembered_.front().first < t - reactive_.memory)
     remembered_.pop_front();
   points_ = static_points_;
-  std::unordered_map<long long, std::size_t> cells;
   const double c = reactive_.point_spacing;
+  auto key = [c](const Vec2& p) {
+    return (static_cast<long long>(std::floor(p.x() / c)) << 32) ^
+           (static_cast<long long>(std::floor(p.y() / c)) & 0xffffffffLL);
+  };
+  // Known points occupy their cells: a scan point of a mapped wall adds nothing.
+  std::unordered_set<long long> cells;
+  for (const Vec2& p : static_points_) cells.insert(key(p));
   // Newest first, so the kept representative of a cell is the latest sighting.
-  for (auto it = remembered_.rbegin(); it != remembered_.rend(); ++it) {
-    const long long key = (static_cast<long long>(std::floor(it->second.x() / c)) << 32) ^
-                          (static_cast<long long>(std::floor(it->second.y() / c)) & 0xffffffffLL);
-    if (cells.emplace(key, points_.size()).second) points_.push_back(it->second);
-  }
+  for (auto it = remembered_.rbegin(); it != remembered_.rend(); ++it)
+    if (cells.insert(key(it->second)).second) points_.push_back(it->second);
   index_ = std::make_unique<ObstaclePoints>(points_);
 }
 
-// Detection uses half the clearance margin: a deformed interval is left with at least the
-// margin (or what its endpoints allow), so it is not picked again at once (hysteresis).
+// Detection uses the clearance margin; deformation aims at margin + headroom, so a deformed
+// interval is not picked again at once and tracking errors stay above the margin.
 bool ReactiveNavigator::collides(int j) const {
   const auto q = path_.sample(j);
-  if (checker_->clearance(q, *index_, deformation_.d1) < 0.5 * deformation_.clearance) return true;
+  if (checker_->clearance(q, *index_, deformation_.d1) < detection_clearance_) return true;
   for (const auto& b : model_.bounds())
     if (!(std::abs(q[b.index]) <= b.max_abs)) return true;
   return false;
@@ -79,7 +85,11 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
         std::min(N, j_robot + static_cast<int>(std::ceil(reactive_.stop_distance / h)));
     int ja = std::max(jc - w, j_stop);
     if (ja >= jc) ja = std::max(j_min, jc - 1);  // too close to centre: start just ahead
-    int jb = std::min(N, jc + w);
+    // [I] The interval also covers the whole run of colliding samples after sigma_c (a long
+    // robot, or a trailer, collides over more than its own length), plus W beyond it.
+    int j_end = jc;
+    while (j_end < N && collides(j_end + 1)) ++j_end;
+    int jb = std::min(N, j_end + w);
     const int min_cells = static_cast<int>(std::ceil(reactive_.min_length / h));
     if (jb - ja < min_cells) ja = std::max(j_min, jb - min_cells);
     // The interval's ends cannot move: slide them onto free samples.
@@ -134,7 +144,21 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
   const bool hopeless = res.status == Status::EndpointInCollision ||
                         res.status == Status::RankDeficient ||
                         res.status == Status::NumericalFailure;
-  rep.blocked = hopeless || stall_cycles_ >= 10;
+  if (stall_cycles_ >= reactive_.stall_cycles && !hopeless) {
+    // [I] No progress: give the deformation more room before calling the interval blocked.
+    const int w = static_cast<int>(std::ceil(reactive_.half_width / h));
+    int ja = std::max(j_min, ja_ - w / 2), jb = std::min(N, jb_ + w);
+    while (ja > j_min && collides(ja)) --ja;
+    while (jb < N && collides(jb)) ++jb;
+    if ((ja < ja_ || jb > jb_) && !collides(ja) && !collides(jb)) {
+      ja_ = ja, jb_ = jb;
+      sigma_a_ = ja * h;
+      stall_cycles_ = 0;
+      best_colliding_ = std::numeric_limits<int>::max();
+      return rep;
+    }
+  }
+  rep.blocked = hopeless || stall_cycles_ >= reactive_.stall_cycles;
   return rep;
 }
 

@@ -16,8 +16,13 @@ struct ReactiveSettings {
   double stop_distance = 1.0;     ///< delta_stop: the interval starts at least this far ahead [s]
   double min_length = 1.5;        ///< an interval shorter than this is widened backward [s]
   int iterations_per_cycle = 40;  ///< deformation budget per perception cycle
-  double memory = 4.0;            ///< scan points older than this are forgotten [s]
-  double point_spacing = 0.03;    ///< scan points closer than this to a kept one are merged [m]
+  double memory = 10.0;           ///< scan points older than this are forgotten [s]
+  double point_spacing = 0.05;    ///< a scan point in the cell (of this size) of a kept or known
+                                  ///< point is merged into it [m]
+  double headroom = 0.05;         ///< [I] the deformation aims at clearance + headroom, so that
+                                  ///< tracking errors keep the robot above the clearance [m]
+  int stall_cycles = 10;          ///< cycles without fewer colliding samples before the interval
+                                  ///< is widened, then (when it cannot grow) called blocked
 };
 
 /// What one perception cycle did.
@@ -64,6 +69,7 @@ class ReactiveNavigator {
   std::unique_ptr<ObstaclePoints> index_;
   std::unique_ptr<Deformer> checker_;   // clearance tests on the whole path
   std::unique_ptr<Deformer> deformer_;  // the interval deformation
+  double detection_clearance_ = 0.0;
   bool active_ = false;
   int ja_ = 0, jb_ = 0;  // interval sample indices
   double sigma_a_ = 0.0;

@@ -1,0 +1,133 @@
+// Closed-loop runs of the reactive navigation (issue 3): the robot follows its path while a
+// simulated laser finds unmapped obstacles; the executed trajectory is checked against the
+// true obstacles with the full footprints.
+
+#include <gtest/gtest.h>
+
+#include "pathdeform/sim/simulation.hpp"
+#include "test_support.hpp"
+
+namespace pathdeform::sim {
+namespace {
+
+using test::box;
+
+std::vector<Vec2> sampled(const std::vector<Polygon>& polys) {
+  std::vector<Vec2> out;
+  for (const Polygon& p : polys)
+    for (const Vec2& v : sampleBoundary(p, 0.05)) out.push_back(v);
+  return out;
+}
+
+std::vector<Body> hilare() {
+  return {Body(0, box(-0.4, -0.3, 0.4, 0.3)), Body(1, box(-1.3, -0.35, -0.2, 0.35))};
+}
+
+// Hilare 2 + trailer down a 2.4 m corridor (the walls are on the map) with two pieces of
+// furniture that are not (the paper's Fig. 7 in spirit).
+SimulationInput corridor() {
+  SimulationInput in;
+  in.model = std::make_shared<Trailer>(0.65, 0.90);
+  in.bodies = hilare();
+  const std::vector<Polygon> walls = {box(-3, 1.2, 16, 1.4), box(-3, -1.4, 16, -1.2)};
+  std::vector<Polygon> truth = walls;
+  truth.push_back(box(3.0, 0.1, 3.5, 0.6));
+  truth.push_back(box(7.5, -0.6, 8.0, -0.1));
+  in.world = World(truth);
+  in.static_points = sampled(walls);
+  in.planned = integrateInputs(*in.model, Vec::Zero(4), {{Vec2(1.0, 0.0), 12.0}}, 0.04);
+  in.laser.mount = Pose2{Vec2(0.4, 0.0), 0.0};
+  in.laser.range = 6.0;
+  in.simulation.timeout = 90.0;
+  return in;
+}
+
+void expectSafeArrival(const Trace& tr, const SimulationInput& in) {
+  EXPECT_EQ(tr.status, SimStatus::GoalReached) << to_string(tr.status) << ": " << tr.message;
+  EXPECT_GT(tr.min_clearance, in.deformation.clearance) << "executed trajectory too close";
+  EXPECT_LE(tr.max_abs_bound_ratio, 1.0);
+  EXPECT_GT(tr.deformations.size(), 0u);
+}
+
+TEST(Simulation, CorridorWithUnmappedFurnitureReachesTheGoal) {
+  const SimulationInput in = corridor();
+  const Trace tr = simulate(in);
+  expectSafeArrival(tr, in);
+  // The executed trajectory really went around the furniture.
+  EXPECT_GT(tr.q.row(1).cwiseAbs().maxCoeff(), 0.3);
+}
+
+TEST(Simulation, LocalisationErrorStillSucceeds) {
+  SimulationInput in = corridor();
+  in.localization.offset = Eigen::Vector3d(0.05, -0.03, 0.02);
+  const Trace tr = simulate(in);
+  expectSafeArrival(tr, in);
+}
+
+TEST(Simulation, SameSeedSameTrace) {
+  SimulationInput in = corridor();
+  in.simulation.timeout = 12.0;
+  const Trace a = simulate(in), b = simulate(in);
+  ASSERT_EQ(a.t.size(), b.t.size());
+  EXPECT_EQ((a.q - b.q).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(a.deformations.size(), b.deformations.size());
+}
+
+// The paper's Fig. 6 in spirit: the trailer reverses down a corridor with the laser on the
+// trailer looking backward, and an unexpected box is on its way.
+TEST(Simulation, ReversingTrailerIsTrackedWithoutJackknifing) {
+  SimulationInput in = corridor();
+  const std::vector<Polygon> walls = {box(-16, 1.2, 3, 1.4), box(-16, -1.4, 3, -1.2)};
+  std::vector<Polygon> truth = walls;
+  truth.push_back(box(-6.5, 0.1, -6.0, 0.6));
+  in.world = World(truth);
+  in.static_points = sampled(walls);
+  // A forward path from the goal, played backward: the stable way to write a reversal.
+  in.planned = integrateInputs(*in.model, Vec::Zero(4), {{Vec2(1.0, 0.0), 11.0}}, 0.04).reversed();
+  for (int j = 0; j < in.planned.sampleCount(); ++j) in.planned.samples()(0, j) -= 11.0;
+  in.laser.frame = 1;
+  in.laser.mount = Pose2{Vec2(-1.3, 0.0), M_PI};
+  const Trace tr = simulate(in);
+  expectSafeArrival(tr, in);
+  EXPECT_LT(tr.max_abs_bound_ratio, 0.9);  // |phi| well within 70 degrees
+}
+
+// The paper's Fig. 9 in spirit: a car-like robot with two obstacles on its path.
+TEST(Simulation, CarAroundTwoObstacles) {
+  SimulationInput in;
+  in.model = std::make_shared<Car>(0.3302, 0.4189);
+  in.bodies = {Body(0, box(-0.125, -0.155, 0.455, 0.155))};
+  const std::vector<Polygon> walls = {box(-2, 1.0, 14, 1.2), box(-2, -1.2, 14, -1.0)};
+  std::vector<Polygon> truth = walls;
+  truth.push_back(box(3.0, -0.05, 3.3, 0.35));
+  truth.push_back(box(6.5, -0.35, 6.8, 0.05));
+  in.world = World(truth);
+  in.static_points = sampled(walls);
+  in.planned = integrateInputs(*in.model, Vec::Zero(4), {{Vec2(1.0, 0.0), 10.0}}, 0.04);
+  in.laser.mount = Pose2{Vec2(0.3, 0.0), 0.0};
+  in.laser.range = 5.0;
+  in.deformation.d1 = 0.4;
+  in.simulation.timeout = 90.0;
+  const Trace tr = simulate(in);
+  expectSafeArrival(tr, in);
+}
+
+TEST(Simulation, BlockedCorridorStopsSafely) {
+  SimulationInput in = corridor();
+  const std::vector<Polygon> walls = {box(-3, 1.2, 16, 1.4), box(-3, -1.4, 16, -1.2)};
+  std::vector<Polygon> truth = walls;
+  truth.push_back(box(6.0, -1.2, 6.3, 1.2));  // an unmapped wall right across
+  in.world = World(truth);
+  in.simulation.timeout = 60.0;
+  const Trace tr = simulate(in);
+  EXPECT_EQ(tr.status, SimStatus::StoppedBlocked) << to_string(tr.status) << ": " << tr.message;
+  EXPECT_GT(tr.min_clearance, 0.0);
+  // At rest in front of the wall: the last second of the trajectory does not move.
+  const Eigen::Index T = tr.q.cols();
+  ASSERT_GT(T, 60);
+  EXPECT_LT((tr.q.col(T - 1) - tr.q.col(T - 51)).head<2>().norm(), 1e-3);
+  EXPECT_LT(tr.q(0, T - 1), 6.0 - 0.4);
+}
+
+}  // namespace
+}  // namespace pathdeform::sim
