@@ -40,20 +40,6 @@ if(PATHDEFORM_BUILD_CLI)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
-  # --- io: scenario files (YAML) and result files (JSON) ---------------------------------
-  add_library(pathdeform_io src/io/scenario.cpp src/io/demo_scenario.cpp src/io/result.cpp)
-  add_library(pathdeform::io ALIAS pathdeform_io)
-  target_link_libraries(pathdeform_io PUBLIC pathdeform nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
-  target_compile_options(pathdeform_io PRIVATE ${PATHDEFORM_WARNINGS})
-  set_target_properties(pathdeform_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
-  # --- render: figures with Cairo ---------------------------------------------------------
-  add_library(pathdeform_render src/render/figures.cpp src/render/plot.cpp)
-  add_library(pathdeform::render ALIAS pathdeform_render)
-  target_link_libraries(pathdeform_render PUBLIC pathdeform_io PRIVATE PkgConfig::CAIRO)
-  target_compile_options(pathdeform_render PRIVATE ${PATHDEFORM_WARNINGS})
-  set_target_properties(pathdeform_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
-
   # --- maps: ROS map_server occupancy maps (YAML + PGM/PNG) -----------------------------
   find_package(PNG REQUIRED)
   add_library(pathdeform_maps src/maps/occupancy_map.cpp)
@@ -79,11 +65,35 @@ if(PATHDEFORM_BUILD_CLI)
   target_compile_options(pathdeform_sim PRIVATE ${PATHDEFORM_WARNINGS})
   set_target_properties(pathdeform_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+  # --- io: scenario files (YAML) and result files (JSON) ---------------------------------
+  add_library(pathdeform_io src/io/scenario.cpp src/io/demo_scenario.cpp src/io/result.cpp
+    src/io/trace.cpp)
+  add_library(pathdeform::io ALIAS pathdeform_io)
+  target_link_libraries(pathdeform_io PUBLIC pathdeform pathdeform_maps pathdeform_planning pathdeform_sim
+    nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
+  target_compile_options(pathdeform_io PRIVATE ${PATHDEFORM_WARNINGS})
+  set_target_properties(pathdeform_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+  # --- render: figures with Cairo ---------------------------------------------------------
+  add_library(pathdeform_render src/render/figures.cpp src/render/plot.cpp
+    src/render/sim_figures.cpp src/render/animation.cpp)
+  add_library(pathdeform::render ALIAS pathdeform_render)
+  target_link_libraries(pathdeform_render PUBLIC pathdeform_io PRIVATE PkgConfig::CAIRO)
+  target_compile_options(pathdeform_render PRIVATE ${PATHDEFORM_WARNINGS})
+  set_target_properties(pathdeform_render PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+  # --- app: the jobs of the CLI as functions (plan, deform, simulate) ----------------------
+  add_library(pathdeform_app src/app/run.cpp)
+  add_library(pathdeform::app ALIAS pathdeform_app)
+  target_link_libraries(pathdeform_app PUBLIC pathdeform_io)
+  target_compile_options(pathdeform_app PRIVATE ${PATHDEFORM_WARNINGS})
+  set_target_properties(pathdeform_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
   # --- the command-line tool --------------------------------------------------------------
   add_executable(pathdeform_cli src/cli/main.cpp)
   set_target_properties(pathdeform_cli PROPERTIES OUTPUT_NAME pathdeform)
   target_compile_definitions(pathdeform_cli PRIVATE PATHDEFORM_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(pathdeform_cli PRIVATE pathdeform_io pathdeform_render CLI11::CLI11)
+  target_link_libraries(pathdeform_cli PRIVATE pathdeform_app pathdeform_render CLI11::CLI11)
   target_compile_options(pathdeform_cli PRIVATE ${PATHDEFORM_WARNINGS})
 endif()
 
@@ -99,7 +109,8 @@ install(TARGETS pathdeform EXPORT pathdeformTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/pathdeform DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-  PATTERN "io" EXCLUDE PATTERN "render" EXCLUDE)
+  PATTERN "io" EXCLUDE PATTERN "render" EXCLUDE PATTERN "maps" EXCLUDE PATTERN "planning" EXCLUDE
+  PATTERN "sim" EXCLUDE PATTERN "app" EXCLUDE)
 install(EXPORT pathdeformTargets NAMESPACE pathdeform::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pathdeform)
 configure_package_config_file(cmake/pathdeformConfig.cmake.in

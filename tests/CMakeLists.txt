@@ -17,7 +17,7 @@ gtest_discover_tests(pathdeform_tests DISCOVERY_TIMEOUT 60
 
 if(PATHDEFORM_BUILD_CLI)
   add_executable(pathdeform_io_tests test_scenario.cpp test_result.cpp test_figures.cpp)
-  target_link_libraries(pathdeform_io_tests PRIVATE pathdeform_io pathdeform_render PkgConfig::CAIRO GTest::gtest_main)
+  target_link_libraries(pathdeform_io_tests PRIVATE pathdeform_io pathdeform_render pathdeform_app PkgConfig::CAIRO GTest::gtest_main)
   target_compile_definitions(pathdeform_io_tests PRIVATE
     PATHDEFORM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
     PATHDEFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -32,6 +32,18 @@ if(PATHDEFORM_BUILD_CLI)
   target_link_libraries(pathdeform_planning_tests PRIVATE pathdeform_planning pathdeform_maps GTest::gtest_main)
   target_compile_definitions(pathdeform_planning_tests PRIVATE PATHDEFORM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
   gtest_discover_tests(pathdeform_planning_tests DISCOVERY_TIMEOUT 60)
+
+  add_executable(pathdeform_sim_tests test_sim.cpp)
+  target_link_libraries(pathdeform_sim_tests PRIVATE pathdeform_sim GTest::gtest_main)
+  target_include_directories(pathdeform_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(pathdeform_sim_tests DISCOVERY_TIMEOUT 60)
+
+  add_executable(pathdeform_app_tests test_app.cpp)
+  target_link_libraries(pathdeform_app_tests PRIVATE pathdeform_app GTest::gtest_main)
+  target_compile_definitions(pathdeform_app_tests PRIVATE
+    PATHDEFORM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+    PATHDEFORM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(pathdeform_app_tests DISCOVERY_TIMEOUT 120)
 
   # The command line, end to end: demo, bad input exit codes.
   add_test(NAME cli_demo COMMAND pathdeform_cli demo --out ${CMAKE_CURRENT_BINARY_DIR}/cli_demo)

@@ -1,8 +1,10 @@
-# The command line on bad input, end to end (ctest test cli_bad_input):
+# The command line end to end (ctest test cli_bad_input):
 #   cmake -DPATHDEFORM=<exe> -DWORK=<scratch dir> -DSOURCE=<tests dir> -P cli_bad_input.cmake
-# Every tests/data/bad/*.yaml must exit 2 with an error on stderr and write no result.json;
-# a missing file too; a start inside an obstacle must exit 1 and write result.json with status
-# endpoint_in_collision.
+# Every tests/data/bad/*.yaml must exit 2 with an error on stderr and write nothing, for
+# deform, plan and simulate; a missing file too; a start inside an obstacle must exit 1 and
+# write result.json with status endpoint_in_collision. plan on a good fixture exits 0 with
+# status planned; a start in an occupied map cell exits 1 with start_invalid; simulate on a
+# tiny fixture writes trace.json; demo --static writes result.json.
 
 foreach(var PATHDEFORM WORK SOURCE)
   if(NOT DEFINED ${var})
@@ -14,12 +16,12 @@ file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 set(failures 0)
 
-# Runs the CLI on `scenario`; checks the exit code and that stderr has an error line and
-# that no result.json was written.
-function(expect_bad_input name scenario)
-  set(out "${WORK}/${name}")
+# Runs `pathdeform <command> <scenario>`; checks the exit code, that stderr has an error line
+# and that nothing (no result.json, no trace.json) was written.
+function(expect_bad_input command name scenario)
+  set(out "${WORK}/${command}_${name}")
   execute_process(
-    COMMAND "${PATHDEFORM}" deform "${scenario}" --out "${out}" --no-figures
+    COMMAND "${PATHDEFORM}" ${command} "${scenario}" --out "${out}" --no-figures
     RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr TIMEOUT 60)
   set(problems "")
   if(NOT rc STREQUAL "2")
@@ -28,16 +30,47 @@ function(expect_bad_input name scenario)
   if(NOT stderr MATCHES "pathdeform: error: [^\n]+")
     string(APPEND problems " no 'pathdeform: error:' line on stderr;")
   endif()
-  if(EXISTS "${out}/result.json")
-    string(APPEND problems " result.json was written;")
+  foreach(output result.json trace.json)
+    if(EXISTS "${out}/${output}")
+      string(APPEND problems " ${output} was written;")
+    endif()
+  endforeach()
+  if(problems)
+    message(SEND_ERROR "${command} ${name}:${problems}\n  stdout: ${stdout}\n  stderr: ${stderr}")
+    math(EXPR n "${failures} + 1")
+    set(failures ${n} PARENT_SCOPE)
+  else()
+    string(STRIP "${stderr}" stderr)
+    message(STATUS "${command} ${name}: exit 2, ${stderr}")
+  endif()
+endfunction()
+
+# Runs `pathdeform <args>` expecting exit code `code` and `file` written in `out` with a
+# "status" of `status`.
+function(expect_run name code out file status)
+  execute_process(
+    COMMAND "${PATHDEFORM}" ${ARGN} --out "${out}"
+    RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr TIMEOUT 120)
+  set(problems "")
+  if(NOT rc MATCHES "^(${code})$")
+    string(APPEND problems " exit code ${rc} (expected ${code});")
+  endif()
+  if(NOT EXISTS "${out}/${file}")
+    string(APPEND problems " no ${file};")
+  else()
+    file(READ "${out}/${file}" document)
+    string(JSON actual ERROR_VARIABLE json_error GET "${document}" status)
+    if(json_error OR NOT actual MATCHES "^(${status})$")
+      string(APPEND problems " status '${actual}' ${json_error} (expected ${status});")
+    endif()
   endif()
   if(problems)
     message(SEND_ERROR "${name}:${problems}\n  stdout: ${stdout}\n  stderr: ${stderr}")
     math(EXPR n "${failures} + 1")
     set(failures ${n} PARENT_SCOPE)
   else()
-    string(STRIP "${stderr}" stderr)
-    message(STATUS "${name}: exit 2, ${stderr}")
+    string(STRIP "${stdout}" stdout)
+    message(STATUS "${name}: exit ${rc}, ${stdout}")
   endif()
 endfunction()
 
@@ -49,10 +82,16 @@ if(bad_count LESS 12)
 endif()
 foreach(file IN LISTS bad_files)
   get_filename_component(name "${file}" NAME_WE)
-  expect_bad_input("${name}" "${file}")
+  foreach(command deform plan simulate)
+    expect_bad_input(${command} "${name}" "${file}")
+  endforeach()
 endforeach()
 
-expect_bad_input(missing_file "${WORK}/no_such_scenario.yaml")
+foreach(command deform plan simulate)
+  expect_bad_input(${command} missing_file "${WORK}/no_such_scenario.yaml")
+endforeach()
+# plan needs a goal: a scenario without one is bad input for plan (and fine for deform).
+expect_bad_input(plan no_goal "${SOURCE}/data/unicycle.yaml")
 
 # A bad command line is bad input as well.
 execute_process(COMMAND "${PATHDEFORM}" deform --no-such-flag
@@ -85,6 +124,28 @@ else()
     message(STATUS "endpoint_collision: exit 1, status ${status}")
   endif()
 endif()
+
+# plan: a good fixture on a real map (with the figures), and a start in an occupied cell.
+expect_run(plan_depot 0 "${WORK}/plan_depot" result.json planned
+  plan "${SOURCE}/data/plan_depot.yaml")
+if(NOT EXISTS "${WORK}/plan_depot/workspace.png")
+  message(SEND_ERROR "plan_depot: no workspace.png")
+  math(EXPR failures "${failures} + 1")
+endif()
+expect_run(plan_start_occupied 1 "${WORK}/plan_start_occupied" result.json start_invalid
+  plan "${SOURCE}/data/plan_start_occupied.yaml" --no-figures)
+# deform and simulate plan first; a failed plan is a status of the run (exit 1).
+expect_run(deform_planned 0 "${WORK}/deform_planned" result.json collision_free
+  deform "${SOURCE}/data/plan_depot.yaml" --no-figures)
+expect_run(simulate_start_occupied 1 "${WORK}/simulate_start_occupied" trace.json start_invalid
+  simulate "${SOURCE}/data/plan_start_occupied.yaml" --no-figures)
+# simulate: a tiny closed loop writes trace.json (its outcome is test_sim.cpp's business).
+expect_run(simulate_tiny "0|1" "${WORK}/simulate_tiny" trace.json
+  "goal_reached|stopped_blocked|timeout|collision" simulate "${SOURCE}/data/simulate_tiny.yaml"
+  --quiet)
+# demo --static: the offline deformation of the demo corridor.
+expect_run(demo_static 0 "${WORK}/demo_static" result.json collision_free demo --static
+  --no-figures)
 
 if(failures GREATER 0)
   message(FATAL_ERROR "cli_bad_input: ${failures} check(s) failed")

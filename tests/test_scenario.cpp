@@ -121,6 +121,7 @@ TEST(Scenario, ParsesTheCarExampleAndReversesAClockwiseBody) {
   EXPECT_TRUE(std::find(body.begin(), body.end(), Vec2(0.455, -0.155)) != body.end());
   EXPECT_DOUBLE_EQ(s.settings.time_budget, 5.0);
   EXPECT_FALSE(s.settings.decoupled_correction);
+  EXPECT_EQ(s.settings.tangential_gradient, TangentialGradient::Keep);
   EXPECT_LE(s.initial_path.step(), 0.02 + 1e-12);
 }
 
@@ -340,6 +341,8 @@ TEST(Scenario, NamesTheFieldOfEveryError) {
        "deformation.time_budget: must be positive"},
       {trailer + p4 + "deformation: {decoupled_correction: \"true\"}\n",
        "deformation.decoupled_correction: expected true or false"},
+      {trailer + p4 + "deformation: {tangential_gradient: drop}\n",
+       "deformation.tangential_gradient: unknown mode \"drop\""},
       {trailer + p4 + "deformation: {speed: 3}\n", "deformation.speed: unknown key"},
       {trailer + p4 + "deformation: [1, 2]\n", "deformation: expected a mapping (got a sequence)"},
       {trailer + p4 + "name: [a]\n", "name: expected a string (got a sequence)"},
@@ -475,18 +478,336 @@ TEST(Scenario, NeverThrowsAnythingButScenarioError) {
 TEST(Scenario, DemoParses) {
   const Scenario s = parseScenario(demoScenarioText(), "demo");
   EXPECT_EQ(s.name, "demo");
+  EXPECT_EQ(s.source, "demo");
   EXPECT_EQ(s.model->name(), "trailer");
   EXPECT_EQ(s.bodies.size(), 2u);
   EXPECT_NEAR(s.initial_path.length(), 12.0, 1e-12);
   EXPECT_NEAR(s.initial_path.back()(0), 12.0, 1e-9);
-  EXPECT_GE(s.polygons.size(), 4u);  // two walls and furniture
-  // The endpoints must be clear of the furniture and walls, or no deformation can succeed.
+  EXPECT_EQ(s.polygons.size(), 2u);         // the walls: the known map
+  EXPECT_GE(s.world_obstacles.size(), 3u);  // the furniture: only the laser sees it
+  EXPECT_EQ(s.sensor.frame, 0);
+  EXPECT_EQ(s.sensor.beams, 181);
+  EXPECT_DOUBLE_EQ(s.sensor.mount.origin.x(), 0.4);
+  EXPECT_DOUBLE_EQ(s.sensor.range, 6.0);
+  EXPECT_DOUBLE_EQ(s.simulation.speed, 0.5);
+  // With the furniture known, the endpoints must be clear and the straight path collide, or
+  // neither the offline nor the reactive deformation has anything to show.
+  std::vector<Vec2> all = s.obstaclePoints();
+  for (const auto& polygon : s.world_obstacles) {
+    const auto boundary = sampleBoundary(polygon, s.polygon_spacing);
+    all.insert(all.end(), boundary.begin(), boundary.end());
+  }
   const Deformer deformer(*s.model, s.bodies, s.settings);
-  const ObstaclePoints obstacles(s.obstaclePoints());
-  EXPECT_GT(deformer.clearance(s.initial_path.front(), obstacles), s.settings.clearance);
-  EXPECT_GT(deformer.clearance(s.initial_path.back(), obstacles), s.settings.clearance);
-  // ... while the straight path collides.
-  EXPECT_GT(deformer.collidingSamples(s.initial_path, obstacles), 0);
+  const ObstaclePoints known(s.obstaclePoints()), everything(all);
+  EXPECT_GT(deformer.clearance(s.initial_path.front(), everything), s.settings.clearance);
+  EXPECT_GT(deformer.clearance(s.initial_path.back(), everything), s.settings.clearance);
+  EXPECT_GT(deformer.collidingSamples(s.initial_path, everything), 0);
+  EXPECT_EQ(deformer.collidingSamples(s.initial_path, known), 0);  // the map alone is clear
+}
+
+// --- maps, planning and simulation keys --------------------------------------------------------
+
+const fs::path kShared = fs::path(PATHDEFORM_SHARED_DIR);
+
+TEST(Scenario, MapPathIsRelativeToTheScenarioFile) {
+  const Scenario s = loadScenario((kData / "plan_depot.yaml").string());
+  EXPECT_EQ(s.source, (kData / "plan_depot.yaml").string());
+  ASSERT_TRUE(s.map);
+  EXPECT_EQ(s.map->width(), 604);
+  EXPECT_EQ(s.map->height(), 307);
+  EXPECT_TRUE(fs::equivalent(s.map_file, kShared / "data/maps/nav2_depot/depot.yaml"));
+  EXPECT_TRUE(s.unknown_is_occupied);
+  // parseScenario resolves against the directory of `source` as well.
+  const Scenario t =
+      parseScenario(readText(kData / "plan_depot.yaml"), (kData / "elsewhere.yaml").string());
+  EXPECT_TRUE(fs::equivalent(t.map_file, s.map_file));
+}
+
+TEST(Scenario, GoalWithoutSegmentsNeedsPlanning) {
+  const Scenario s = loadScenario((kData / "plan_depot.yaml").string());
+  EXPECT_TRUE(s.needsPlanning());
+  EXPECT_EQ(s.initial_path.sampleCount(), 0);
+  ASSERT_TRUE(s.start);
+  ASSERT_TRUE(s.goal);
+  EXPECT_EQ(*s.start, Eigen::Vector3d(2.0, 2.0, 0.0));
+  EXPECT_EQ(*s.goal, Eigen::Vector3d(10.0, 2.5, 0.0));
+  EXPECT_DOUBLE_EQ(s.planner.time_limit, 2.0);
+  EXPECT_DOUBLE_EQ(s.planner.turning_radius, 0.5);
+  EXPECT_TRUE(s.planner.reverse);
+  EXPECT_EQ(s.planner.seed, 7u);
+  // Defaults that follow other keys: the clearance of deformation, the step of path.
+  EXPECT_DOUBLE_EQ(s.planner.clearance, s.settings.clearance);
+  EXPECT_DOUBLE_EQ(s.planner.step, 0.05);
+  const Scenario t = parseScenario(R"(
+robot: {model: unicycle}
+path: {start: [0, 0, 0], goal: [4, 1, 0], planner: {clearance: 0.2, step: 0.1}}
+deformation: {clearance: 0.08}
+)");
+  EXPECT_DOUBLE_EQ(t.planner.clearance, 0.2);
+  EXPECT_DOUBLE_EQ(t.planner.step, 0.1);
+  const Scenario u = parseScenario(R"(
+robot: {model: unicycle}
+path: {start: [0, 0, 0], goal: [4, 1, 0]}
+deformation: {clearance: 0.08}
+)");
+  EXPECT_DOUBLE_EQ(u.planner.clearance, 0.08);
+  EXPECT_DOUBLE_EQ(u.planner.step, 0.04);
+}
+
+TEST(Scenario, GoalWithSegmentsIsInformative) {
+  const Scenario s = parseScenario(R"(
+robot: {model: unicycle}
+path: {start: [0, 0, 0], goal: [4, 0, 0], segments: [{inputs: [1, 0], length: 4}]}
+)");
+  EXPECT_FALSE(s.needsPlanning());
+  EXPECT_GT(s.initial_path.sampleCount(), 2);
+  ASSERT_TRUE(s.goal);
+  const Scenario t = parseScenario(R"(
+robot: {model: unicycle}
+path: {goal: [1, 0, 0], samples: [[0, 0, 0], [1, 0, 0]]}
+)");
+  EXPECT_FALSE(t.needsPlanning());
+  EXPECT_FALSE(t.start);
+}
+
+TEST(Scenario, MapUnknownAndObstaclePointsIncludeTheMap) {
+  const std::string text = readText(kData / "plan_depot.yaml");
+  const std::string source = (kData / "x.yaml").string();
+  const Scenario occupied = parseScenario(text, source);
+  const Scenario free =
+      parseScenario(text + "map_unknown: free\nobstacles: {points: [[1, 1]]}\n", source);
+  EXPECT_FALSE(free.unknown_is_occupied);
+  EXPECT_EQ(occupied.obstaclePoints().size(), occupied.map->boundaryPoints(true).size());
+  const auto points = free.obstaclePoints();
+  ASSERT_EQ(points.size(), 1 + free.map->boundaryPoints(false).size());
+  EXPECT_EQ(points.front(), Vec2(1, 1));
+}
+
+TEST(Scenario, ReversedPathIsDrivenBackward) {
+  const std::string segments =
+      "robot: {model: trailer}\npath: {start: [1, 2, 0.5, 0], segments: [{inputs: [1, 0.2], "
+      "length: 3}]";
+  const Scenario forward = parseScenario(segments + "}\n");
+  const Scenario backward = parseScenario(segments + ", reversed: true}\n");
+  ASSERT_EQ(backward.initial_path.sampleCount(), forward.initial_path.sampleCount());
+  EXPECT_EQ(backward.initial_path.samples(), forward.initial_path.reversed().samples());
+  EXPECT_TRUE(
+      backward.initial_path.back().isApprox(Eigen::Vector4d(1, 2, 0.5, 0)));  // arrives at start
+  EXPECT_TRUE(backward.initial_path.front().isApprox(forward.initial_path.back()));
+  // Driven backward: the recovered speed is negative.
+  Mat u;
+  recoverInputs(*backward.model, backward.initial_path, u);
+  EXPECT_LT(u.row(0).maxCoeff(), 0.0);
+}
+
+TEST(Scenario, ParsesTheSimulationKeys) {
+  const Scenario s = parseScenario(minimalWith(R"(
+world:
+  obstacles: [[[2, -0.2], [2.4, -0.2], [2.4, 0.2], [2, 0.2]], [[5, 1], [6, 1], [5.5, 2]]]
+sensor: {body: trailer, pose: [-1.3, 0.0, 3.14159], fov: 3.0, beams: 91, range: 7.5, noise: 0.02, rate: 12.5}
+localization_error: [0.05, -0.03, 0.02]
+localization_drift: [0.01, 0.0, -0.001]
+simulation: {dt: 0.05, timeout: 60, speed: 0.4, seed: 9, goal_tolerance: 0.2, blocked_timeout: 3, stop_margin: 0.1, slow_down: 0.8}
+reactive: {half_width: 2.0, stop_distance: 0.8, min_length: 1.0, iterations_per_cycle: 30, memory: 5, point_spacing: 0.04}
+follower: {horizon: 4, lqr_step: 0.05, position_weight: 10, angle_weight: 3, input_weight: 2, turn_rate: 0.8, max_speed_factor: 1.5, max_rate: 1.5}
+)"));
+  ASSERT_EQ(s.world_obstacles.size(), 2u);
+  EXPECT_EQ(s.world_obstacles[1].size(), 3u);
+  EXPECT_TRUE(s.obstaclePoints().empty());  // the world is not what the plan knows
+  EXPECT_EQ(s.sensor.frame, 1);
+  EXPECT_DOUBLE_EQ(s.sensor.mount.origin.x(), -1.3);
+  EXPECT_DOUBLE_EQ(s.sensor.mount.heading, 3.14159);
+  EXPECT_DOUBLE_EQ(s.sensor.fov, 3.0);
+  EXPECT_EQ(s.sensor.beams, 91);
+  EXPECT_DOUBLE_EQ(s.sensor.range, 7.5);
+  EXPECT_DOUBLE_EQ(s.sensor.noise, 0.02);
+  EXPECT_DOUBLE_EQ(s.sensor.rate, 12.5);
+  EXPECT_EQ(s.localization.offset, Eigen::Vector3d(0.05, -0.03, 0.02));
+  EXPECT_EQ(s.localization.drift, Eigen::Vector3d(0.01, 0.0, -0.001));
+  const auto& sim = s.simulation;
+  EXPECT_DOUBLE_EQ(sim.dt, 0.05);
+  EXPECT_DOUBLE_EQ(sim.timeout, 60);
+  EXPECT_DOUBLE_EQ(sim.speed, 0.4);
+  EXPECT_EQ(sim.seed, 9u);
+  EXPECT_DOUBLE_EQ(sim.goal_tolerance, 0.2);
+  EXPECT_DOUBLE_EQ(sim.blocked_timeout, 3);
+  EXPECT_DOUBLE_EQ(sim.stop_margin, 0.1);
+  EXPECT_DOUBLE_EQ(sim.slow_down, 0.8);
+  const auto& r = s.reactive;
+  EXPECT_DOUBLE_EQ(r.half_width, 2.0);
+  EXPECT_DOUBLE_EQ(r.stop_distance, 0.8);
+  EXPECT_DOUBLE_EQ(r.min_length, 1.0);
+  EXPECT_EQ(r.iterations_per_cycle, 30);
+  EXPECT_DOUBLE_EQ(r.memory, 5);
+  EXPECT_DOUBLE_EQ(r.point_spacing, 0.04);
+  const auto& f = s.follower;
+  EXPECT_DOUBLE_EQ(f.horizon, 4);
+  EXPECT_DOUBLE_EQ(f.lqr_step, 0.05);
+  EXPECT_DOUBLE_EQ(f.position_weight, 10);
+  EXPECT_DOUBLE_EQ(f.angle_weight, 3);
+  EXPECT_DOUBLE_EQ(f.input_weight, 2);
+  EXPECT_DOUBLE_EQ(f.turn_rate, 0.8);
+  EXPECT_DOUBLE_EQ(f.max_speed_factor, 1.5);
+  EXPECT_DOUBLE_EQ(f.max_rate, 1.5);
+}
+
+TEST(Scenario, SimulationKeysDefaultToTheSettingsDefaults) {
+  const Scenario s = parseScenario(kMinimalTrailer);
+  const sim::LaserSettings laser;
+  const sim::SimulationSettings sim;
+  const sim::ReactiveSettings reactive;
+  const sim::FollowerSettings follower;
+  EXPECT_EQ(s.sensor.frame, laser.frame);
+  EXPECT_EQ(s.sensor.beams, laser.beams);
+  EXPECT_DOUBLE_EQ(s.sensor.range, laser.range);
+  EXPECT_DOUBLE_EQ(s.simulation.dt, sim.dt);
+  EXPECT_DOUBLE_EQ(s.simulation.timeout, sim.timeout);
+  EXPECT_DOUBLE_EQ(s.reactive.half_width, reactive.half_width);
+  EXPECT_DOUBLE_EQ(s.follower.horizon, follower.horizon);
+  EXPECT_TRUE(s.localization.offset.isZero());
+  EXPECT_TRUE(s.world_obstacles.empty());
+  EXPECT_FALSE(s.map);
+  EXPECT_FALSE(s.goal);
+  EXPECT_FALSE(s.needsPlanning());
+  // 2 pi written with five decimals is a full turn.
+  EXPECT_DOUBLE_EQ(parseScenario(minimalWith("sensor: {fov: 6.28319}\n")).sensor.fov,
+                   2 * std::numbers::pi);
+}
+
+TEST(Scenario, NamesTheFieldOfEveryNewError) {
+  const std::string uni = "robot: {model: unicycle}\n";
+  const std::string p3 = "path: {start: [0, 0, 0], segments: [{inputs: [1, 0], length: 2}]}\n";
+  const std::string goal = "path: {start: [0, 0, 0], goal: [5, 0, 0]";
+  const std::string depot = "map: " + (kShared / "data/maps/nav2_depot/depot.yaml").string() + "\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      // map
+      {uni + goal + "}\nmap: [a]\n", "map: expected a string (got a sequence)"},
+      {uni + goal + "}\nmap: ''\n", "map: must not be empty"},
+      {uni + goal + "}\nmap: /no/such/map.yaml\n", "map: /no/such/map.yaml"},
+      {uni + goal + "}\nmap_unknown: free\n", "map_unknown: only allowed with map"},
+      {uni + goal + "}\n" + depot + "map_unknown: 1\n", "map_unknown: unknown value \"1\""},
+      // path.goal, path.planner, path.reversed
+      {uni + "path: {start: [0, 0, 0], goal: [1, 2]}\n",
+       "path.goal: expected 3 numbers for model unicycle (got 2)"},
+      {uni + "path: {start: [0, 0, 0], goal: 5}\n", "path.goal: expected a sequence of 3 numbers"},
+      {uni + "path: {start: [0, 0, 0], goal: [1, 2, .nan]}\n", "path.goal[2]: not a finite number"},
+      {uni + "path: {goal: [1, 2, 0]}\n", "path.start: missing required key"},
+      {uni + "path: {start: [0, 0, 0]}\n",
+       "path.segments: missing required key (or give path.samples or path.goal)"},
+      {uni + goal + ", length: 3}\n", "path.length: only allowed with path.samples"},
+      {uni + p3.substr(0, p3.size() - 2) + ", planner: {}}\n",
+       "path.planner: only allowed with path.goal"},
+      {uni + goal + ", planner: [1]}\n", "path.planner: expected a mapping"},
+      {uni + goal + ", planner: {time_limit: 0}}\n",
+       "path.planner.time_limit: must be positive (got 0)"},
+      {uni + goal + ", planner: {turning_radius: -1}}\n",
+       "path.planner.turning_radius: must be positive"},
+      {uni + goal + ", planner: {reverse: 1}}\n", "path.planner.reverse: expected true or false"},
+      {uni + goal + ", planner: {clearance: -0.1}}\n",
+       "path.planner.clearance: must be non-negative"},
+      {uni + goal + ", planner: {step: 0}}\n", "path.planner.step: must be positive"},
+      {uni + goal + ", planner: {seed: 1.5}}\n", "path.planner.seed: expected an integer"},
+      {uni + goal + ", planner: {seed: -1}}\n", "path.planner.seed: must be an integer in [0, "},
+      {uni + goal + ", planner: {speed: 1}}\n", "path.planner.speed: unknown key"},
+      {uni + goal + ", reversed: true}\n", "path.reversed: only allowed with path.segments"},
+      {uni + "path: {start: [0, 0, 0], goal: [5, 0, 0], segments: [{inputs: [1, 0], length: 2}], "
+             "reversed: true}\n",
+       "path.reversed: not allowed with path.goal"},
+      {uni + "path: {samples: [[0, 0, 0], [1, 0, 0]], reversed: true}\n",
+       "path.reversed: only allowed with path.segments"},
+      {uni + "path: {start: [0, 0, 0], segments: [{inputs: [1, 0], length: 2}], reversed: 1}\n",
+       "path.reversed: expected true or false"},
+      // world
+      {uni + p3 + "world: [1]\n", "world: expected a mapping (got a sequence)"},
+      {uni + p3 + "world: {obstacles: 1}\n", "world.obstacles: expected a sequence"},
+      {uni + p3 + "world: {obstacles: [[[0, 0], [1, 0]]]}\n",
+       "world.obstacles[0]: needs at least 3 vertices (got 2)"},
+      {uni + p3 + "world: {obstacles: [[[0, 0], [3, 1], [3, 0], [0, 2]]]}\n",
+       "world.obstacles[0]: not a simple polygon"},
+      {uni + p3 + "world: {obstacles: [[[0, 0], [1, 0], [2, 0]]]}\n",
+       "world.obstacles[0]: zero area"},
+      {uni + p3 + "world: {obstacles: [[[0, 0], [1, 0], [1, x]]]}\n",
+       "world.obstacles[0][2][1]: expected a number"},
+      // sensor
+      {uni + p3 + "sensor: {body: trailer}\n",
+       "sensor.body: unknown body \"trailer\" for model unicycle (bodies: robot)"},
+      {uni + p3 + "sensor: {body: [robot]}\n", "sensor.body: expected a string"},
+      {uni + p3 + "sensor: {pose: [0, 0]}\n",
+       "sensor.pose: expected 3 numbers [x, y, yaw] (got 2)"},
+      {uni + p3 + "sensor: {fov: 0}\n", "sensor.fov: must be in (0, 2 pi] (got 0)"},
+      {uni + p3 + "sensor: {fov: 7}\n", "sensor.fov: must be in (0, 2 pi] (got 7)"},
+      {uni + p3 + "sensor: {beams: 0}\n",
+       "sensor.beams: must be an integer in [1, 100000] (got 0)"},
+      {uni + p3 + "sensor: {beams: 10.5}\n", "sensor.beams: expected an integer (got 10.5)"},
+      {uni + p3 + "sensor: {beams: 1e6}\n", "sensor.beams: must be an integer in [1, 100000]"},
+      {uni + p3 + "sensor: {range: 0}\n", "sensor.range: must be positive (got 0)"},
+      {uni + p3 + "sensor: {noise: -0.01}\n", "sensor.noise: must be non-negative (got -0.01)"},
+      {uni + p3 + "sensor: {rate: 0}\n", "sensor.rate: must be positive (got 0)"},
+      {uni + p3 + "sensor: {rate: \"10\"}\n", "sensor.rate: expected a number (got \"10\")"},
+      {uni + p3 + "sensor: {frame: robot}\n", "sensor.frame: unknown key"},
+      // localization
+      {uni + p3 + "localization_error: [0.1, 0]\n",
+       "localization_error: expected 3 numbers [dx, dy, dtheta] (got 2)"},
+      {uni + p3 + "localization_error: 0.1\n", "localization_error: expected a sequence of 3"},
+      {uni + p3 + "localization_drift: [0, 0, .inf]\n",
+       "localization_drift[2]: not a finite number"},
+      // simulation
+      {uni + p3 + "simulation: {dt: 0}\n", "simulation.dt: must be positive (got 0)"},
+      {uni + p3 + "simulation: {timeout: -1}\n", "simulation.timeout: must be positive"},
+      {uni + p3 + "simulation: {speed: 0}\n", "simulation.speed: must be positive"},
+      {uni + p3 + "simulation: {seed: 0.5}\n", "simulation.seed: expected an integer"},
+      {uni + p3 + "simulation: {goal_tolerance: 0}\n",
+       "simulation.goal_tolerance: must be positive"},
+      {uni + p3 + "simulation: {blocked_timeout: 0}\n",
+       "simulation.blocked_timeout: must be positive"},
+      {uni + p3 + "simulation: {stop_margin: -1}\n",
+       "simulation.stop_margin: must be non-negative"},
+      {uni + p3 + "simulation: {dt: 2, timeout: 1}\n",
+       "simulation.dt: must not exceed simulation.timeout"},
+      {uni + p3 + "simulation: {dt: 1e-6, timeout: 100}\n", "simulation.dt: too many steps"},
+      {uni + p3 + "simulation: {rate: 1}\n", "simulation.rate: unknown key"},
+      {uni + p3 + "simulation: 1\n", "simulation: expected a mapping"},
+      // reactive
+      {uni + p3 + "reactive: {half_width: 0}\n", "reactive.half_width: must be positive"},
+      {uni + p3 + "reactive: {stop_distance: -1}\n",
+       "reactive.stop_distance: must be non-negative"},
+      {uni + p3 + "reactive: {iterations_per_cycle: 0}\n",
+       "reactive.iterations_per_cycle: must be an integer in [1, "},
+      {uni + p3 + "reactive: {iterations_per_cycle: 2.5}\n",
+       "reactive.iterations_per_cycle: expected an integer"},
+      {uni + p3 + "reactive: {memory: -1}\n", "reactive.memory: must be non-negative"},
+      {uni + p3 + "reactive: {point_spacing: 0}\n", "reactive.point_spacing: must be positive"},
+      {uni + p3 + "reactive: {width: 1}\n", "reactive.width: unknown key"},
+      // follower
+      {uni + p3 + "follower: {horizon: 0}\n", "follower.horizon: must be positive"},
+      {uni + p3 + "follower: {position_weight: -1}\n",
+       "follower.position_weight: must be positive"},
+      {uni + p3 + "follower: {angle_weight: 0}\n", "follower.angle_weight: must be positive"},
+      {uni + p3 + "follower: {input_weight: abc}\n", "follower.input_weight: expected a number"},
+      {uni + p3 + "follower: {max_speed_factor: 0.5}\n",
+       "follower.max_speed_factor: must be at least 1"},
+      {uni + p3 + "follower: {horizon: 1, lqr_step: 2}\n",
+       "follower.lqr_step: must not exceed follower.horizon"},
+      {uni + p3 + "follower: {speed: 1}\n", "follower.speed: unknown key"},
+  };
+  for (const auto& [text, expect] : cases) {
+    const std::string message = errorOf(text);
+    EXPECT_NE(message.find(expect), std::string::npos)
+        << "text:\n"
+        << text << "message: \"" << message << "\"\nexpected to contain: \"" << expect << "\"";
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
+}
+
+TEST(Scenario, MissingMapFileIsAScenarioErrorNamingTheKey) {
+  try {
+    loadScenario((kData / "bad" / "map_missing.yaml").string());
+    FAIL() << "no error";
+  } catch (const ScenarioError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind("map: ", 0), 0u) << message;
+    EXPECT_NE(message.find("no_such_map.yaml"), std::string::npos) << message;
+  }
 }
 
 }  // namespace

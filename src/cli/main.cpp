@@ -1,9 +1,13 @@
-// pathdeform: deform a scenario's path and write result.json and figures.
+// pathdeform: plan, deform and simulate scenarios; write result.json / trace.json and figures.
 //
-// Exit codes: 0 collision-free, 1 the run ended otherwise (result.json written), 2 bad input
-// (nothing written), 3 internal error.
+// Exit codes: 0 success (planned, collision-free, goal reached), 1 the run ended otherwise
+// (the JSON file is written with that status), 2 bad input (nothing written), 3 internal error.
+
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,8 +17,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "pathdeform/app/run.hpp"
 #include "pathdeform/io/result.hpp"
 #include "pathdeform/io/scenario.hpp"
+#include "pathdeform/io/trace.hpp"
 #include "pathdeform/record.hpp"
 #include "pathdeform/render/figures.hpp"
 
@@ -25,21 +31,23 @@
 namespace {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 using pathdeform::io::Scenario;
 
-constexpr int kExitCollisionFree = 0;
+constexpr int kExitSuccess = 0;
 constexpr int kExitOtherStatus = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 3;
 
 constexpr const char* kFooter =
     "Exit codes:\n"
-    "  0  the deformed path is collision-free\n"
-    "  1  the run ended otherwise (max_iterations, stalled, endpoint_in_collision, ...);\n"
-    "     result.json is written with that status\n"
+    "  0  success: deform: the path is collision-free; plan: a path was planned;\n"
+    "     simulate, demo: the goal was reached\n"
+    "  1  the run ended otherwise (max_iterations, no_path, stopped_blocked, ...);\n"
+    "     result.json or trace.json is written with that status\n"
     "  2  bad input (scenario file, command line); nothing is written\n"
     "  3  internal error, or the output could not be written\n"
-    "Scenario and result formats: docs/scenario.md.";
+    "Scenario and output formats: docs/scenario.md.";
 
 /// Bad input that is not in the scenario (an unusable --out), exit code 2.
 class InputError : public std::runtime_error {
@@ -52,21 +60,29 @@ struct RunOptions {
   int snapshots = 6;
   bool no_figures = false;
   bool quiet = false;
+  bool static_demo = false;
 };
 
-void addRunOptions(CLI::App& command, RunOptions& options, bool out_required) {
+void addOutOption(CLI::App& command, RunOptions& options, bool out_required) {
   auto* out = command.add_option("--out,-o", options.out, "Output directory (created if needed)");
   if (out_required)
     out->required();
   else
     out->capture_default_str();
+}
+
+void addCommonFlags(CLI::App& command, RunOptions& options, const char* figures_help) {
+  command.add_flag("--no-figures", options.no_figures, figures_help);
+  command.add_flag("--quiet,-q", options.quiet,
+                   "No summary line on stdout and no progress on stderr (errors still go to "
+                   "stderr)");
+  command.footer(kFooter);
+}
+
+void addSnapshotsOption(CLI::App& command, RunOptions& options) {
   command.add_option("--snapshots", options.snapshots, "Intermediate paths kept for the figures")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
-  command.add_flag("--no-figures", options.no_figures, "Write result.json only");
-  command.add_flag("--quiet,-q", options.quiet,
-                   "No summary line on stdout (errors still go to stderr)");
-  command.footer(kFooter);
 }
 
 std::string formatGeneral(double value) {
@@ -78,6 +94,15 @@ std::string formatGeneral(double value) {
 std::string formatTime(double seconds) {
   if (seconds < 1.0) return formatGeneral(seconds * 1e3) + " ms";
   return formatGeneral(seconds) + " s";
+}
+
+std::string formatClearance(double value) {
+  return std::isfinite(value) ? formatGeneral(value) + " m"
+                              : std::string("n/a (no obstacle in range)");
+}
+
+std::string dumpJson(const json& document) {
+  return document.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 /// Writes text to `file` through a temporary file in the same directory, so that a reader
@@ -98,43 +123,222 @@ void writeAtomically(const fs::path& file, const std::string& text) {
   }
 }
 
-int run(const Scenario& scenario, const RunOptions& options) {
-  const fs::path dir = options.out;
+fs::path makeOutputDirectory(const std::string& out) {
+  const fs::path dir = out;
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
-    throw InputError(options.out + ": cannot create output directory" +
+    throw InputError(out + ": cannot create output directory" +
                      (ec ? " (" + ec.message() + ")" : std::string()));
+  return dir;
+}
 
-  pathdeform::Deformer deformer(*scenario.model, scenario.bodies, scenario.settings);
-  const pathdeform::ObstaclePoints obstacles(scenario.obstaclePoints());
-  const pathdeform::DeformationRecord record =
-      pathdeform::recordDeformation(deformer, scenario.initial_path, obstacles, options.snapshots);
+Scenario loadScenarioFile(const std::string& file) {
+  try {
+    return pathdeform::io::loadScenario(file);
+  } catch (const pathdeform::io::ScenarioError& e) {
+    // Field errors ("path.step: ...") do not name the file; file errors already do.
+    const std::string message = e.what();
+    if (message.rfind(file + ": ", 0) == 0) throw;
+    throw pathdeform::io::ScenarioError(file + ": " + message);
+  }
+}
 
+void reportPlanFailure(const pathdeform::planning::PlanResult& plan, const RunOptions& options) {
+  if (options.quiet || plan.message.empty()) return;
+  std::cerr << "pathdeform: " << pathdeform::planning::to_string(plan.status) << ": "
+            << plan.message << std::endl;
+}
+
+// --- deform --------------------------------------------------------------------------------
+
+int runDeform(Scenario& scenario, const RunOptions& options) {
+  const fs::path dir = makeOutputDirectory(options.out);
   const fs::path result_file = dir / "result.json";
-  writeAtomically(result_file,
-                  pathdeform::io::resultJson(scenario, record)
-                          .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
-                      "\n");
+  const pathdeform::app::DeformOutcome outcome =
+      pathdeform::app::deformScenario(scenario, options.snapshots);
+
+  if (!outcome.planned_ok()) {  // nothing to deform: result.json is the plan's
+    json document = pathdeform::io::planJson(scenario, *outcome.plan);
+    document["planning"] = pathdeform::io::planningJson(scenario, *outcome.plan);
+    writeAtomically(result_file, dumpJson(document));
+    if (!options.quiet)
+      std::cout << "planning failed: " << pathdeform::planning::to_string(outcome.plan->status)
+                << " after " << formatTime(outcome.plan->planning_time) << " -> "
+                << result_file.string() << std::endl;
+    reportPlanFailure(*outcome.plan, options);
+    return kExitOtherStatus;
+  }
+
+  const pathdeform::DeformationRecord& record = outcome.record;
+  json document = pathdeform::io::resultJson(scenario, record);
+  if (outcome.plan) document["planning"] = pathdeform::io::planningJson(scenario, *outcome.plan);
+  writeAtomically(result_file, dumpJson(document));
   if (!options.no_figures) pathdeform::render::writeFigures(scenario, record, dir.string());
 
   const auto status = record.result.status;
   if (!options.quiet) {
     const auto& m = record.metrics;
     const int iterations = record.result.iterations;
-    std::cout << pathdeform::to_string(status) << " after " << iterations
+    std::cout << (outcome.plan ? "planned in " + formatTime(outcome.plan->planning_time) + ", "
+                               : std::string())
+              << pathdeform::to_string(status) << " after " << iterations
               << (iterations == 1 ? " iteration" : " iterations") << " in "
               << formatTime(record.compute_time) << "; min clearance "
-              << (std::isfinite(m.min_clearance) ? formatGeneral(m.min_clearance) + " m"
-                                                 : std::string("n/a (no obstacle in range)"))
-              << "; endpoint error " << formatGeneral(m.endpoint_error) << "; max |u_perp| "
+              << formatClearance(m.min_clearance) << "; endpoint error "
+              << formatGeneral(m.endpoint_error) << "; max |u_perp| "
               << formatGeneral(m.max_nonholonomic_deviation) << " -> " << result_file.string()
               << std::endl;
     if (status != pathdeform::Status::CollisionFree && !record.result.message.empty())
       std::cerr << "pathdeform: " << pathdeform::to_string(status) << ": " << record.result.message
                 << std::endl;
   }
-  return status == pathdeform::Status::CollisionFree ? kExitCollisionFree : kExitOtherStatus;
+  return status == pathdeform::Status::CollisionFree ? kExitSuccess : kExitOtherStatus;
+}
+
+// --- plan ----------------------------------------------------------------------------------
+
+int runPlan(Scenario& scenario, const RunOptions& options) {
+  if (!scenario.goal)
+    throw pathdeform::io::ScenarioError(scenario.source +
+                                        ": path.goal: missing required key (plan needs a goal)");
+  const fs::path dir = makeOutputDirectory(options.out);
+  const fs::path result_file = dir / "result.json";
+  const pathdeform::planning::PlanResult plan = pathdeform::app::planScenario(scenario);
+  writeAtomically(result_file, dumpJson(pathdeform::io::planJson(scenario, plan)));
+
+  const bool planned = plan.status == pathdeform::planning::PlanStatus::Planned;
+  if (planned && !options.no_figures) {
+    // The figures of a deformation whose initial and final paths are the plan.
+    pathdeform::DeformationRecord record;
+    record.initial = plan.path;
+    record.final = plan.path;
+    record.result.status = pathdeform::Status::CollisionFree;
+    record.snapshots = {{0, plan.path}};
+    record.metrics.min_clearance = plan.min_clearance;
+    record.compute_time = plan.planning_time;
+    scenario.initial_path = plan.path;
+    for (const std::string& file :
+         pathdeform::render::writeFigures(scenario, record, dir.string())) {
+      // A plan has no iterations: its convergence figure would be empty.
+      if (fs::path(file).stem() == "convergence") {
+        std::error_code ec;
+        fs::remove(file, ec);
+      }
+    }
+  }
+  if (!options.quiet) {
+    if (planned)
+      std::cout << "planned in " << formatTime(plan.planning_time) << "; length "
+                << formatGeneral(plan.path.length()) << ", " << plan.segments.size()
+                << (plan.segments.size() == 1 ? " segment" : " segments") << "; min clearance "
+                << formatClearance(plan.min_clearance) << " -> " << result_file.string()
+                << std::endl;
+    else
+      std::cout << pathdeform::planning::to_string(plan.status) << " after "
+                << formatTime(plan.planning_time) << " -> " << result_file.string() << std::endl;
+  }
+  if (!planned) reportPlanFailure(plan, options);
+  return planned ? kExitSuccess : kExitOtherStatus;
+}
+
+// --- simulate ------------------------------------------------------------------------------
+
+/// Progress on stderr: one line rewritten in place on a terminal, else a line every
+/// kLogEvery seconds of simulated time.
+class Progress {
+ public:
+  explicit Progress(bool enabled) : enabled_(enabled), tty_(isatty(fileno(stderr)) != 0) {}
+
+  void operator()(double fraction, double t) {
+    if (!enabled_) return;
+    const int percent = static_cast<int>(std::lround(100.0 * std::clamp(fraction, 0.0, 1.0)));
+    if (tty_) {
+      std::fprintf(stderr, "\rsimulating: %3d%% of the path, t = %.0f s ", percent, t);
+      std::fflush(stderr);
+      line_open_ = true;
+    } else if (t >= next_log_) {
+      std::fprintf(stderr, "simulating: %d%% of the path, t = %.0f s\n", percent, t);
+      next_log_ = t + kLogEvery;
+    }
+  }
+  /// Ends the in-place line before anything else is printed.
+  void finish() {
+    if (line_open_) std::fputc('\n', stderr);
+    line_open_ = false;
+  }
+
+ private:
+  static constexpr double kLogEvery = 20.0;  // [s of simulated time]
+  bool enabled_, tty_;
+  bool line_open_ = false;
+  double next_log_ = 0.0;
+};
+
+int runSimulate(Scenario& scenario, const RunOptions& options) {
+  const fs::path dir = makeOutputDirectory(options.out);
+  const fs::path trace_file = dir / "trace.json";
+  Progress progress(!options.quiet);
+  const auto started = std::chrono::steady_clock::now();
+  const pathdeform::app::SimulateOutcome outcome = pathdeform::app::simulateScenario(
+      scenario, [&progress](double fraction, double t) { progress(fraction, t); });
+  // The closed loop's own compute time: planning has its line in trace.json.
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() -
+      (outcome.plan ? outcome.plan->planning_time : 0.0);
+  progress.finish();
+
+  if (!outcome.planned_ok()) {  // nothing was driven: trace.json says why
+    json document = {
+        {"status", pathdeform::planning::to_string(outcome.plan->status)},
+        {"message", outcome.plan->message},
+        {"model", scenario.model->name()},
+        {"coordinates", scenario.model->coordinateNames()},
+        {"scenario", scenario.name},
+        {"planning", pathdeform::io::planningJson(scenario, *outcome.plan)},
+    };
+    writeAtomically(trace_file, dumpJson(document));
+    if (!options.quiet)
+      std::cout << "planning failed: " << pathdeform::planning::to_string(outcome.plan->status)
+                << " after " << formatTime(outcome.plan->planning_time) << " -> "
+                << trace_file.string() << std::endl;
+    reportPlanFailure(*outcome.plan, options);
+    return kExitOtherStatus;
+  }
+
+  const pathdeform::sim::Trace& trace = outcome.trace;
+  writeAtomically(trace_file, dumpJson(pathdeform::io::traceJson(
+                                  scenario, trace, outcome.plan ? &*outcome.plan : nullptr)));
+  if (!options.no_figures) {
+    pathdeform::render::writeSimulationFigures(scenario, trace, dir.string());
+    pathdeform::render::writeAnimation(scenario, trace, (dir / "animation.html").string());
+  }
+  if (!options.quiet) {
+    const double end = trace.t.empty() ? 0.0 : trace.t.back();
+    const std::size_t events = trace.deformations.size();
+    std::cout << pathdeform::sim::to_string(trace.status) << " in " << formatGeneral(end)
+              << " s (sim), " << formatGeneral(wall) << " s compute; min clearance "
+              << formatClearance(trace.min_clearance) << "; " << events
+              << (events == 1 ? " deformation; " : " deformations; ") << trace.stops
+              << (trace.stops == 1 ? " stop" : " stops") << " -> " << trace_file.string()
+              << std::endl;
+    if (trace.status != pathdeform::sim::SimStatus::GoalReached && !trace.message.empty())
+      std::cerr << "pathdeform: " << pathdeform::sim::to_string(trace.status) << ": "
+                << trace.message << std::endl;
+  }
+  return trace.status == pathdeform::sim::SimStatus::GoalReached ? kExitSuccess : kExitOtherStatus;
+}
+
+// --- demo ----------------------------------------------------------------------------------
+
+int runDemo(const RunOptions& options) {
+  Scenario scenario = pathdeform::io::parseScenario(pathdeform::io::demoScenarioText(), "demo");
+  if (!options.static_demo) return runSimulate(scenario, options);
+  // Offline: the furniture is known in advance, so the whole path is deformed at once.
+  scenario.polygons.insert(scenario.polygons.end(), scenario.world_obstacles.begin(),
+                           scenario.world_obstacles.end());
+  scenario.world_obstacles.clear();
+  return runDeform(scenario, options);
 }
 
 int error(const std::string& message, int code) {
@@ -145,25 +349,52 @@ int error(const std::string& message, int code) {
 int mainImpl(int argc, char** argv) {
   CLI::App app{
       "pathdeform: reactive path deformation for nonholonomic mobile robots\n"
-      "(Lamiraux, Bonnafous, Lefebvre 2004). Deforms a scenario's initial path away from\n"
-      "its obstacles and writes DIR/result.json and figures.",
+      "(Lamiraux, Bonnafous, Lefebvre 2004). Plans a scenario's initial path on its map,\n"
+      "deforms it away from obstacles, or drives it in a simulation where a laser finds the\n"
+      "obstacles the map did not show and the path is deformed on the fly.",
       "pathdeform"};
   app.set_version_flag("--version", std::string("pathdeform ") + PATHDEFORM_VERSION);
   app.require_subcommand(1);
   app.footer(kFooter);
+  std::string scenario_file;
 
   RunOptions deform_options;
-  std::string scenario_file;
-  auto* deform = app.add_subcommand("deform", "Deform the path of a scenario file (YAML or JSON)");
+  auto* deform = app.add_subcommand(
+      "deform", "Deform a scenario's path (planned first when it has only a goal): result.json");
   deform->add_option("scenario", scenario_file, "Scenario file (format: docs/scenario.md)")
       ->required();
-  addRunOptions(*deform, deform_options, true);
+  addOutOption(*deform, deform_options, true);
+  addSnapshotsOption(*deform, deform_options);
+  addCommonFlags(*deform, deform_options, "Write result.json only");
+
+  RunOptions plan_options;
+  auto* plan = app.add_subcommand(
+      "plan", "Plan a scenario's path from path.start to path.goal on its map: result.json");
+  plan->add_option("scenario", scenario_file, "Scenario file with path.goal")->required();
+  addOutOption(*plan, plan_options, true);
+  addCommonFlags(*plan, plan_options, "Write result.json only");
+
+  RunOptions simulate_options;
+  auto* simulate = app.add_subcommand(
+      "simulate",
+      "Drive a scenario in closed loop; a simulated laser finds what the map does not show and "
+      "the path ahead is deformed: trace.json, figures, animation.html");
+  simulate->add_option("scenario", scenario_file, "Scenario file (format: docs/scenario.md)")
+      ->required();
+  addOutOption(*simulate, simulate_options, true);
+  addCommonFlags(*simulate, simulate_options, "Write trace.json only");
 
   RunOptions demo_options;
   demo_options.out = "pathdeform-demo";
   auto* demo = app.add_subcommand(
-      "demo", "Run the built-in demo: Hilare 2 with its trailer in a furnished corridor");
-  addRunOptions(*demo, demo_options, false);
+      "demo",
+      "The built-in demo: Hilare 2 and its trailer in a corridor with furniture not on its map "
+      "(simulate; --static: the offline deformation)");
+  addOutOption(*demo, demo_options, false);
+  demo->add_flag("--static", demo_options.static_demo,
+                 "Offline deformation of the whole path (result.json) instead of the simulation");
+  addSnapshotsOption(*demo, demo_options);
+  addCommonFlags(*demo, demo_options, "Write the JSON file only");
 
   try {
     app.parse(argc, argv);
@@ -174,19 +405,18 @@ int mainImpl(int argc, char** argv) {
   }
 
   if (deform->parsed()) {
-    std::optional<Scenario> scenario;
-    try {
-      scenario = pathdeform::io::loadScenario(scenario_file);
-    } catch (const pathdeform::io::ScenarioError& e) {
-      // Field errors ("path.step: ...") do not name the file; file errors already do.
-      const std::string message = e.what();
-      if (message.rfind(scenario_file + ": ", 0) == 0) throw;
-      throw pathdeform::io::ScenarioError(scenario_file + ": " + message);
-    }
-    return run(*scenario, deform_options);
+    Scenario scenario = loadScenarioFile(scenario_file);
+    return runDeform(scenario, deform_options);
   }
-  return run(pathdeform::io::parseScenario(pathdeform::io::demoScenarioText(), "demo"),
-             demo_options);
+  if (plan->parsed()) {
+    Scenario scenario = loadScenarioFile(scenario_file);
+    return runPlan(scenario, plan_options);
+  }
+  if (simulate->parsed()) {
+    Scenario scenario = loadScenarioFile(scenario_file);
+    return runSimulate(scenario, simulate_options);
+  }
+  return runDemo(demo_options);
 }
 
 }  // namespace

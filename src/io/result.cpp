@@ -28,6 +28,7 @@ nlohmann::json settingsJson(const DeformationSettings& s) {
       {"direction", to_string(s.direction)},
       {"inside", to_string(s.inside)},
       {"decoupled_correction", s.decoupled_correction},
+      {"tangential_gradient", to_string(s.tangential_gradient)},
       {"rank_tolerance", number(s.rank_tolerance)},
       {"bound_d0", number(s.bound_d0)},
       {"bound_d1", number(s.bound_d1)},

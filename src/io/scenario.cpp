@@ -34,6 +34,9 @@ constexpr std::size_t kMaxObstacleVertices = 100'000;  // all obstacle polygons 
 constexpr std::size_t kMaxBodyVertices = 1'000;
 constexpr std::size_t kMaxBodies = 100;
 constexpr std::size_t kMaxFileBytes = std::size_t{256} << 20;
+constexpr int kMaxSeed = std::numeric_limits<int>::max();
+constexpr int kMaxBeams = 100'000;
+constexpr double kMaxSimulationSteps = 1'000'000;  // timeout / dt: the trace keeps every step
 
 [[noreturn]] void fail(const std::string& field, const std::string& reason) {
   throw ScenarioError(field + ": " + reason);
@@ -69,6 +72,13 @@ std::string describe(const YAML::Node& node) {
     default:
       return "nothing";
   }
+}
+
+/// A message from another layer as one line (a MapError names its file: keep it whole).
+std::string oneLineMessage(std::string text) {
+  for (char& c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  return text;
 }
 
 std::string formatNumber(double value) {
@@ -159,6 +169,21 @@ int toInt(const YAML::Node& node, const std::string& field) {
 double toPositive(const YAML::Node& node, const std::string& field) {
   const double value = toNumber(node, field);
   if (!(value > 0.0)) fail(field, "must be positive (got " + node.Scalar() + ")");
+  return value;
+}
+
+double toNonNegative(const YAML::Node& node, const std::string& field) {
+  const double value = toNumber(node, field);
+  if (!(value >= 0.0)) fail(field, "must be non-negative (got " + node.Scalar() + ")");
+  return value;
+}
+
+/// An integer in [lo, hi].
+int toIntIn(const YAML::Node& node, const std::string& field, int lo, int hi) {
+  const int value = toInt(node, field);
+  if (value < lo || value > hi)
+    fail(field, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                    "] (got " + node.Scalar() + ")");
   return value;
 }
 
@@ -430,26 +455,67 @@ void readRobot(const YAML::Node& node, Scenario& scenario) {
 
 // --- path ------------------------------------------------------------------------------------
 
+void readPlanner(const YAML::Node& node, const std::string& path, Scenario& scenario) {
+  const Fields fields(node, path,
+                      {"time_limit", "turning_radius", "reverse", "clearance", "step", "seed"});
+  planning::PlannerSettings& p = scenario.planner;
+  if (const auto v = fields.get("time_limit"))
+    p.time_limit = toPositive(*v, fields.field("time_limit"));
+  if (const auto v = fields.get("turning_radius"))
+    p.turning_radius = toPositive(*v, fields.field("turning_radius"));
+  if (const auto v = fields.get("reverse")) p.reverse = toBool(*v, fields.field("reverse"));
+  if (const auto v = fields.get("clearance"))
+    p.clearance = toNonNegative(*v, fields.field("clearance"));
+  if (const auto v = fields.get("step")) p.step = toPositive(*v, fields.field("step"));
+  if (const auto v = fields.get("seed"))
+    p.seed = static_cast<unsigned>(toIntIn(*v, fields.field("seed"), 0, kMaxSeed));
+}
+
 void readPath(const YAML::Node& node, Scenario& scenario) {
   const KinematicModel& model = *scenario.model;
   const int n = model.n(), k = model.k();
   const std::string n_note = " for model " + model.name();
-  const Fields fields(node, "path", {"start", "segments", "samples", "length", "step"});
+  const Fields fields(
+      node, "path",
+      {"start", "segments", "samples", "length", "step", "goal", "planner", "reversed"});
   const bool has_segments = fields.has("segments"), has_samples = fields.has("samples");
+  const bool has_goal = fields.has("goal");
   if (has_segments && has_samples)
     fail(fields.field("samples"), "give either path.segments or path.samples, not both");
-  if (!has_segments && !has_samples)
-    fail(fields.field("segments"), "missing required key (or give path.samples)");
+  if (!has_segments && !has_samples && !has_goal)
+    fail(fields.field("segments"), "missing required key (or give path.samples or path.goal)");
 
   double step = 0.04;
   if (const auto step_node = fields.get("step"))
     step = toPositive(*step_node, fields.field("step"));
+
+  // The planner's defaults follow the deformation's clearance and the path's step.
+  scenario.planner.clearance = scenario.settings.clearance;
+  scenario.planner.step = step;
+  if (has_goal) scenario.goal = toVec(fields.require("goal"), fields.field("goal"), n, n_note);
+  if (const auto planner = fields.get("planner")) {
+    if (!has_goal) fail(fields.field("planner"), "only allowed with path.goal");
+    readPlanner(*planner, fields.field("planner"), scenario);
+  }
+  bool reversed = false;
+  if (const auto reversed_node = fields.get("reversed")) {
+    reversed = toBool(*reversed_node, fields.field("reversed"));
+    if (!has_segments) fail(fields.field("reversed"), "only allowed with path.segments");
+    if (has_goal) fail(fields.field("reversed"), "not allowed with path.goal");
+  }
+
+  if (!has_segments && !has_samples) {  // planned later: start and goal only
+    if (fields.has("length")) fail(fields.field("length"), "only allowed with path.samples");
+    scenario.start = toVec(fields.require("start"), fields.field("start"), n, n_note);
+    return;
+  }
 
   if (has_segments) {
     if (fields.has("length"))
       fail(fields.field("length"),
            "only allowed with path.samples (segments give their own lengths)");
     const Vec start = toVec(fields.require("start"), fields.field("start"), n, n_note);
+    scenario.start = start;
     std::vector<InputSegment> segments;
     double total_length = 0.0;
     const std::string segments_field = fields.field("segments");
@@ -476,6 +542,9 @@ void readPath(const YAML::Node& node, Scenario& scenario) {
     }
     if (!scenario.initial_path.samples().allFinite())
       fail(segments_field, "integration gives a non-finite configuration");
+    // A reversing manoeuvre: integrated forward from `start` (integrating a trailer backward
+    // is unstable), then driven from the far end back to `start`.
+    if (reversed) scenario.initial_path = scenario.initial_path.reversed();
     return;
   }
 
@@ -552,10 +621,11 @@ void readObstacles(const YAML::Node& node, Scenario& scenario) {
 // --- deformation -----------------------------------------------------------------------------
 
 void readDeformation(const YAML::Node& node, DeformationSettings& settings) {
-  const Fields fields(node, "deformation",
-                      {"fourier_order", "d0", "d1", "eta_max", "alpha", "clearance",
-                       "max_iterations", "time_budget", "stall_iterations", "direction", "inside",
-                       "decoupled_correction", "rank_tolerance", "bound_d0", "bound_d1"});
+  const Fields fields(
+      node, "deformation",
+      {"fourier_order", "d0", "d1", "eta_max", "alpha", "clearance", "max_iterations",
+       "time_budget", "stall_iterations", "direction", "inside", "decoupled_correction",
+       "tangential_gradient", "rank_tolerance", "bound_d0", "bound_d1"});
   auto number = [&](const char* key, double& target) {
     if (const auto value = fields.get(key)) target = toNumber(*value, fields.field(key));
   };
@@ -603,6 +673,16 @@ void readDeformation(const YAML::Node& node, DeformationSettings& settings) {
   }
   if (const auto value = fields.get("decoupled_correction"))
     settings.decoupled_correction = toBool(*value, fields.field("decoupled_correction"));
+  if (const auto value = fields.get("tangential_gradient")) {
+    const std::string text = toString(*value, fields.field("tangential_gradient"));
+    if (text == "remove")
+      settings.tangential_gradient = TangentialGradient::Remove;
+    else if (text == "keep")
+      settings.tangential_gradient = TangentialGradient::Keep;
+    else
+      fail(fields.field("tangential_gradient"),
+           "unknown mode " + describe(*value) + " (expected remove or keep)");
+  }
   number("rank_tolerance", settings.rank_tolerance);
   number("bound_d0", settings.bound_d0);
   number("bound_d1", settings.bound_d1);
@@ -611,25 +691,194 @@ void readDeformation(const YAML::Node& node, DeformationSettings& settings) {
     throw ScenarioError("deformation." + problem);
 }
 
+// --- maps ------------------------------------------------------------------------------------
+
+void readMap(const YAML::Node& node, const std::string& base_dir, Scenario& scenario) {
+  const std::string text = toString(node, "map");
+  if (text.empty()) fail("map", "must not be empty");
+  namespace fs = std::filesystem;
+  fs::path file(text);
+  if (file.is_relative() && !base_dir.empty()) file = fs::path(base_dir) / file;
+  scenario.map_file = file.lexically_normal().string();
+  try {
+    scenario.map = std::make_shared<const maps::OccupancyMap>(maps::loadMap(scenario.map_file));
+  } catch (const maps::MapError& e) {
+    fail("map", oneLineMessage(e.what()));
+  } catch (const std::exception& e) {  // an unreadable path, out of memory: still this key
+    fail("map", scenario.map_file + ": " + oneLineMessage(e.what()));
+  }
+}
+
+bool readMapUnknown(const YAML::Node& node) {
+  const std::string text = toString(node, "map_unknown");
+  if (text == "occupied") return true;
+  if (text == "free") return false;
+  fail("map_unknown", "unknown value " + describe(node) + " (expected occupied or free)");
+}
+
+// --- simulation ------------------------------------------------------------------------------
+
+void readWorld(const YAML::Node& node, Scenario& scenario) {
+  const Fields fields(node, "world", {"obstacles"});
+  std::size_t vertices = 0;
+  if (const auto obstacles = fields.get("obstacles"))
+    forEach(*obstacles, fields.field("obstacles"),
+            [&](const YAML::Node& polygon_node, const std::string& field, std::size_t) {
+              Polygon polygon = toPolygon(polygon_node, field, kMaxPolygonVertices);
+              vertices += polygon.size();
+              if (vertices > kMaxObstacleVertices)
+                fail(fields.field("obstacles"), "too many vertices in all (at most " +
+                                                    std::to_string(kMaxObstacleVertices) + ")");
+              checkNonzeroArea(polygon, field);
+              checkSimple(polygon, field);
+              scenario.world_obstacles.push_back(std::move(polygon));
+            });
+}
+
+void readSensor(const YAML::Node& node, Scenario& scenario) {
+  const Fields fields(node, "sensor", {"body", "pose", "fov", "beams", "range", "noise", "rate"});
+  sim::LaserSettings& laser = scenario.sensor;
+  if (const auto body = fields.get("body")) {
+    const std::string name = toString(*body, fields.field("body"));
+    laser.frame = findFrame(*scenario.model, name);
+    if (laser.frame < 0)
+      fail(fields.field("body"), "unknown body " + describe(*body) + " for model " +
+                                     scenario.model->name() +
+                                     " (bodies: " + frameList(*scenario.model) + ")");
+  }
+  if (const auto pose = fields.get("pose")) {
+    const auto xyt = toNumbers(*pose, fields.field("pose"), 3, " [x, y, yaw]");
+    laser.mount = Pose2{Vec2(xyt[0], xyt[1]), xyt[2]};
+  }
+  if (const auto fov = fields.get("fov")) {
+    // 2 pi written with a few decimals (6.28319) is a full turn.
+    constexpr double kFullTurn = 2.0 * std::numbers::pi, kSlack = 1e-5;
+    laser.fov = toNumber(*fov, fields.field("fov"));
+    if (!(laser.fov > 0.0 && laser.fov <= kFullTurn + kSlack))
+      fail(fields.field("fov"), "must be in (0, 2 pi] (got " + fov->Scalar() + ")");
+    laser.fov = std::min(laser.fov, kFullTurn);
+  }
+  if (const auto beams = fields.get("beams"))
+    laser.beams = toIntIn(*beams, fields.field("beams"), 1, kMaxBeams);
+  if (const auto range = fields.get("range"))
+    laser.range = toPositive(*range, fields.field("range"));
+  if (const auto noise = fields.get("noise"))
+    laser.noise = toNonNegative(*noise, fields.field("noise"));
+  if (const auto rate = fields.get("rate")) laser.rate = toPositive(*rate, fields.field("rate"));
+}
+
+Eigen::Vector3d toVector3(const YAML::Node& node, const std::string& field) {
+  const auto v = toNumbers(node, field, 3, " [dx, dy, dtheta]");
+  return {v[0], v[1], v[2]};
+}
+
+void readSimulation(const YAML::Node& node, sim::SimulationSettings& sim) {
+  const Fields fields(node, "simulation",
+                      {"dt", "timeout", "speed", "seed", "goal_tolerance", "blocked_timeout",
+                       "stop_margin", "slow_down"});
+  auto positive = [&](const char* key, double& target) {
+    if (const auto value = fields.get(key)) target = toPositive(*value, fields.field(key));
+  };
+  positive("dt", sim.dt);
+  positive("timeout", sim.timeout);
+  positive("speed", sim.speed);
+  positive("goal_tolerance", sim.goal_tolerance);
+  positive("blocked_timeout", sim.blocked_timeout);
+  positive("slow_down", sim.slow_down);
+  if (const auto v = fields.get("stop_margin"))
+    sim.stop_margin = toNonNegative(*v, fields.field("stop_margin"));
+  if (const auto v = fields.get("seed"))
+    sim.seed = static_cast<unsigned>(toIntIn(*v, fields.field("seed"), 0, kMaxSeed));
+  if (sim.dt > sim.timeout)
+    fail(fields.field("dt"), "must not exceed simulation.timeout (got " + formatNumber(sim.dt) +
+                                 " > " + formatNumber(sim.timeout) + ")");
+  if (sim.timeout / sim.dt > kMaxSimulationSteps)
+    fail(fields.field("dt"), "too many steps (timeout/dt = " + formatNumber(sim.timeout / sim.dt) +
+                                 ", at most " + formatNumber(kMaxSimulationSteps) + ")");
+}
+
+void readReactive(const YAML::Node& node, sim::ReactiveSettings& r) {
+  const Fields fields(node, "reactive",
+                      {"half_width", "stop_distance", "min_length", "iterations_per_cycle",
+                       "memory", "point_spacing"});
+  if (const auto v = fields.get("half_width"))
+    r.half_width = toPositive(*v, fields.field("half_width"));
+  if (const auto v = fields.get("stop_distance"))
+    r.stop_distance = toNonNegative(*v, fields.field("stop_distance"));
+  if (const auto v = fields.get("min_length"))
+    r.min_length = toPositive(*v, fields.field("min_length"));
+  if (const auto v = fields.get("iterations_per_cycle"))
+    r.iterations_per_cycle = toIntIn(*v, fields.field("iterations_per_cycle"), 1, kMaxIterations);
+  if (const auto v = fields.get("memory")) r.memory = toNonNegative(*v, fields.field("memory"));
+  if (const auto v = fields.get("point_spacing"))
+    r.point_spacing = toPositive(*v, fields.field("point_spacing"));
+}
+
+void readFollower(const YAML::Node& node, sim::FollowerSettings& f) {
+  const Fields fields(node, "follower",
+                      {"horizon", "lqr_step", "position_weight", "angle_weight", "input_weight",
+                       "turn_rate", "max_speed_factor", "max_rate"});
+  auto positive = [&](const char* key, double& target) {
+    if (const auto value = fields.get(key)) target = toPositive(*value, fields.field(key));
+  };
+  positive("horizon", f.horizon);
+  positive("lqr_step", f.lqr_step);
+  positive("position_weight", f.position_weight);
+  positive("angle_weight", f.angle_weight);
+  positive("input_weight", f.input_weight);
+  positive("turn_rate", f.turn_rate);
+  positive("max_rate", f.max_rate);
+  if (const auto v = fields.get("max_speed_factor")) {
+    f.max_speed_factor = toNumber(*v, fields.field("max_speed_factor"));
+    if (!(f.max_speed_factor >= 1.0))
+      fail(fields.field("max_speed_factor"), "must be at least 1 (got " + v->Scalar() + ")");
+  }
+  if (f.lqr_step > f.horizon)
+    fail(fields.field("lqr_step"), "must not exceed follower.horizon (got " +
+                                       formatNumber(f.lqr_step) + " > " + formatNumber(f.horizon) +
+                                       ")");
+}
+
 Scenario parseDocument(const YAML::Node& root, const std::string& source,
-                       const std::string& default_name) {
+                       const std::string& default_name, const std::string& base_dir) {
   if (root.IsNull()) fail(source, "empty document");
   if (!root.IsMap())
     fail(source, "expected a mapping at the top level (got " + describe(root) + ")");
-  const Fields fields(root, "", {"name", "robot", "path", "obstacles", "deformation"});
+  const Fields fields(
+      root, "",
+      {"name", "robot", "path", "obstacles", "deformation", "map", "map_unknown", "world", "sensor",
+       "localization_error", "localization_drift", "simulation", "reactive", "follower"});
   Scenario scenario;
   scenario.name = default_name;
+  scenario.source = source;
   if (const auto name = fields.get("name")) {
     scenario.name = toString(*name, "name");
     if (scenario.name.empty()) fail("name", "must not be empty");
   }
   readRobot(fields.require("robot"), scenario);
-  readPath(fields.require("path"), scenario);
-  if (const auto obstacles = fields.get("obstacles")) readObstacles(*obstacles, scenario);
+  // Before the path: the planner's clearance defaults to the deformation's.
   if (const auto deformation = fields.get("deformation"))
     readDeformation(*deformation, scenario.settings);
   else if (const std::string problem = scenario.settings.validate(); !problem.empty())
     throw ScenarioError("deformation." + problem);
+  readPath(fields.require("path"), scenario);
+  if (const auto obstacles = fields.get("obstacles")) readObstacles(*obstacles, scenario);
+  if (const auto map_unknown = fields.get("map_unknown")) {
+    if (!fields.has("map")) fail("map_unknown", "only allowed with map");
+    scenario.unknown_is_occupied = readMapUnknown(*map_unknown);
+  }
+  if (const auto world = fields.get("world")) readWorld(*world, scenario);
+  if (const auto sensor = fields.get("sensor")) readSensor(*sensor, scenario);
+  if (const auto offset = fields.get("localization_error"))
+    scenario.localization.offset = toVector3(*offset, "localization_error");
+  if (const auto drift = fields.get("localization_drift"))
+    scenario.localization.drift = toVector3(*drift, "localization_drift");
+  if (const auto simulation = fields.get("simulation"))
+    readSimulation(*simulation, scenario.simulation);
+  if (const auto reactive = fields.get("reactive")) readReactive(*reactive, scenario.reactive);
+  if (const auto follower = fields.get("follower")) readFollower(*follower, scenario.follower);
+  // Last: loading a building is the slow part, and every other field is checked by then.
+  if (const auto map = fields.get("map")) readMap(*map, base_dir, scenario);
   return scenario;
 }
 
@@ -646,8 +895,9 @@ Scenario parse(const std::string& text, const std::string& source,
   if (documents.empty()) fail(source, "empty document");
   if (documents.size() > 1)
     fail(source, "expected one YAML document (got " + std::to_string(documents.size()) + ")");
+  const std::string base_dir = std::filesystem::path(source).parent_path().string();
   try {
-    return parseDocument(documents.front(), source, default_name);
+    return parseDocument(documents.front(), source, default_name, base_dir);
   } catch (const YAML::Exception& e) {  // conversions we did not foresee
     fail(source, e.msg);
   }
@@ -659,6 +909,10 @@ std::vector<Vec2> Scenario::obstaclePoints() const {
   std::vector<Vec2> all = points;
   for (const auto& polygon : polygons) {
     const auto boundary = sampleBoundary(polygon, polygon_spacing);
+    all.insert(all.end(), boundary.begin(), boundary.end());
+  }
+  if (map) {
+    const auto boundary = map->boundaryPoints(unknown_is_occupied);
     all.insert(all.end(), boundary.begin(), boundary.end());
   }
   return all;

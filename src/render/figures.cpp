@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "plot.hpp"
+#include "scene.hpp"
 
 namespace pathdeform::render {
 
@@ -274,6 +275,7 @@ Figure workspaceFigure(const io::Scenario& scenario, const DeformationRecord& re
   panel.equal_aspect = true;
   panel.x.label = "x [m]";
   panel.y.label = "y [m]";
+  if (scenario.map) scene::addMap(panel, scene::mapRaster(*scenario.map));
 
   for (const Polygon& poly : scenario.polygons) {
     std::vector<double> xs, ys;
@@ -344,6 +346,17 @@ Figure workspaceFigure(const io::Scenario& scenario, const DeformationRecord& re
                  "start", {plot::palette::kBlack, 1.5});
     panel.points({p.back()(0)}, {p.back()(1)}, Marker::Diamond, 15.0, plot::palette::kYellow,
                  "goal", {plot::palette::kBlack, 1.5});
+  }
+  if (scenario.map) {
+    // A building-sized map: show the paths, their footprints and the given obstacles.
+    scene::Box interest;
+    for (const Polygon& poly : scenario.polygons) interest.add(poly);
+    for (const Vec2& p : scenario.points) interest.add(p);
+    for (const auto& v : views) {
+      const int stride = std::max(1, v.path->sampleCount() / 40);
+      interest.add(scene::footprintBox(scenario, v.path->samples(), stride));
+    }
+    scene::setView(panel, scene::view(scenario, interest));
   }
   fig.fitHeightToData(kWorkspaceMinHeight, kWorkspaceMaxHeight);
   return fig;
@@ -531,7 +544,17 @@ std::vector<std::string> writeFigures(const io::Scenario& scenario, const Deform
   if (!fs::is_directory(dir, ec)) {
     throw std::runtime_error("writeFigures: output directory '" + dir + "' does not exist");
   }
-  const std::vector<Vec2> obstacle_points = scenario.obstaclePoints();
+  // With a map, its cells are drawn as an image: only the given points and polygons are dots.
+  std::vector<Vec2> obstacle_points;
+  if (scenario.map) {
+    obstacle_points = scenario.points;
+    for (const Polygon& polygon : scenario.polygons) {
+      const auto boundary = sampleBoundary(polygon, scenario.polygon_spacing);
+      obstacle_points.insert(obstacle_points.end(), boundary.begin(), boundary.end());
+    }
+  } else {
+    obstacle_points = scenario.obstaclePoints();
+  }
 
   std::vector<std::string> written;
   auto write = [&](const Figure& fig, const std::string& stem) {

@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <tuple>
 #include <utility>
@@ -84,6 +86,112 @@ void Panel::hline(double y_value, Stroke stroke, std::string label) {
   item.stroke = std::move(stroke);
   item.label = std::move(label);
   items_.push_back(std::move(item));
+}
+
+void Panel::raster(std::shared_ptr<const Raster> image) {
+  if (!image || image->empty()) return;
+  Item item;
+  item.kind = Item::Kind::Raster;
+  item.raster = std::move(image);
+  items_.push_back(std::move(item));
+}
+
+void Panel::legendBox(Color fill, Stroke edge, std::string label) {
+  Item item;
+  item.kind = Item::Kind::Polygon;
+  item.fill = fill;
+  item.stroke = std::move(edge);
+  item.label = std::move(label);
+  item.legend_only = true;
+  items_.push_back(std::move(item));
+}
+
+// ---------------------------------------------------------------------------------------
+// Rasters
+
+Raster cropRaster(const Raster& image, double x0, double y0, double x1, double y1) {
+  Raster out;
+  if (image.empty() || !(image.resolution > 0.0) || !(x1 >= x0) || !(y1 >= y0)) return out;
+  // The rectangle's corners in pixel units of the image frame.
+  const double c = std::cos(image.yaw), s = std::sin(image.yaw);
+  double u0 = std::numeric_limits<double>::infinity(), v0 = u0, u1 = -u0, v1 = -u0;
+  for (const auto& [px, py] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}) {
+    const double dx = px - image.x, dy = py - image.y;
+    const double u = (c * dx + s * dy) / image.resolution,
+                 v = (-s * dx + c * dy) / image.resolution;
+    u0 = std::min(u0, u);
+    u1 = std::max(u1, u);
+    v0 = std::min(v0, v);
+    v1 = std::max(v1, v);
+  }
+  if (!std::isfinite(u0) || !std::isfinite(u1) || !std::isfinite(v0) || !std::isfinite(v1)) {
+    return out;
+  }
+  auto clampIndex = [](double v, int hi) {
+    return static_cast<int>(std::clamp(v, 0.0, static_cast<double>(hi)));
+  };
+  const int c0 = clampIndex(std::floor(u0) - 1.0, image.width);
+  const int c1 = clampIndex(std::ceil(u1) + 1.0, image.width);
+  const int r0 = clampIndex(std::floor(v0) - 1.0, image.height);
+  const int r1 = clampIndex(std::ceil(v1) + 1.0, image.height);
+  if (c1 <= c0 || r1 <= r0) return out;
+  out.width = c1 - c0;
+  out.height = r1 - r0;
+  out.yaw = image.yaw;
+  out.resolution = image.resolution;
+  out.x = image.x + image.resolution * (c * c0 - s * r0);
+  out.y = image.y + image.resolution * (s * c0 + c * r0);
+  out.rgb.resize(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height));
+  for (int r = 0; r < out.height; ++r) {
+    const auto* src = image.rgb.data() + static_cast<std::size_t>(r0 + r) * image.width + c0;
+    std::copy(src, src + out.width, out.rgb.begin() + static_cast<std::ptrdiff_t>(r) * out.width);
+  }
+  return out;
+}
+
+namespace {
+
+/// An RGB24 Cairo surface of the raster, its bottom row last. The caller destroys it.
+cairo_surface_t* rasterSurface(const Raster& image) {
+  cairo_surface_t* surface =
+      cairo_image_surface_create(CAIRO_FORMAT_RGB24, image.width, image.height);
+  if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) return surface;
+  cairo_surface_flush(surface);
+  unsigned char* data = cairo_image_surface_get_data(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  for (int v = 0; v < image.height; ++v) {
+    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(v) * stride);
+    const auto* src =
+        image.rgb.data() + static_cast<std::size_t>(image.height - 1 - v) * image.width;
+    for (int u = 0; u < image.width; ++u) row[u] = 0xFF000000u | (src[u] & 0xFFFFFFu);
+  }
+  cairo_surface_mark_dirty(surface);
+  return surface;
+}
+
+cairo_status_t appendToString(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+}  // namespace
+
+std::string rasterPng(const Raster& image) {
+  if (image.empty() || image.rgb.size() != static_cast<std::size_t>(image.width) *
+                                               static_cast<std::size_t>(image.height)) {
+    throw std::runtime_error("rasterPng: empty or inconsistent raster");
+  }
+  cairo_surface_t* surface = rasterSurface(image);
+  std::string png;
+  cairo_status_t status = cairo_surface_status(surface);
+  if (status == CAIRO_STATUS_SUCCESS) {
+    status = cairo_surface_write_to_png_stream(surface, appendToString, &png);
+  }
+  cairo_surface_destroy(surface);
+  if (status != CAIRO_STATUS_SUCCESS) {
+    throw std::runtime_error(std::string("rasterPng: ") + cairo_status_to_string(status));
+  }
+  return png;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -345,6 +453,10 @@ struct LegendEntry {
 
 /// True when the item has something finite to draw.
 bool drawable(const Item& item, Scale xs, Scale ys) {
+  if (item.legend_only) return true;
+  if (item.kind == Item::Kind::Raster) {
+    return item.raster && !item.raster->empty() && xs == Scale::Linear && ys == Scale::Linear;
+  }
   const AxisMap xm{xs}, ym{ys};
   if (item.kind == Item::Kind::HLine) {
     return !item.y.empty() && std::isfinite(ym.transform(item.y[0]));
@@ -416,10 +528,41 @@ void drawMarker(cairo_t* cr, const Item& item, double cx, double cy) {
   }
 }
 
+/// The part of the raster inside the plot area, pixel edges sharp (nearest filter).
+void drawRaster(cairo_t* cr, const Raster& full, const AxisMap& xm, const AxisMap& ym) {
+  if (xm.scale != Scale::Linear || ym.scale != Scale::Linear) return;
+  const Raster image = cropRaster(full, xm.lo, ym.lo, xm.hi, ym.hi);
+  if (image.empty()) return;
+  cairo_surface_t* surface = rasterSurface(image);
+  if (cairo_surface_status(surface) == CAIRO_STATUS_SUCCESS) {
+    const double sx = (xm.p1 - xm.p0) / (xm.hi - xm.lo), sy = (ym.p1 - ym.p0) / (ym.hi - ym.lo);
+    cairo_save(cr);
+    // data -> device, then the raster's frame, then its pixels (surface row 0 at the top).
+    cairo_translate(cr, xm.p0 - xm.lo * sx, ym.p0 - ym.lo * sy);
+    cairo_scale(cr, sx, sy);
+    cairo_translate(cr, image.x, image.y);
+    cairo_rotate(cr, image.yaw);
+    cairo_scale(cr, image.resolution, image.resolution);
+    cairo_translate(cr, 0.0, image.height);
+    cairo_scale(cr, 1.0, -1.0);
+    cairo_set_source_surface(cr, surface, 0.0, 0.0);
+    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+    cairo_pattern_set_extend(cairo_get_source(cr), CAIRO_EXTEND_PAD);
+    cairo_rectangle(cr, 0.0, 0.0, image.width, image.height);
+    cairo_fill(cr);
+    cairo_restore(cr);
+  }
+  cairo_surface_destroy(surface);
+}
+
 void drawItem(cairo_t* cr, const Item& item, const AxisMap& xm, const AxisMap& ym,
               const Rect& plot) {
+  if (item.legend_only) return;
   const std::size_t n = std::min(item.x.size(), item.y.size());
   switch (item.kind) {
+    case Item::Kind::Raster:
+      if (item.raster) drawRaster(cr, *item.raster, xm, ym);
+      break;
     case Item::Kind::Line: {
       bool pen = false;
       for (std::size_t i = 0; i < n; ++i) {
@@ -440,6 +583,22 @@ void drawItem(cairo_t* cr, const Item& item, const AxisMap& xm, const AxisMap& y
       break;
     }
     case Item::Kind::Points:
+      if (item.stroke.width <= 0.0 && item.marker != Marker::Cross) {
+        // Fill-only markers: one path for all of them (a few bytes per marker in an SVG
+        // instead of a whole element each). Only those inside the plot area.
+        for (std::size_t i = 0; i < n; ++i) {
+          const double px = xm.toPixel(item.x[i]), py = ym.toPixel(item.y[i]);
+          if (!std::isfinite(px) || !std::isfinite(py) || px < plot.x - item.size ||
+              px > plot.x + plot.w + item.size || py < plot.y - item.size ||
+              py > plot.y + plot.h + item.size) {
+            continue;
+          }
+          markerPath(cr, item.marker, px, py, item.size);
+        }
+        setColor(cr, item.fill);
+        cairo_fill(cr);
+        break;
+      }
       for (std::size_t i = 0; i < n; ++i) {
         const double px = xm.toPixel(item.x[i]), py = ym.toPixel(item.y[i]);
         if (std::isfinite(px) && std::isfinite(py)) drawMarker(cr, item, px, py);
@@ -515,6 +674,8 @@ void drawLegendSample(cairo_t* cr, const Item& item, double x, double cy) {
       drawMarker(cr, m, x + 0.5 * kLegendSample, cy);
       break;
     }
+    case Item::Kind::Raster:
+      break;
     case Item::Kind::Polygon:
       cairo_rectangle(cr, x + 4.0, cy - 7.0, kLegendSample - 8.0, 14.0);
       if (item.fill.a > 0.0) {
@@ -614,7 +775,8 @@ void legendCoverage(const Panel& panel, PanelLayout& L) {
   }
 }
 
-PanelLayout layoutPanel(cairo_t* cr, const Panel& panel, const Rect& cell, bool inner_legend) {
+PanelLayout layoutPanel(cairo_t* cr, const Panel& panel, const Rect& cell, bool inner_legend,
+                        double min_left = 0.0) {
   PanelLayout L;
   L.xm.scale = panel.x.scale;
   L.ym.scale = panel.y.scale;
@@ -625,6 +787,10 @@ PanelLayout layoutPanel(cairo_t* cr, const Panel& panel, const Rect& cell, bool 
   for (const auto& item : panel.items()) {
     if (item.kind == Item::Kind::HLine) {
       if (!item.y.empty()) ry.add(L.ym.transform(item.y[0]));
+      continue;
+    }
+    if (item.kind == Item::Kind::Raster) {
+      L.any = L.any || drawable(item, panel.x.scale, panel.y.scale);
       continue;
     }
     forEachPoint(item, L.xm, L.ym, [&](double tx, double ty) {
@@ -652,8 +818,9 @@ PanelLayout layoutPanel(cairo_t* cr, const Panel& panel, const Rect& cell, bool 
   double ylabel_w = 0.0;
   bool headroom_added = false;
   for (int pass = 0; pass < 5; ++pass) {
-    const double left = cell.x + 10.0 + (panel.y.label.empty() ? 0.0 : label_h + 10.0) + ylabel_w +
-                        6.0 + kTickLength;
+    const double left =
+        cell.x + std::max(min_left, 10.0 + (panel.y.label.empty() ? 0.0 : label_h + 10.0) +
+                                        ylabel_w + 6.0 + kTickLength);
     Rect& plot = L.plot;
     plot = {left, top, std::max(right - left, 10.0), std::max(bottom - top, 10.0)};
     AxisMap& xm = L.xm;
@@ -713,8 +880,9 @@ PanelLayout layoutPanel(cairo_t* cr, const Panel& panel, const Rect& cell, bool 
 }
 
 /// Layout and drawing of one panel inside `cell`.
-void drawPanel(cairo_t* cr, const Panel& panel, const Rect& cell, bool inner_legend) {
-  const PanelLayout L = layoutPanel(cr, panel, cell, inner_legend);
+void drawPanel(cairo_t* cr, const Panel& panel, const Rect& cell, bool inner_legend,
+               double min_left) {
+  const PanelLayout L = layoutPanel(cr, panel, cell, inner_legend, min_left);
   const Rect& plot = L.plot;
   const AxisMap& xm = L.xm;
   const AxisMap& ym = L.ym;
@@ -837,12 +1005,61 @@ void drawFigure(cairo_t* cr, const Figure& fig) {
   drawText(cr, fig.title, fig.width() * 0.5, 12.0, kFigureTitleFont, 0.5, 0.0, palette::kBlack,
            true);
   const FigureLayout F = layoutFigure(cr, fig);
+  // Panels of a column share their left edge when asked (a common time axis).
+  std::vector<double> min_left(static_cast<std::size_t>(fig.cols()), 0.0);
+  if (fig.align_columns) {
+    for (std::size_t i = 0; i < fig.panels().size(); ++i) {
+      const auto& panel = fig.panels()[i];
+      if (!panel.visible) continue;
+      const PanelLayout L = layoutPanel(cr, panel, F.cells[i], F.side_entries.empty());
+      auto& m = min_left[i % static_cast<std::size_t>(fig.cols())];
+      m = std::max(m, L.plot.x - F.cells[i].x);
+    }
+  }
   for (std::size_t i = 0; i < fig.panels().size(); ++i) {
     const auto& panel = fig.panels()[i];
     // With a shared legend strip, no panel repeats it inside.
-    if (panel.visible) drawPanel(cr, panel, F.cells[i], F.side_entries.empty());
+    if (panel.visible) {
+      drawPanel(cr, panel, F.cells[i], F.side_entries.empty(),
+                min_left[i % static_cast<std::size_t>(fig.cols())]);
+    }
   }
   if (!F.side_entries.empty()) drawLegend(cr, F.side_entries, F.side_x, F.side_y, false);
+}
+
+bool hasRaster(const Figure& fig) {
+  for (const auto& panel : fig.panels()) {
+    for (const auto& item : panel.items()) {
+      if (item.kind == Item::Kind::Raster) return true;
+    }
+  }
+  return false;
+}
+
+/// Cairo 1.16 writes no smoothing hint with an image: viewers would blur the map's cells.
+/// Every <image> of the file gets one (other images are at device resolution: no change).
+void pixelatedImages(const std::string& file) {
+  std::string text;
+  {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot read back SVG '" + file + "'");
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::string tag = "<image ";
+  const std::string hint =
+      R"(<image image-rendering="optimizeSpeed" style="image-rendering:pixelated" )";
+  std::string out;
+  out.reserve(text.size() + 1024);
+  std::size_t from = 0;
+  for (std::size_t at; (at = text.find(tag, from)) != std::string::npos; from = at + tag.size()) {
+    out.append(text, from, at - from);
+    out += hint;
+  }
+  out.append(text, from, std::string::npos);
+  std::ofstream o(file, std::ios::binary | std::ios::trunc);
+  o << out;
+  o.close();
+  if (!o) throw std::runtime_error("cannot write SVG '" + file + "'");
 }
 
 void check(cairo_status_t status, const std::string& what, const std::string& file) {
@@ -909,6 +1126,7 @@ void Figure::writeSvg(const std::string& file) const {
   }
   cairo_surface_destroy(surface);
   check(status, "SVG", file);
+  if (hasRaster(*this)) pixelatedImages(file);
 }
 
 }  // namespace pathdeform::render::plot

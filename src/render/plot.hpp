@@ -2,9 +2,12 @@
 /// A small plotting layer over Cairo, private to pathdeform_render: a Figure is a grid of
 /// Panels (axes with ticks, labels, title, legend) holding line series, point markers,
 /// polygons and horizontal reference lines in data coordinates. The same drawing code writes
-/// PNG and SVG. Sizes are in pixels (points for SVG).
+/// PNG and SVG. Sizes are in pixels (points for SVG). A panel may also hold a raster (an
+/// occupancy map) placed in data coordinates; it is drawn cropped to what is visible.
 
+#include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -35,6 +38,25 @@ inline const Color kGrey{0.45, 0.45, 0.45};
 /// Perceptually uniform sequential ramp (viridis), t in [0, 1].
 Color viridis(double t);
 
+/// A raster in data coordinates, in the occupancy-map convention: pixel (col, row), row 0 at
+/// the BOTTOM, covers the square whose lower-left corner is origin + R(yaw) (col res, row res).
+struct Raster {
+  int width = 0, height = 0;
+  std::vector<std::uint32_t> rgb;  ///< 0xRRGGBB, row-major, row 0 at the bottom
+  double x = 0.0, y = 0.0;         ///< origin: lower-left corner of pixel (0, 0) [data units]
+  double yaw = 0.0;                ///< [rad]
+  double resolution = 1.0;         ///< side of a pixel [data units]
+
+  bool empty() const { return width <= 0 || height <= 0; }
+};
+
+/// The whole pixels of `image` that cover the data rectangle [x0, x1] x [y0, y1] (plus a
+/// one-pixel border), as a raster of its own (origin moved accordingly); empty when none do.
+Raster cropRaster(const Raster& image, double x0, double y0, double x1, double y1);
+/// The raster as PNG bytes, one pixel per cell, the bottom row last (as an image file shows
+/// it). Throws std::runtime_error when Cairo fails.
+std::string rasterPng(const Raster& image);
+
 /// Stroke of a line or outline.
 struct Stroke {
   Color color;
@@ -57,13 +79,15 @@ struct Axis {
 
 /// Something drawn in a panel. Non-finite coordinates are skipped (they break a line).
 struct Item {
-  enum class Kind { Line, Points, Polygon, HLine } kind = Kind::Line;
+  enum class Kind { Line, Points, Polygon, HLine, Raster } kind = Kind::Line;
   std::vector<double> x, y;  ///< data; HLine uses y[0]
   Stroke stroke;             ///< line, polygon outline (width 0 = none), marker edge
   Color fill{0, 0, 0, 0};    ///< polygon and marker fill
   Marker marker = Marker::Circle;
-  double size = 6.0;  ///< marker diameter [px]
-  std::string label;  ///< legend entry; empty = not in the legend
+  double size = 6.0;                     ///< marker diameter [px]
+  std::string label;                     ///< legend entry; empty = not in the legend
+  std::shared_ptr<const Raster> raster;  ///< Kind::Raster
+  bool legend_only = false;              ///< drawn in the legend only (a raster's shades)
 };
 
 /// Where a panel's legend goes.
@@ -89,6 +113,11 @@ class Panel {
   void polygon(std::vector<double> xs, std::vector<double> ys, Color fill, Stroke edge,
                std::string label = {});
   void hline(double y_value, Stroke stroke, std::string label = {});
+  /// A raster under the items added after it. It does not widen the automatic axis ranges
+  /// (set x, y min and max to choose the view) and is skipped on log axes.
+  void raster(std::shared_ptr<const Raster> image);
+  /// A legend entry drawn as a filled box, with nothing in the plot (a raster's shades).
+  void legendBox(Color fill, Stroke edge, std::string label);
 
   const std::vector<Item>& items() const { return items_; }
 
@@ -113,6 +142,8 @@ class Figure {
   /// When >= 0, that panel's legend entries go in a strip at the right of the figure, and no
   /// panel draws a legend inside (the shared legend of a multi-panel figure).
   int side_legend_panel = -1;
+  /// The plot areas of a column start at the same x (panels over a shared axis).
+  bool align_columns = false;
 
   /// For an equal-aspect first panel: sets the height (within the bounds) so that the data
   /// fill the panel's width, instead of leaving bands of empty space.

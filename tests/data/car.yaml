@@ -18,3 +18,4 @@ deformation:
   bound_d1: 0.2
   time_budget: 5
   decoupled_correction: false
+  tangential_gradient: keep

@@ -2,14 +2,18 @@
 /// Scenario files (YAML; JSON-style YAML too). The format is documented in docs/scenario.md.
 
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "pathdeform/deformer.hpp"
 #include "pathdeform/geometry.hpp"
+#include "pathdeform/maps/occupancy_map.hpp"
 #include "pathdeform/model.hpp"
 #include "pathdeform/path.hpp"
+#include "pathdeform/planning/planner.hpp"
+#include "pathdeform/sim/simulation.hpp"
 
 namespace pathdeform::io {
 
@@ -23,19 +27,40 @@ class ScenarioError : public std::runtime_error {
 /// A scenario after parsing and validation.
 struct Scenario {
   std::string name;                             ///< file stem, or "demo"
+  std::string source;                           ///< the file it was read from, or "demo"
   std::shared_ptr<const KinematicModel> model;  ///< unicycle | trailer | car
   std::vector<Body> bodies;
-  Path initial_path;
+  Path initial_path;              ///< empty (0 samples) when it must be planned first
   std::vector<Vec2> points;       ///< obstacles.points as given [m]
   std::vector<Polygon> polygons;  ///< obstacles.polygons as given [m]
   double polygon_spacing = 0.05;  ///< obstacles.spacing: boundary sampling [m]
   DeformationSettings settings;
 
-  /// points plus the polygons' boundaries sampled every polygon_spacing.
+  // --- maps and planning (`map`, `map_unknown`, `path.goal`, `path.planner`) ---
+  std::string map_file;                           ///< resolved path of `map`, empty when none
+  std::shared_ptr<const maps::OccupancyMap> map;  ///< loaded map, or null
+  bool unknown_is_occupied = true;                ///< `map_unknown: occupied | free`
+  std::optional<Vec> start;                       ///< `path.start` as given (none with samples)
+  std::optional<Vec> goal;                        ///< `path.goal` (n numbers)
+  planning::PlannerSettings planner;              ///< `path.planner`
+  /// A goal and neither segments nor samples: deform and simulate plan first.
+  bool needsPlanning() const { return goal.has_value() && initial_path.sampleCount() == 0; }
+
+  // --- simulation (`world`, `sensor`, `localization_error`, `simulation`, ...) ---
+  std::vector<Polygon> world_obstacles;  ///< `world.obstacles`: true polygons the plan ignores
+  sim::LaserSettings sensor;             ///< `sensor`
+  sim::Localization localization;        ///< `localization_error`, `localization_drift`
+  sim::SimulationSettings simulation;    ///< `simulation`
+  sim::ReactiveSettings reactive;        ///< `reactive`
+  sim::FollowerSettings follower;        ///< `follower`
+
+  /// What the planner and the deformation know: points, the polygons' boundaries sampled
+  /// every polygon_spacing, and the map's blocking-cell boundary (unknown_is_occupied).
   std::vector<Vec2> obstaclePoints() const;
 };
 
-/// Parses scenario text. source: a name for messages. Throws ScenarioError.
+/// Parses scenario text. source: a name for messages; a relative `map` path is resolved
+/// against its directory. Throws ScenarioError.
 Scenario parseScenario(const std::string& text, const std::string& source = "scenario");
 /// Reads and parses a scenario file. Throws ScenarioError (also for an unreadable file).
 Scenario loadScenario(const std::string& file);

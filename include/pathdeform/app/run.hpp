@@ -1,0 +1,46 @@
+#pragma once
+/// The jobs of the command line, as functions: plan, deform and simulate a scenario. The CLI
+/// and the Python bindings call these; they print and write nothing.
+
+#include <functional>
+
+#include "pathdeform/io/scenario.hpp"
+#include "pathdeform/planning/planner.hpp"
+#include "pathdeform/record.hpp"
+#include "pathdeform/sim/simulation.hpp"
+
+namespace pathdeform::app {
+
+/// The planner's view of a scenario: its obstacle points, the map's free cells (unknown
+/// counts as blocked when unknown_is_occupied), the map's bounds or else the obstacles' and
+/// endpoints' bounding box with a margin.
+planning::PlanningWorld planningWorld(const io::Scenario& scenario, const ObstaclePoints& obstacles);
+
+/// Plans the scenario's initial path from path.start to path.goal. Needs a goal.
+planning::PlanResult planScenario(const io::Scenario& scenario);
+
+/// The outcome of deform: the plan when one was needed, then the deformation.
+struct DeformOutcome {
+  std::optional<planning::PlanResult> plan;  ///< set when the scenario was planned first
+  DeformationRecord record;                  ///< empty record when planning failed
+  bool planned_ok() const { return !plan || plan->status == planning::PlanStatus::Planned; }
+};
+/// Plans first when scenario.needsPlanning() (and stores the plan in initial_path), then
+/// deforms the initial path against obstaclePoints().
+DeformOutcome deformScenario(io::Scenario& scenario, int snapshot_count = 6);
+
+/// The simulation's input from a scenario: the known obstacles are obstaclePoints(), the true
+/// world is the map (when given) plus obstacles.polygons, obstacles.points (as tiny squares)
+/// and world.obstacles.
+sim::SimulationInput simulationInput(const io::Scenario& scenario);
+
+struct SimulateOutcome {
+  std::optional<planning::PlanResult> plan;
+  sim::Trace trace;
+  bool planned_ok() const { return !plan || plan->status == planning::PlanStatus::Planned; }
+};
+/// Plans first when needed, then runs the closed-loop simulation.
+SimulateOutcome simulateScenario(io::Scenario& scenario,
+                                 const std::function<void(double, double)>& progress = {});
+
+}  // namespace pathdeform::app

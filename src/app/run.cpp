@@ -1,0 +1,126 @@
+// The jobs of the command line as functions: plan, deform and simulate a scenario.
+
+#include "pathdeform/app/run.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace pathdeform::app {
+
+namespace {
+
+constexpr double kBoundsMargin = 2.0;      // around the obstacles and endpoints [m]
+constexpr double kPointSquareHalf = 0.02;  // obstacles.points become 4 cm squares in the world
+
+Vec startOf(const io::Scenario& scenario) {
+  if (scenario.start) return *scenario.start;
+  if (scenario.initial_path.sampleCount() > 0) return scenario.initial_path.front();
+  return {};
+}
+
+}  // namespace
+
+planning::PlanningWorld planningWorld(const io::Scenario& scenario,
+                                      const ObstaclePoints& obstacles) {
+  planning::PlanningWorld world;
+  world.obstacles = &obstacles;
+  if (scenario.map) {
+    std::shared_ptr<const maps::OccupancyMap> map = scenario.map;
+    const bool unknown_blocks = scenario.unknown_is_occupied;
+    world.is_free = [map, unknown_blocks](const Vec2& p) {
+      const maps::Cell c = map->atWorld(p);
+      return c == maps::Cell::Free || (!unknown_blocks && c == maps::Cell::Unknown);
+    };
+    world.bounds = map->bounds();
+    return world;
+  }
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  Eigen::Vector4d box(inf, inf, -inf, -inf);
+  auto grow = [&box](const Vec2& p) {
+    box[0] = std::min(box[0], p.x());
+    box[1] = std::min(box[1], p.y());
+    box[2] = std::max(box[2], p.x());
+    box[3] = std::max(box[3], p.y());
+  };
+  for (const Vec2& p : scenario.obstaclePoints()) grow(p);
+  const Vec start = startOf(scenario);
+  if (start.size() >= 2) grow(start.head<2>());
+  if (scenario.goal && scenario.goal->size() >= 2) grow(scenario.goal->head<2>());
+  if (!box.allFinite()) box.setZero();
+  world.bounds =
+      box + Eigen::Vector4d(-kBoundsMargin, -kBoundsMargin, kBoundsMargin, kBoundsMargin);
+  return world;
+}
+
+planning::PlanResult planScenario(const io::Scenario& scenario) {
+  if (!scenario.goal || !scenario.model) {
+    planning::PlanResult result;
+    result.status = planning::PlanStatus::InvalidInput;
+    result.message = !scenario.model ? "the scenario has no model" : "path.goal: needed to plan";
+    return result;
+  }
+  const ObstaclePoints obstacles(scenario.obstaclePoints());
+  return planning::plan(*scenario.model, scenario.bodies, planningWorld(scenario, obstacles),
+                        startOf(scenario), *scenario.goal, scenario.planner);
+}
+
+DeformOutcome deformScenario(io::Scenario& scenario, int snapshot_count) {
+  DeformOutcome outcome;
+  if (scenario.needsPlanning()) {
+    outcome.plan = planScenario(scenario);
+    if (!outcome.planned_ok()) return outcome;
+    scenario.initial_path = outcome.plan->path;
+  }
+  Deformer deformer(*scenario.model, scenario.bodies, scenario.settings);
+  const ObstaclePoints obstacles(scenario.obstaclePoints());
+  outcome.record = recordDeformation(deformer, scenario.initial_path, obstacles, snapshot_count);
+  return outcome;
+}
+
+sim::SimulationInput simulationInput(const io::Scenario& scenario) {
+  sim::SimulationInput in;
+  in.model = scenario.model;
+  in.bodies = scenario.bodies;
+  in.planned = scenario.initial_path;
+  in.static_points = scenario.obstaclePoints();
+
+  std::vector<Polygon> truth = scenario.polygons;
+  const double a = kPointSquareHalf;
+  for (const Vec2& p : scenario.points)
+    truth.push_back({p + Vec2(-a, -a), p + Vec2(a, -a), p + Vec2(a, a), p + Vec2(-a, a)});
+  truth.insert(truth.end(), scenario.world_obstacles.begin(), scenario.world_obstacles.end());
+  std::shared_ptr<const sim::Grid> grid;
+  if (scenario.map) {
+    auto g = std::make_shared<sim::Grid>();
+    std::shared_ptr<const maps::OccupancyMap> map = scenario.map;
+    // A laser sees walls, not unexplored space: only occupied cells block it.
+    g->blocked = [map](const Vec2& p) { return map->atWorld(p) == maps::Cell::Occupied; };
+    g->resolution = map->resolution();
+    g->boundary = map->boundaryPoints(false);
+    grid = std::move(g);
+  }
+  in.world = sim::World(std::move(truth), std::move(grid));
+
+  in.laser = scenario.sensor;
+  in.localization = scenario.localization;
+  in.deformation = scenario.settings;
+  in.reactive = scenario.reactive;
+  in.follower = scenario.follower;
+  in.follower.speed = scenario.simulation.speed;
+  in.simulation = scenario.simulation;
+  return in;
+}
+
+SimulateOutcome simulateScenario(io::Scenario& scenario,
+                                 const std::function<void(double, double)>& progress) {
+  SimulateOutcome outcome;
+  if (scenario.needsPlanning()) {
+    outcome.plan = planScenario(scenario);
+    if (!outcome.planned_ok()) return outcome;
+    scenario.initial_path = outcome.plan->path;
+  }
+  outcome.trace = sim::simulate(simulationInput(scenario), progress);
+  return outcome;
+}
+
+}  // namespace pathdeform::app

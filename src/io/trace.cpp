@@ -1,0 +1,205 @@
+// trace.json of `pathdeform simulate` and result.json of `pathdeform plan` (format in
+// docs/scenario.md).
+
+#include "pathdeform/io/trace.hpp"
+
+#include <cmath>
+
+#include "pathdeform/io/result.hpp"
+
+namespace pathdeform::io {
+
+namespace {
+
+using nlohmann::json;
+
+/// A number, or null when it is not finite (JSON has no NaN or infinity).
+json number(double value) {
+  if (!std::isfinite(value)) return nullptr;
+  return value;
+}
+
+/// A per-step value rounded to 1e-6 (a micrometre, a microradian): the shortest decimal
+/// that round-trips is then short, which keeps a trajectory of thousands of steps small.
+json fine(double value) {
+  if (!std::isfinite(value)) return nullptr;
+  const double r = std::round(value * 1e6) / 1e6;
+  return r == 0.0 ? 0.0 : r;  // no "-0.0"
+}
+
+json vectorJson(const Eigen::Ref<const Vec>& v) {
+  json out = json::array();
+  for (Eigen::Index i = 0; i < v.size(); ++i) out.push_back(number(v[i]));
+  return out;
+}
+
+/// {"t": [...], "q": [[...], ...]}: one row per column of q.
+json trajectoryJson(const std::vector<double>& t, const Mat& q) {
+  json ts = json::array(), qs = json::array();
+  const Eigen::Index count = std::min<Eigen::Index>(static_cast<Eigen::Index>(t.size()), q.cols());
+  for (Eigen::Index j = 0; j < count; ++j) {
+    ts.push_back(fine(t[static_cast<std::size_t>(j)]));
+    json row = json::array();
+    for (Eigen::Index i = 0; i < q.rows(); ++i) row.push_back(fine(q(i, j)));
+    qs.push_back(std::move(row));
+  }
+  return {{"t", std::move(ts)}, {"q", std::move(qs)}};
+}
+
+json plannerJson(const planning::PlannerSettings& p) {
+  return {{"time_limit", number(p.time_limit)},
+          {"turning_radius", number(p.turning_radius)},
+          {"reverse", p.reverse},
+          {"clearance", number(p.clearance)},
+          {"step", number(p.step)},
+          {"seed", p.seed}};
+}
+
+json segmentsJson(const std::vector<InputSegment>& segments) {
+  json out = json::array();
+  for (const auto& s : segments)
+    out.push_back({{"inputs", vectorJson(s.inputs)}, {"length", number(s.length)}});
+  return out;
+}
+
+std::string modelName(const Scenario& scenario) {
+  return scenario.model ? scenario.model->name() : std::string();
+}
+
+std::vector<std::string> coordinates(const Scenario& scenario) {
+  return scenario.model ? scenario.model->coordinateNames() : std::vector<std::string>{};
+}
+
+json simulationSettingsJson(const Scenario& s) {
+  const sim::SimulationSettings& sim = s.simulation;
+  const sim::LaserSettings& laser = s.sensor;
+  const sim::ReactiveSettings& r = s.reactive;
+  const sim::FollowerSettings& f = s.follower;
+  return {
+      {"simulation",
+       {{"dt", number(sim.dt)},
+        {"timeout", number(sim.timeout)},
+        {"speed", number(sim.speed)},
+        {"seed", sim.seed},
+        {"goal_tolerance", number(sim.goal_tolerance)},
+        {"blocked_timeout", number(sim.blocked_timeout)},
+        {"stop_margin", number(sim.stop_margin)},
+        {"slow_down", number(sim.slow_down)}}},
+      {"sensor",
+       {{"body", s.model ? s.model->frameName(laser.frame) : std::string()},
+        {"pose",
+         {number(laser.mount.origin.x()), number(laser.mount.origin.y()),
+          number(laser.mount.heading)}},
+        {"fov", number(laser.fov)},
+        {"beams", laser.beams},
+        {"range", number(laser.range)},
+        {"noise", number(laser.noise)},
+        {"rate", number(laser.rate)}}},
+      {"localization_error",
+       {number(s.localization.offset[0]), number(s.localization.offset[1]),
+        number(s.localization.offset[2])}},
+      {"localization_drift",
+       {number(s.localization.drift[0]), number(s.localization.drift[1]),
+        number(s.localization.drift[2])}},
+      {"reactive",
+       {{"half_width", number(r.half_width)},
+        {"stop_distance", number(r.stop_distance)},
+        {"min_length", number(r.min_length)},
+        {"iterations_per_cycle", r.iterations_per_cycle},
+        {"memory", number(r.memory)},
+        {"point_spacing", number(r.point_spacing)}}},
+      {"follower",
+       {{"horizon", number(f.horizon)},
+        {"lqr_step", number(f.lqr_step)},
+        {"position_weight", number(f.position_weight)},
+        {"angle_weight", number(f.angle_weight)},
+        {"input_weight", number(f.input_weight)},
+        {"turn_rate", number(f.turn_rate)},
+        {"max_speed_factor", number(f.max_speed_factor)},
+        {"max_rate", number(f.max_rate)}}},
+  };
+}
+
+}  // namespace
+
+json planningJson(const Scenario& scenario, const planning::PlanResult& plan) {
+  return {
+      {"status", planning::to_string(plan.status)},
+      {"message", plan.message},
+      {"planning_time", number(plan.planning_time)},
+      {"min_clearance",
+       plan.status == planning::PlanStatus::Planned ? number(plan.min_clearance) : json(nullptr)},
+      {"start", scenario.start ? vectorJson(*scenario.start) : json(nullptr)},
+      {"goal", scenario.goal ? vectorJson(*scenario.goal) : json(nullptr)},
+      {"segments", segmentsJson(plan.segments)},
+      {"planner", plannerJson(scenario.planner)},
+  };
+}
+
+json planJson(const Scenario& scenario, const planning::PlanResult& plan) {
+  json out = {
+      {"status", planning::to_string(plan.status)},
+      {"message", plan.message},
+      {"model", modelName(scenario)},
+      {"coordinates", coordinates(scenario)},
+      {"scenario", scenario.name},
+      {"map", scenario.map_file.empty() ? json(nullptr) : json(scenario.map_file)},
+  };
+  json block = planningJson(scenario, plan);
+  for (auto& [key, value] : block.items())
+    if (!out.contains(key)) out[key] = value;
+  const bool planned = plan.status == planning::PlanStatus::Planned && plan.path.sampleCount() > 0;
+  out["path"] = planned ? pathJson(plan.path) : json{{"s", json::array()}, {"q", json::array()}};
+  return out;
+}
+
+json traceJson(const Scenario& scenario, const sim::Trace& trace,
+               const planning::PlanResult* plan) {
+  json deformations = json::array();
+  for (const auto& d : trace.deformations)
+    deformations.push_back({{"t", number(d.t)},
+                            {"sigma_a", number(d.sigma_a)},
+                            {"sigma_b", number(d.sigma_b)},
+                            {"iterations", d.iterations},
+                            {"status", to_string(d.status)},
+                            {"compute_time", number(d.compute_time)}});
+  json snapshots = json::array();
+  for (const auto& [t, path] : trace.snapshots)
+    snapshots.push_back({{"t", number(t)}, {"path", pathJson(path)}});
+  json scan = json::array();
+  for (const Vec2& p : trace.scan_points) scan.push_back({fine(p.x()), fine(p.y())});
+  json speed = json::array();
+  for (double v : trace.speed_scale) speed.push_back(fine(v));
+
+  json trajectory = trajectoryJson(trace.t, trace.q);
+  trajectory["speed_scale"] = std::move(speed);
+  const bool reached = trace.status == sim::SimStatus::GoalReached;
+  json out = {
+      {"status", sim::to_string(trace.status)},
+      {"message", trace.message},
+      {"model", modelName(scenario)},
+      {"coordinates", coordinates(scenario)},
+      {"scenario", scenario.name},
+      {"map", scenario.map_file.empty() ? json(nullptr) : json(scenario.map_file)},
+      {"trajectory", std::move(trajectory)},
+      {"estimated_trajectory", trajectoryJson(trace.t, trace.q_estimated)},
+      {"planned_path", pathJson(trace.planned)},
+      {"final_path", pathJson(trace.final_path)},
+      {"deformations", std::move(deformations)},
+      {"metrics",
+       {{"min_clearance", number(trace.min_clearance)},
+        {"time_to_goal", reached ? fine(trace.time_to_goal) : json(nullptr)},
+        {"end_time", fine(trace.t.empty() ? 0.0 : trace.t.back())},
+        {"max_tracking_error", number(trace.max_tracking_error)},
+        {"stops", trace.stops},
+        {"max_bound_ratio", number(trace.max_abs_bound_ratio)},
+        {"compute_time", number(trace.compute_time)}}},
+      {"snapshots", std::move(snapshots)},
+      {"scan_points", std::move(scan)},
+      {"settings", simulationSettingsJson(scenario)},
+  };
+  if (plan) out["planning"] = planningJson(scenario, *plan);
+  return out;
+}
+
+}  // namespace pathdeform::io

@@ -1,0 +1,205 @@
+// The jobs of the CLI as functions: planning on a real map, deform and simulate planning
+// first, and the mapping of scenario keys onto the simulation's input.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "pathdeform/app/run.hpp"
+
+namespace pathdeform::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kData = fs::path(PATHDEFORM_SOURCE_DIR) / "tests" / "data";
+
+io::Scenario depotScenario() { return io::loadScenario((kData / "plan_depot.yaml").string()); }
+
+/// Smallest clearance of the path's samples, and of midpoints between them, against the
+/// scenario's known obstacles (an independent check: the Deformer's clearance, not the
+/// planner's).
+double sampledClearance(const io::Scenario& scenario, const Path& path) {
+  const Deformer deformer(*scenario.model, scenario.bodies, scenario.settings);
+  const ObstaclePoints obstacles(scenario.obstaclePoints());
+  const Path fine = path.resampled(path.cells() * 2);
+  double least = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < fine.sampleCount(); ++j)
+    least = std::min(least, deformer.clearance(fine.sample(j), obstacles, 1.0));
+  return least;
+}
+
+TEST(App, PlansAnAdmissibleCollisionFreePathOnTheDepotMap) {
+  const io::Scenario scenario = depotScenario();
+  ASSERT_TRUE(scenario.needsPlanning());
+  const planning::PlanResult plan = planScenario(scenario);
+  ASSERT_EQ(plan.status, planning::PlanStatus::Planned) << plan.message;
+  const Path& path = plan.path;
+  ASSERT_GE(path.sampleCount(), 2);
+  EXPECT_LE(path.step(), scenario.planner.step + 1e-12);
+  EXPECT_LT((path.front() - *scenario.start).norm(), 1e-9);
+  EXPECT_LT((path.back().head<2>() - scenario.goal->head<2>()).norm(), 1e-3);
+  // Admissible: the inputs along the extra field (sideways motion) vanish.
+  Mat u;
+  recoverInputs(*scenario.model, path, u);
+  EXPECT_LT(u.row(2).cwiseAbs().maxCoeff(), 1e-9);
+  // Collision-free at the planner's clearance, checked twice as finely; every sample in a
+  // free cell of the map.
+  EXPECT_GE(sampledClearance(scenario, path), scenario.planner.clearance - 1e-6);
+  for (int j = 0; j < path.sampleCount(); ++j)
+    EXPECT_EQ(scenario.map->atWorld(path.sample(j).head<2>()), maps::Cell::Free) << "sample " << j;
+}
+
+TEST(App, StartInAnOccupiedCellIsAPlanStatus) {
+  io::Scenario scenario = io::loadScenario((kData / "plan_start_occupied.yaml").string());
+  ASSERT_EQ(scenario.map->atWorld(scenario.start->head<2>()), maps::Cell::Occupied);
+  const planning::PlanResult plan = planScenario(scenario);
+  EXPECT_EQ(plan.status, planning::PlanStatus::StartInvalid) << plan.message;
+  EXPECT_FALSE(plan.message.empty());
+  // deform stops after the failed plan and deforms nothing.
+  const DeformOutcome outcome = deformScenario(scenario);
+  ASSERT_TRUE(outcome.plan);
+  EXPECT_FALSE(outcome.planned_ok());
+  EXPECT_EQ(outcome.record.history.size(), 0u);
+  EXPECT_EQ(scenario.initial_path.sampleCount(), 0);
+}
+
+TEST(App, PlanWithoutGoalIsInvalidInput) {
+  const io::Scenario scenario = io::parseScenario(R"(
+robot: {model: unicycle}
+path: {start: [0, 0, 0], segments: [{inputs: [1, 0], length: 1}]}
+)");
+  EXPECT_EQ(planScenario(scenario).status, planning::PlanStatus::InvalidInput);
+}
+
+TEST(App, DeformPlansFirstWhenNeeded) {
+  io::Scenario scenario = depotScenario();
+  const DeformOutcome outcome = deformScenario(scenario, 2);
+  ASSERT_TRUE(outcome.plan);
+  ASSERT_TRUE(outcome.planned_ok()) << outcome.plan->message;
+  EXPECT_FALSE(scenario.needsPlanning());  // the plan is the scenario's initial path now
+  EXPECT_EQ(scenario.initial_path.samples(), outcome.plan->path.samples());
+  EXPECT_EQ(outcome.record.initial.samples(), outcome.plan->path.samples());
+  // A planned path is already clear of the map: nothing to repair.
+  EXPECT_EQ(outcome.record.result.status, Status::CollisionFree) << outcome.record.result.message;
+  EXPECT_LT(outcome.record.metrics.endpoint_error, 1e-9);
+
+  // A scenario with a path does not plan.
+  io::Scenario given = io::parseScenario(R"(
+robot: {model: unicycle}
+path: {start: [0, 0, 0], goal: [2, 0, 0], segments: [{inputs: [1, 0], length: 2}]}
+)");
+  EXPECT_FALSE(deformScenario(given).plan);
+}
+
+TEST(App, PlanningWorldBounds) {
+  const io::Scenario mapped = depotScenario();
+  const ObstaclePoints none(std::vector<Vec2>{});
+  const planning::PlanningWorld w = planningWorld(mapped, none);
+  EXPECT_EQ(w.obstacles, &none);
+  EXPECT_EQ(w.bounds, mapped.map->bounds());
+  ASSERT_TRUE(w.is_free);
+  EXPECT_TRUE(w.is_free(Vec2(2.0, 2.0)));
+  EXPECT_FALSE(w.is_free(Vec2(5.0, 0.225)));  // the south wall
+  EXPECT_FALSE(w.is_free(Vec2(-5.0, -5.0)));  // outside the grid: unknown, blocked
+
+  io::Scenario unknown_free = mapped;
+  unknown_free.unknown_is_occupied = false;
+  const planning::PlanningWorld u = planningWorld(unknown_free, none);
+  EXPECT_TRUE(u.is_free(Vec2(-5.0, -5.0)));
+  EXPECT_FALSE(u.is_free(Vec2(5.0, 0.225)));
+
+  // No map: the obstacles' and endpoints' bounding box grown by 2 m; everywhere free.
+  const io::Scenario open = io::parseScenario(R"(
+robot: {model: unicycle}
+path: {start: [0, 0, 0], goal: [6, 1, 0]}
+obstacles: {points: [[3, -2]]}
+)");
+  const planning::PlanningWorld o = planningWorld(open, none);
+  EXPECT_FALSE(o.is_free);
+  EXPECT_TRUE(o.bounds.isApprox(Eigen::Vector4d(-2, -4, 8, 3)));
+}
+
+TEST(App, SimulationInputMapsTheScenarioKeys) {
+  const io::Scenario s = io::parseScenario(R"(
+robot: {model: trailer}
+path: {start: [0, 0, 0, 0], segments: [{inputs: [1, 0], length: 4}]}
+obstacles:
+  points: [[2, 1]]
+  polygons: [[[0, 1.5], [4, 1.5], [4, 1.7], [0, 1.7]]]
+world:
+  obstacles: [[[2, -0.2], [2.4, -0.2], [2.4, 0.2], [2, 0.2]]]
+sensor: {body: trailer, pose: [-1.3, 0, 3.14159], fov: 3, beams: 11, range: 5, noise: 0.02, rate: 8}
+localization_error: [0.05, -0.03, 0.02]
+localization_drift: [0.01, 0, 0]
+simulation: {dt: 0.05, timeout: 30, speed: 0.3, seed: 5}
+reactive: {half_width: 2, iterations_per_cycle: 25}
+follower: {horizon: 3, position_weight: 7}
+deformation: {fourier_order: 5}
+)");
+  const sim::SimulationInput in = simulationInput(s);
+  EXPECT_EQ(in.model, s.model);
+  EXPECT_EQ(in.bodies.size(), s.bodies.size());
+  EXPECT_EQ(in.planned.samples(), s.initial_path.samples());
+  EXPECT_EQ(in.static_points.size(), s.obstaclePoints().size());
+  // The true world: the known polygon, the point as a small square, the unmapped box.
+  ASSERT_EQ(in.world.obstacles().size(), 3u);
+  EXPECT_EQ(in.world.obstacles()[0], s.polygons[0]);
+  EXPECT_TRUE(pointInPolygon(in.world.obstacles()[1], Vec2(2, 1)));
+  EXPECT_EQ(in.world.obstacles()[2], s.world_obstacles[0]);
+  EXPECT_EQ(in.world.grid(), nullptr);
+  EXPECT_EQ(in.laser.frame, 1);
+  EXPECT_DOUBLE_EQ(in.laser.mount.heading, 3.14159);
+  EXPECT_EQ(in.laser.beams, 11);
+  EXPECT_DOUBLE_EQ(in.laser.rate, 8);
+  EXPECT_EQ(in.localization.offset, s.localization.offset);
+  EXPECT_EQ(in.localization.drift, s.localization.drift);
+  EXPECT_EQ(in.deformation.fourier_order, 5);
+  EXPECT_DOUBLE_EQ(in.reactive.half_width, 2);
+  EXPECT_EQ(in.reactive.iterations_per_cycle, 25);
+  EXPECT_DOUBLE_EQ(in.follower.horizon, 3);
+  EXPECT_DOUBLE_EQ(in.follower.position_weight, 7);
+  EXPECT_DOUBLE_EQ(in.follower.speed, 0.3);  // the simulation's nominal speed
+  EXPECT_DOUBLE_EQ(in.simulation.dt, 0.05);
+  EXPECT_EQ(in.simulation.seed, 5u);
+}
+
+TEST(App, SimulationInputWithAMapHasAGridOfOccupiedCells) {
+  const io::Scenario s = depotScenario();
+  const sim::SimulationInput in = simulationInput(s);
+  const sim::Grid* grid = in.world.grid();
+  ASSERT_NE(grid, nullptr);
+  EXPECT_DOUBLE_EQ(grid->resolution, s.map->resolution());
+  EXPECT_TRUE(grid->blocked(Vec2(5.0, 0.225)));
+  EXPECT_FALSE(grid->blocked(Vec2(2.0, 2.0)));
+  EXPECT_FALSE(grid->blocked(Vec2(-5.0, -5.0)));  // unknown: a laser does not see it
+  EXPECT_EQ(grid->boundary.size(), s.map->boundaryPoints(false).size());
+  EXPECT_EQ(in.static_points.size(), s.map->boundaryPoints(true).size());
+}
+
+/// A short closed loop runs end to end (its outcome is test_sim.cpp's business).
+TEST(App, SimulatesATinyScenario) {
+  io::Scenario s = io::loadScenario((kData / "simulate_tiny.yaml").string());
+  int calls = 0;
+  const SimulateOutcome outcome = simulateScenario(s, [&calls](double, double) { ++calls; });
+  EXPECT_FALSE(outcome.plan);
+  const sim::Trace& trace = outcome.trace;
+  ASSERT_GE(trace.t.size(), 2u);
+  EXPECT_EQ(trace.q.cols(), static_cast<Eigen::Index>(trace.t.size()));
+  EXPECT_EQ(trace.q.rows(), 3);
+  EXPECT_LE(trace.t.back(), s.simulation.timeout + s.simulation.dt);
+  EXPECT_TRUE(trace.q.col(0).isApprox(s.initial_path.front()));
+  EXPECT_GT(calls, 0);
+}
+
+TEST(App, SimulatePlansFirstAndStopsWhenPlanningFails) {
+  io::Scenario s = io::loadScenario((kData / "plan_start_occupied.yaml").string());
+  const SimulateOutcome outcome = simulateScenario(s);
+  ASSERT_TRUE(outcome.plan);
+  EXPECT_EQ(outcome.plan->status, planning::PlanStatus::StartInvalid);
+  EXPECT_TRUE(outcome.trace.t.empty());
+}
+
+}  // namespace
+}  // namespace pathdeform::app
