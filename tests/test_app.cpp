@@ -201,5 +201,45 @@ TEST(App, SimulatePlansFirstAndStopsWhenPlanningFails) {
   EXPECT_TRUE(outcome.trace.t.empty());
 }
 
+// The shipped examples of the reactive navigation, closed loop, through the same files and
+// code path as `pathdeform simulate`: the three paper-like scenarios reach the goal with no
+// collision and a clearance above the configured margin; the blocked corridor stops safely.
+struct ExampleRun {
+  io::Scenario scenario;
+  SimulateOutcome outcome;
+};
+
+ExampleRun runExample(const std::string& file_or_demo) {
+  ExampleRun r{file_or_demo == "demo"
+                   ? io::parseScenario(io::demoScenarioText(), "demo")
+                   : io::loadScenario(
+                         (fs::path(PATHDEFORM_SOURCE_DIR) / "examples" / file_or_demo).string()),
+               {}};
+  r.outcome = simulateScenario(r.scenario);
+  return r;
+}
+
+TEST(Examples, ReactiveScenariosReachTheGoalSafely) {
+  for (const char* name : {"demo", "trailer_reverse.yaml", "car_two_obstacles.yaml"}) {
+    const ExampleRun r = runExample(name);
+    ASSERT_TRUE(r.outcome.planned_ok()) << name;
+    const sim::Trace& tr = r.outcome.trace;
+    EXPECT_EQ(tr.status, sim::SimStatus::GoalReached) << name << ": " << tr.message;
+    EXPECT_GT(tr.min_clearance, r.scenario.settings.clearance) << name;
+    EXPECT_LE(tr.max_abs_bound_ratio, 1.0) << name;  // |phi| within its bound: no jackknife
+    EXPECT_FALSE(tr.deformations.empty()) << name;
+  }
+}
+
+TEST(Examples, BlockedCorridorEndsStoppedInFrontOfTheWall) {
+  const ExampleRun r = runExample("corridor_blocked.yaml");
+  const sim::Trace& tr = r.outcome.trace;
+  EXPECT_EQ(tr.status, sim::SimStatus::StoppedBlocked) << tr.message;
+  EXPECT_GT(tr.min_clearance, 0.0);
+  const Eigen::Index T = tr.q.cols();
+  ASSERT_GT(T, 51);
+  EXPECT_LT((tr.q.col(T - 1) - tr.q.col(T - 51)).head<2>().norm(), 1e-3);  // at rest
+}
+
 }  // namespace
 }  // namespace pathdeform::app
