@@ -29,7 +29,10 @@ if(PATHDEFORM_BUILD_CLI)
   gtest_discover_tests(pathdeform_maps_tests DISCOVERY_TIMEOUT 60)
 
   add_executable(pathdeform_planning_tests test_planner.cpp)
-  target_link_libraries(pathdeform_planning_tests PRIVATE pathdeform_planning pathdeform_maps GTest::gtest_main)
+  target_link_libraries(pathdeform_planning_tests PRIVATE pathdeform_planning pathdeform_maps GTest::gtest_main
+    ${OMPL_LIBRARIES})
+  # The Dubins tests compare the planner's own Dubins words with OMPL's.
+  target_include_directories(pathdeform_planning_tests SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
   target_compile_definitions(pathdeform_planning_tests PRIVATE PATHDEFORM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
   gtest_discover_tests(pathdeform_planning_tests DISCOVERY_TIMEOUT 60)
 

@@ -2,15 +2,20 @@
 // the goal, deterministic for a seed, and the right status for every kind of failure.
 
 #include <gtest/gtest.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/spaces/DubinsStateSpace.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <random>
 #include <string>
 #include <vector>
 
+#include "../src/planning/dubins.hpp"
 #include "pathdeform/maps/occupancy_map.hpp"
 #include "pathdeform/planning/planner.hpp"
 
@@ -467,6 +472,160 @@ TEST(Planner, UnicycleInTheNav2Depot) {
   const auto settings = fastSettings();
   expectValidPlan(robot, points.points(), start, goal, settings,
                   plan(*robot.model, robot.bodies, world, start, goal, settings));
+}
+
+// ---------------------------------------------------------------------------------------
+// The planner's own Dubins words (OMPL 1.5.2's DubinsStateSpace asserts on near-degenerate
+// inputs, which aborts the process with Debian's libompl).
+
+/// The end of `word` from `from`, integrated independently: every arc turns about the
+/// centre of its circle.
+SE2Pose integrateWord(const SE2Pose& from, const DubinsWord& word, double r) {
+  SE2Pose p = from;
+  for (int i = 0; i < 3; ++i) {
+    const double l = word.lengths[i];
+    if (word.types[i] == DubinsTurn::Straight) {
+      p = {p.x + r * l * std::cos(p.theta), p.y + r * l * std::sin(p.theta), p.theta};
+      continue;
+    }
+    const double side = word.types[i] == DubinsTurn::Left ? 1.0 : -1.0;
+    const double cx = p.x - side * r * std::sin(p.theta), cy = p.y + side * r * std::cos(p.theta);
+    const double th = p.theta + side * l;
+    p = {cx + side * r * std::sin(th), cy - side * r * std::cos(th), th};
+  }
+  return p;
+}
+
+/// Centre of the left (side = 1) or right (side = -1) turning circle of a pose.
+Vec2 circleCentre(const SE2Pose& p, double side, double r) {
+  return {p.x - side * r * std::sin(p.theta), p.y + side * r * std::cos(p.theta)};
+}
+
+/// Far (> 1e-3 r) from every boundary between word families: centres of the four circle
+/// pairs not at 0, 2 r or 4 r apart (where OMPL 1.5.2 may assert).
+bool wellConditioned(const SE2Pose& a, const SE2Pose& b, double r) {
+  for (double sa : {1.0, -1.0})
+    for (double sb : {1.0, -1.0}) {
+      const double D = (circleCentre(a, sa, r) - circleCentre(b, sb, r)).norm() / r;
+      for (double boundary : {0.0, 2.0, 4.0})
+        if (std::abs(D - boundary) < 1e-3) return false;
+    }
+  return std::hypot(b.x - a.x, b.y - a.y) > 1e-3 * r;
+}
+
+TEST(Dubins, WordsEndAtTheTargetAndAreTheShortest) {
+  std::mt19937_64 rng(20240611);
+  std::uniform_real_distribution<double> angle(-kPi, kPi), coord(-6.0, 6.0), unit(0.0, 1.0);
+  const std::array<double, 8> special_angles = {0.0,     kPi / 2, kPi,         -kPi / 2,
+                                                kPi / 4, -kPi,    3 * kPi / 4, 1e-13};
+  auto someAngle = [&] {
+    return unit(rng) < 0.5 ? special_angles[rng() % special_angles.size()] : angle(rng);
+  };
+  int checked_ends = 0, compared = 0;
+  std::array<int, 6> shortest_count{};  // LSL, RSR, LSR, RSL, RLR, LRL
+  for (int i = 0; i < 6000; ++i) {
+    const double r = std::array<double, 4>{0.8, 1.0, 0.35, 2.5}[i % 4];
+    SE2Pose a{coord(rng), coord(rng), someAngle()}, b;
+    bool random_pair = false;
+    switch ((i / 4) % 6) {
+      case 0:  // identical poses
+        b = a;
+        break;
+      case 1: {  // same heading, collinear, ahead or behind
+        const double k = (unit(rng) - 0.5) * 8.0 * r;
+        b = {a.x + k * std::cos(a.theta), a.y + k * std::sin(a.theta), a.theta};
+        break;
+      }
+      case 2: {  // exactly 2 r or 4 r apart
+        const double D = (rng() % 2 ? 2.0 : 4.0) * r, dir = someAngle();
+        b = {a.x + D * std::cos(dir), a.y + D * std::sin(dir), someAngle()};
+        break;
+      }
+      case 3: {  // turning circles coincident, touching (2 r) or 4 r apart
+        const double D = std::array<double, 3>{0.0, 2.0, 4.0}[rng() % 3] * r, dir = someAngle();
+        const double sa = rng() % 2 ? 1.0 : -1.0, sb = rng() % 2 ? 1.0 : -1.0;
+        const Vec2 cb = circleCentre(a, sa, r) + D * Vec2(std::cos(dir), std::sin(dir));
+        b.theta = someAngle();
+        b.x = cb.x() + sb * r * std::sin(b.theta);
+        b.y = cb.y() - sb * r * std::cos(b.theta);
+        break;
+      }
+      case 4: {  // headings differing by pi
+        const double d = unit(rng) * 5.0 * r, dir = someAngle();
+        b = {a.x + d * std::cos(dir), a.y + d * std::sin(dir), a.theta + kPi};
+        break;
+      }
+      default:  // random
+        b = {coord(rng), coord(rng), angle(rng)};
+        random_pair = true;
+    }
+    const DubinsWord w = shortestDubinsWord(a, b, r);
+    for (double l : w.lengths) ASSERT_TRUE(std::isfinite(l) && l >= 0.0) << "pair " << i;
+    const SE2Pose end = integrateWord(a, w, r);
+    ASSERT_LT(std::hypot(end.x - b.x, end.y - b.y), 1e-9 * r) << "pair " << i;
+    ASSERT_LT(std::abs(std::remainder(end.theta - b.theta, 2 * kPi)), 1e-9) << "pair " << i;
+    ++checked_ends;
+    if ((i / 4) % 6 == 0) EXPECT_EQ(w.length(), 0.0) << "identical poses, pair " << i;
+
+    if (!random_pair || !wellConditioned(a, b, r)) continue;
+    auto ompl_space = std::make_shared<ompl::base::DubinsStateSpace>(r, false);
+    ompl::base::ScopedState<ompl::base::SE2StateSpace> s1(ompl_space), s2(ompl_space);
+    s1->setXY(a.x, a.y);
+    s1->setYaw(a.theta);
+    s2->setXY(b.x, b.y);
+    s2->setYaw(b.theta);
+    const double ompl_length = ompl_space->distance(s1.get(), s2.get()) / r;
+    EXPECT_LE(w.length(), ompl_length + 1e-9) << "pair " << i;
+    // The space reports the same distance, and interpolates along the word to its end.
+    auto space = std::make_shared<DubinsSpace>(r);
+    ompl::base::ScopedState<ompl::base::SE2StateSpace> t1(space), t2(space), mid(space);
+    t1 = s1.reals();
+    t2 = s2.reals();
+    EXPECT_NEAR(space->distance(t1.get(), t2.get()), r * w.length(), 1e-12 * r);
+    space->interpolate(t1.get(), t2.get(), 0.999999999999, mid.get());
+    EXPECT_LT(std::hypot(mid->getX() - b.x, mid->getY() - b.y), 1e-9 * (1 + r * w.length()));
+    ++compared;
+    using T = DubinsTurn;
+    const std::array<std::array<T, 3>, 6> words = {{{T::Left, T::Straight, T::Left},
+                                                    {T::Right, T::Straight, T::Right},
+                                                    {T::Left, T::Straight, T::Right},
+                                                    {T::Right, T::Straight, T::Left},
+                                                    {T::Right, T::Left, T::Right},
+                                                    {T::Left, T::Right, T::Left}}};
+    for (std::size_t k = 0; k < words.size(); ++k)
+      if (w.types == words[k]) ++shortest_count[k];
+  }
+  EXPECT_EQ(checked_ends, 6000);
+  EXPECT_GT(compared, 500);
+  // Random pairs in a box of a few radii make every word the shortest sometimes.
+  for (std::size_t k = 0; k < shortest_count.size(); ++k)
+    EXPECT_GT(shortest_count[k], 0) << "word " << k;
+}
+
+// The reproduction: forward-only on the Willow Garage map with a 0.8 m turning radius used to
+// abort in OMPL's Dubins words. Any status is fine; the process must survive.
+TEST(Planner, TrailerDubinsOnTheWillowMapDoesNotAbort) {
+  const maps::OccupancyMap map = maps::loadMap(std::string(PATHDEFORM_SHARED_DIR) +
+                                               "/data/maps/willow_garage/willow-full-0.05.yaml");
+  const ObstaclePoints points(map.boundaryPoints(true));
+  PlanningWorld world;
+  world.obstacles = &points;
+  world.is_free = [&map](const Vec2& p) { return map.isFree(p); };
+  world.bounds = map.bounds();
+  const Robot robot = trailer();
+  const Vec start = config({35.0, 32.0, 3.14159, 0.0}), goal = config({30.0, 25.5, -1.5708, 0.0});
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    PlannerSettings settings;
+    settings.reverse = false;
+    settings.turning_radius = 0.8;
+    settings.time_limit = 2.0;
+    settings.seed = seed;
+    const PlanResult r = plan(*robot.model, robot.bodies, world, start, goal, settings);
+    EXPECT_TRUE(r.status == PlanStatus::Planned || r.status == PlanStatus::NoPath)
+        << "seed " << seed << ": " << r.message;
+    for (const auto& seg : r.segments) EXPECT_EQ(seg.inputs[0], 1.0);
+    std::cout << "  seed " << seed << ": " << to_string(r.status) << ", " << r.message << "\n";
+  }
 }
 
 }  // namespace

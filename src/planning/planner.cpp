@@ -2,7 +2,6 @@
 
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/StateSampler.h>
-#include <ompl/base/spaces/DubinsStateSpace.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -19,6 +18,8 @@
 #include <memory>
 #include <numbers>
 #include <sstream>
+
+#include "dubins.hpp"
 
 namespace pathdeform::planning {
 
@@ -284,16 +285,15 @@ std::vector<Piece> piecesOf(const ob::StateSpacePtr& space, bool reverse, double
         pieces.push_back({kappa, path.length_[j] * rho});
       }
     } else {
-      using DS = ob::DubinsStateSpace;
-      const auto path = space->as<DS>()->dubins(states[i], states[i + 1]);
-      // Built with isSymmetric = false, so the path is never followed in reverse.
+      // Forward-only: the word is never followed in reverse.
+      const DubinsWord word = space->as<DubinsSpace>()->word(states[i], states[i + 1]);
       for (int j = 0; j < 3; ++j) {
-        if (path.length_[j] == 0.0) continue;
-        const auto type = path.type_[j];
-        const double kappa = type == DS::DUBINS_LEFT    ? 1.0 / rho
-                             : type == DS::DUBINS_RIGHT ? -1.0 / rho
-                                                        : 0.0;
-        pieces.push_back({kappa, path.length_[j] * rho});
+        if (word.lengths[j] == 0.0) continue;
+        const auto type = word.types[j];
+        const double kappa = type == DubinsTurn::Left    ? 1.0 / rho
+                             : type == DubinsTurn::Right ? -1.0 / rho
+                                                         : 0.0;
+        pieces.push_back({kappa, word.lengths[j] * rho});
       }
     }
   }
@@ -551,7 +551,7 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
       if (settings.reverse)
         space = std::make_shared<ob::ReedsSheppStateSpace>(rho);
       else
-        space = std::make_shared<ob::DubinsStateSpace>(rho, false);
+        space = std::make_shared<DubinsSpace>(rho);
       ob::RealVectorBounds bounds(2);
       bounds.setLow(0, world.bounds[0]);
       bounds.setLow(1, world.bounds[1]);
