@@ -24,14 +24,13 @@ namespace {
 
 // One RK4 step of q' = sum_{i<k} u_i X_i(q) with the inputs held over dt.
 void integrate(const KinematicModel& model, Vec& q, const Vec& u, double dt, Mat& B) {
-  const int n = model.n(), k = model.k();
+  const int k = model.k();
   auto f = [&](const Vec& x) {
     model.fields(x, B);
     return Vec(B.leftCols(k) * u);
   };
   const Vec k1 = f(q), k2 = f(q + 0.5 * dt * k1), k3 = f(q + 0.5 * dt * k2), k4 = f(q + dt * k3);
   q += dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
-  (void)n;
 }
 
 }  // namespace
