@@ -3,6 +3,9 @@ project(pathdeform VERSION 0.1.0 LANGUAGES CXX)
 
 option(PATHDEFORM_BUILD_TESTS "Build the test suite" ON)
 option(PATHDEFORM_BUILD_CLI "Build the pathdeform command-line tool (needs yaml-cpp, nlohmann_json, CLI11, Cairo)" ON)
+option(PATHDEFORM_BUILD_PYTHON "Build the Python module (needs pybind11 and Debian's python3 with numpy)" ON)
+option(PATHDEFORM_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+option(PATHDEFORM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -11,6 +14,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nanoflann REQUIRED)
+
+if(PATHDEFORM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 set(PATHDEFORM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
@@ -66,7 +74,7 @@ if(PATHDEFORM_BUILD_CLI)
   set_target_properties(pathdeform_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
   # --- io: scenario files (YAML) and result files (JSON) ---------------------------------
-  add_library(pathdeform_io src/io/scenario.cpp src/io/demo_scenario.cpp src/io/result.cpp
+  add_library(pathdeform_io src/io/scenario.cpp src/io/scenario_writer.cpp src/io/demo_scenario.cpp src/io/result.cpp
     src/io/trace.cpp)
   add_library(pathdeform::io ALIAS pathdeform_io)
   target_link_libraries(pathdeform_io PUBLIC pathdeform pathdeform_maps pathdeform_planning pathdeform_sim
@@ -76,7 +84,7 @@ if(PATHDEFORM_BUILD_CLI)
 
   # --- render: figures with Cairo ---------------------------------------------------------
   add_library(pathdeform_render src/render/figures.cpp src/render/plot.cpp
-    src/render/sim_figures.cpp src/render/animation.cpp)
+    src/render/sim_figures.cpp src/render/animation.cpp src/render/bench_figures.cpp)
   add_library(pathdeform::render ALIAS pathdeform_render)
   target_link_libraries(pathdeform_render PUBLIC pathdeform_io PRIVATE PkgConfig::CAIRO)
   target_compile_options(pathdeform_render PRIVATE ${PATHDEFORM_WARNINGS})
@@ -89,12 +97,26 @@ if(PATHDEFORM_BUILD_CLI)
   target_compile_options(pathdeform_app PRIVATE ${PATHDEFORM_WARNINGS})
   set_target_properties(pathdeform_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+  # --- check: the independent result checker; campaign: randomized campaigns; bench ---
+  add_subdirectory(src/check)
+  add_subdirectory(src/campaign)
+  add_subdirectory(src/bench)
+
   # --- the command-line tool --------------------------------------------------------------
-  add_executable(pathdeform_cli src/cli/main.cpp)
+  add_executable(pathdeform_cli src/cli/main.cpp src/cli/output.cpp src/cli/bench_command.cpp
+    src/cli/campaign_command.cpp)
   set_target_properties(pathdeform_cli PROPERTIES OUTPUT_NAME pathdeform)
   target_compile_definitions(pathdeform_cli PRIVATE PATHDEFORM_VERSION="${PROJECT_VERSION}")
-  target_link_libraries(pathdeform_cli PRIVATE pathdeform_app pathdeform_render CLI11::CLI11)
+  target_link_libraries(pathdeform_cli PRIVATE pathdeform_app pathdeform_render pathdeform_bench
+    pathdeform_campaign CLI11::CLI11)
   target_compile_options(pathdeform_cli PRIVATE ${PATHDEFORM_WARNINGS})
+endif()
+
+if(PATHDEFORM_BUILD_CLI AND PATHDEFORM_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+if(PATHDEFORM_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 if(PATHDEFORM_BUILD_TESTS)

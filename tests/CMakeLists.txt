@@ -57,6 +57,12 @@ if(PATHDEFORM_BUILD_CLI)
     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.cmake)
 endif()
 
+if(PATHDEFORM_BUILD_CLI)
+  add_subdirectory(campaign)    # the independent checker and the campaign
+  add_subdirectory(robustness)  # bad input, determinism, the sanitizer build
+  add_subdirectory(perf)        # no allocation in the hot loop, bench --quick
+endif()
+
 # The installed CMake package, consumed by a tiny project (style.md §10).
 add_test(NAME install_and_consume COMMAND ${CMAKE_COMMAND}
   -DSOURCE=${CMAKE_SOURCE_DIR} -DBINARY=${CMAKE_BINARY_DIR}

@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "commands.hpp"
 #include "pathdeform/app/run.hpp"
 #include "pathdeform/io/result.hpp"
 #include "pathdeform/io/scenario.hpp"
@@ -49,11 +50,7 @@ constexpr const char* kFooter =
     "  3  internal error, or the output could not be written\n"
     "Scenario and output formats: docs/scenario.md.";
 
-/// Bad input that is not in the scenario (an unusable --out), exit code 2.
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using pathdeform::cli::InputError;
 
 struct RunOptions {
   std::string out;
@@ -105,33 +102,8 @@ std::string dumpJson(const json& document) {
   return document.dump(-1, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
-/// Writes text to `file` through a temporary file in the same directory, so that a reader
-/// never sees a half-written file.
-void writeAtomically(const fs::path& file, const std::string& text) {
-  const fs::path temporary = file.parent_path() / ("." + file.filename().string() + ".tmp");
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error(temporary.string() + ": cannot write file");
-  }
-  std::error_code ec;
-  fs::rename(temporary, file, ec);
-  if (ec) {
-    fs::remove(temporary, ec);
-    throw std::runtime_error(file.string() + ": cannot write file");
-  }
-}
-
-fs::path makeOutputDirectory(const std::string& out) {
-  const fs::path dir = out;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir))
-    throw InputError(out + ": cannot create output directory" +
-                     (ec ? " (" + ec.message() + ")" : std::string()));
-  return dir;
-}
+using pathdeform::cli::makeOutputDirectory;
+using pathdeform::cli::writeAtomically;
 
 Scenario loadScenarioFile(const std::string& file) {
   try {
@@ -396,6 +368,11 @@ int mainImpl(int argc, char** argv) {
   addSnapshotsOption(*demo, demo_options);
   addCommonFlags(*demo, demo_options, "Write the JSON file only");
 
+  const pathdeform::cli::Subcommand bench = pathdeform::cli::addBenchCommand(app);
+  const pathdeform::cli::Subcommand campaign = pathdeform::cli::addCampaignCommand(app);
+  bench.command->footer(kFooter);
+  campaign.command->footer(kFooter);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {  // --help, --version
@@ -416,6 +393,8 @@ int mainImpl(int argc, char** argv) {
     Scenario scenario = loadScenarioFile(scenario_file);
     return runSimulate(scenario, simulate_options);
   }
+  if (bench.command->parsed()) return bench.run();
+  if (campaign.command->parsed()) return campaign.run();
   return runDemo(demo_options);
 }
 

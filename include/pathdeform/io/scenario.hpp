@@ -65,6 +65,14 @@ Scenario parseScenario(const std::string& text, const std::string& source = "sce
 /// Reads and parses a scenario file. Throws ScenarioError (also for an unreadable file).
 Scenario loadScenario(const std::string& file);
 
+/// The scenario as YAML text that parseScenario reads back to the same scenario: the initial
+/// path as its samples (or start and goal when it must be planned), obstacles as given, the
+/// map by its resolved file path, every setting written out. Throws ScenarioError for a
+/// model the format cannot name (a FieldModel).
+std::string scenarioYaml(const Scenario& scenario);
+/// Writes scenarioYaml(scenario) to file. Throws ScenarioError when it cannot be written.
+void saveScenario(const Scenario& scenario, const std::string& file);
+
 /// The embedded default scenario of `pathdeform demo` (YAML text).
 const std::string& demoScenarioText();
 

@@ -1,0 +1,1 @@
+// scenario writer (in progress)
