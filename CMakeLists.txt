@@ -16,8 +16,20 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nanoflann REQUIRED)
 
 if(PATHDEFORM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # Every report is fatal (-fno-sanitize-recover): a sanitized test passes only with none.
+  # clang's "undefined" group leaves out float-divide-by-zero, which is IEEE behaviour the
+  # core relies on (it produces inf/NaN and then tests for them).
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(PATHDEFORM_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PATHDEFORM_BUILD_FUZZERS needs clang (libFuzzer): "
+                        "configure with CXX=clang++-14")
+  endif()
+  # Coverage feedback from the libraries too, not only from the fuzz targets' own files.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 set(PATHDEFORM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)

@@ -1,0 +1,120 @@
+// Saved scenarios read back to the same scenario: scenarioYaml is a fixed point of
+// parse-then-write, the values are bit-identical, and a saved scenario deforms the same way.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "pathdeform/app/run.hpp"
+#include "pathdeform/io/scenario.hpp"
+
+namespace pathdeform::io {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSource = PATHDEFORM_SOURCE_DIR;
+
+/// The scenario files of the tests and examples that parse (the others are bad on purpose).
+std::vector<fs::path> goodScenarioFiles() {
+  std::vector<fs::path> files;
+  for (const fs::path dir : {kSource / "tests" / "data", kSource / "examples"})
+    for (const auto& entry : fs::directory_iterator(dir))
+      if (entry.path().extension() == ".yaml") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+void expectSameScenario(const Scenario& a, const Scenario& b, const std::string& what) {
+  SCOPED_TRACE(what);
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.model->name(), b.model->name());
+  ASSERT_EQ(a.bodies.size(), b.bodies.size());
+  for (std::size_t i = 0; i < a.bodies.size(); ++i) {
+    EXPECT_EQ(a.bodies[i].frame, b.bodies[i].frame);
+    EXPECT_EQ(a.bodies[i].polygon, b.bodies[i].polygon);
+  }
+  EXPECT_EQ(a.initial_path.length(), b.initial_path.length());
+  EXPECT_TRUE(a.initial_path.samples() == b.initial_path.samples()) << "samples differ";
+  EXPECT_EQ(a.points, b.points);
+  EXPECT_EQ(a.polygons, b.polygons);
+  EXPECT_EQ(a.world_obstacles, b.world_obstacles);
+  EXPECT_EQ(a.obstaclePoints(), b.obstaclePoints());
+  EXPECT_EQ(a.goal.has_value(), b.goal.has_value());
+  if (a.goal && b.goal) EXPECT_TRUE(*a.goal == *b.goal);
+  EXPECT_EQ(a.settings.fourier_order, b.settings.fourier_order);
+  EXPECT_EQ(a.settings.d1, b.settings.d1);
+  EXPECT_EQ(a.settings.max_iterations, b.settings.max_iterations);
+  EXPECT_EQ(a.planner.seed, b.planner.seed);
+  EXPECT_EQ(a.planner.turning_radius, b.planner.turning_radius);
+  EXPECT_EQ(a.sensor.beams, b.sensor.beams);
+  EXPECT_EQ(a.simulation.dt, b.simulation.dt);
+  EXPECT_EQ(a.reactive.half_width, b.reactive.half_width);
+  EXPECT_EQ(a.follower.horizon, b.follower.horizon);
+  EXPECT_TRUE(a.localization.offset == b.localization.offset);
+}
+
+TEST(ScenarioWriter, EveryGoodScenarioRoundTrips) {
+  int checked = 0;
+  for (const fs::path& file : goodScenarioFiles()) {
+    Scenario original;
+    try {
+      original = loadScenario(file.string());
+    } catch (const ScenarioError&) {
+      continue;  // a bad-input fixture
+    }
+    const std::string text = scenarioYaml(original);
+    const Scenario reread = parseScenario(text, file.string());
+    expectSameScenario(original, reread, file.string());
+    EXPECT_EQ(scenarioYaml(reread), text) << file << ": write(parse(write(s))) != write(s)";
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+}
+
+TEST(ScenarioWriter, TheDemoRoundTrips) {
+  const Scenario demo = parseScenario(demoScenarioText(), "demo");
+  expectSameScenario(demo, parseScenario(scenarioYaml(demo), "demo"), "demo");
+}
+
+TEST(ScenarioWriter, ASavedScenarioDeformsTheSameWay) {
+  const fs::path dir = fs::temp_directory_path() / "pathdeform_writer_test";
+  fs::create_directories(dir);
+  Scenario original = loadScenario((kSource / "tests" / "data" / "trailer_corridor.yaml").string());
+  const std::string saved = (dir / "saved.yaml").string();
+  saveScenario(original, saved);
+  Scenario reread = loadScenario(saved);
+  const auto a = app::deformScenario(original);
+  const auto b = app::deformScenario(reread);
+  EXPECT_EQ(a.record.result.status, b.record.result.status);
+  EXPECT_EQ(a.record.result.iterations, b.record.result.iterations);
+  EXPECT_TRUE(a.record.final.samples() == b.record.final.samples());
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioWriter, AFieldModelHasNoNameInTheFormat) {
+  Scenario s = parseScenario("robot: {model: unicycle}\npath: {start: [0, 0, 0], segments: "
+                             "[{inputs: [1, 0], length: 2}]}\n");
+  s.model = std::make_shared<FieldModel>(
+      "mine", 3, 2, [](const Vec& q) {
+        Mat B = Mat::Zero(3, 2);
+        B(0, 0) = std::cos(q[2]);
+        B(1, 0) = std::sin(q[2]);
+        B(2, 1) = 1.0;
+        return B;
+      });
+  try {
+    scenarioYaml(s);
+    FAIL() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot.model"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ScenarioWriter, AnUnwritableFileIsAScenarioError) {
+  const Scenario s = parseScenario(demoScenarioText(), "demo");
+  EXPECT_THROW(saveScenario(s, "/nonexistent-dir/x.yaml"), ScenarioError);
+}
+
+}  // namespace
+}  // namespace pathdeform::io
