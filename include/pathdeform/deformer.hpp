@@ -140,6 +140,9 @@ class Deformer {
 
  private:
   struct Workspace;
+  // Potential, gradient and clearance at every node of q into the workspace; returns the
+  // clearances (capped at d1).
+  const double* evaluatePotential(const Mat& q, const ObstaclePoints& obstacles);
   const KinematicModel& model_;
   std::vector<Body> bodies_;
   DeformationSettings settings_;

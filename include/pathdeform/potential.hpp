@@ -1,6 +1,7 @@
 #pragma once
 /// Obstacle points, the obstacle potential (29)-(30) and the coordinate-bound potential.
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -9,12 +10,18 @@
 
 namespace pathdeform {
 
-/// Obstacle points p_WP in the world frame (laser returns, sampled polygons), with a k-d
-/// tree (nanoflann) so that queries cost what the points near the query cost.
+/// Obstacle points p_WP in the world frame (laser returns, sampled polygons), with a spatial
+/// index so that queries cost what the points near the query cost: the points are sorted
+/// into horizontal bands and by x within a band, so a disc query reads one contiguous run of
+/// points per band it crosses.
 class ObstaclePoints {
  public:
   ObstaclePoints();
   explicit ObstaclePoints(std::vector<Vec2> points);
+  /// The points of `base` followed by `extra` (indices base.size() ...). The base's index is
+  /// shared, not rebuilt: adding a scan to a large map costs what the scan costs (plus one
+  /// copy of the point list for points()).
+  ObstaclePoints(const ObstaclePoints& base, std::vector<Vec2> extra);
   ~ObstaclePoints();
   ObstaclePoints(ObstaclePoints&&) noexcept;
   ObstaclePoints& operator=(ObstaclePoints&&) noexcept;
@@ -28,10 +35,15 @@ class ObstaclePoints {
   void forEachWithin(const Vec2& centre, double radius, Visitor&& visit) const;
   /// Index of the point nearest to `centre`, or -1 when empty.
   int nearest(const Vec2& centre) const;
+  /// A number that identifies this set of points in the process: no two sets share it, and
+  /// an assignment changes it (a cache of results on these points can key on it).
+  std::uint64_t version() const;
 
  private:
+  friend class ObstaclePotential;  // reads the index in place, without a callback per point
   struct Index;
-  std::unique_ptr<Index> index_;  // owns the points and the tree over them
+  std::vector<Vec2> points_;              // every point, in the order given
+  std::shared_ptr<const Index> index_;    // over points_ (its layers may be shared)
   void radiusQuery(const Vec2& centre, double radius, void (*cb)(void*, std::size_t),
                    void* ctx) const;
 };
@@ -87,11 +99,19 @@ class ObstaclePotential {
 
   const PotentialShape& shape() const { return shape_; }
 
+  /// A body's polygon as precomputed edges (a, b - a, 1/|b - a|^2), for the closest point.
+  struct Edge {
+    Vec2 a, ab;
+    double inv_length_sq = 0.0;
+  };
+
  private:
   const KinematicModel& model_;
   std::vector<Body> bodies_;
   PotentialShape shape_;
   InsideMode inside_;
+  std::vector<std::vector<Edge>> edges_;  // per body
+  std::vector<bool> rectangle_;            // per body: an axis-aligned box in its frame
 };
 
 /// Potential keeping |q_i| <= max_abs for each bound (the car's steering bound, spec §10):

@@ -5,6 +5,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <sstream>
 
@@ -91,6 +92,14 @@ struct Deformer::Workspace {
   Mat pinvLP;  // p x n
   Mat pinvL;   // p x n (simple direction)
   Vec mu, lambda0_perp, lambda_c, lambda_o, lambda, tmp_p, tmp_n, eta1_end;
+  // Potential at the nodes (grad before the tangential projection), and the cache key.
+  Mat grad_raw, cache_q;
+  Vec U, U_monitor, clear;
+  bool cache_valid = false;
+  std::uint64_t cache_points = 0;
+  Mat basis_values;          // p x N: e_i at the cell midpoints, for basis_length
+  std::vector<int> basis_component;  // p: the input each e_i drives
+  double basis_length = -1.0;        // S the values were computed for
   Eigen::PartialPivLU<Mat> lu;
   Eigen::HouseholderQR<Mat> qr;
   Eigen::JacobiSVD<Mat> svd;
@@ -108,6 +117,11 @@ struct Deformer::Workspace {
     grad.resize(n, N + 1);
     omega.resize(N + 1);
     basis.resize(k, p);
+    basis_values.resize(p, N);
+    grad_raw.resize(n, N + 1), cache_q.resize(n, N + 1);
+    U.resize(N + 1), U_monitor.resize(N + 1), clear.resize(N + 1);
+    cache_valid = false;
+    basis_length = -1.0;
     B.resize(n, n), A.resize(n, n), Mlhs.resize(n, n), Mrhs.resize(n, n);
     I = Mat::Identity(n, n);
     m.resize(n), w.resize(n), gradj.resize(n);
@@ -148,6 +162,7 @@ void Deformer::prepare(const Path& path) {
   if (ws.n != path.n() || ws.N != path.cells() || ws.p != basis_.size())
     ws.resize(model_.n(), model_.k(), path.cells(), basis_.size());
   const double h = path.step();
+  ws.cache_valid = false;
   ws.omega.setConstant(h);
   ws.omega[0] = ws.omega[ws.N] = 0.5 * h;  // trapezoid, spec §8.4
 }
@@ -170,54 +185,106 @@ int Deformer::collidingSamples(const Path& path, const ObstaclePoints& obstacles
   return count;
 }
 
+namespace {
+
+// Steps 1-3 of Table I (spec §8, §12) for configuration dimension Nd (or Eigen::Dynamic):
+// per cell u = B^{-1} dq/h, A, Phi = (I - h/2 A)^{-1} (I + h/2 A), Gamma = h (I - h/2 A)^{-1} B;
+// then eta_1 (v_perp = -alpha u_perp, (24)-(25)) and E_i ((26)-(27)). WS is the deformer's
+// workspace (deduced, so that its private name need not be spelled). Returns max |u_perp|.
+// Rows j n .. j n + n - 1 of a column: node j's block, fixed-size when Nd is.
+template <int Nd, class V>
+auto node(V&& v, int j, int n) {
+  if constexpr (Nd == Eigen::Dynamic)
+    return v.segment(static_cast<Eigen::Index>(j) * n, n);
+  else
+    return v.template segment<Nd>(static_cast<Eigen::Index>(j) * n);
+}
+
+template <int Nd, class WS>
+double propagate(const KinematicModel& model, WS& ws, const Mat& q, double h, double alpha) {
+  using MatN = Eigen::Matrix<double, Nd, Nd>;
+  using VecN = Eigen::Matrix<double, Nd, 1>;
+  const int n = ws.n, k = ws.k, N = ws.N, p = ws.p;
+  double max_u_perp = 0.0;
+  MatN B(n, n), A(n, n), Mlhs(n, n), Mrhs(n, n);
+  VecN w(n);
+  Eigen::PartialPivLU<MatN> lu(n);
+  for (int j = 0; j < N; ++j) {
+    ws.m = 0.5 * (q.col(j) + q.col(j + 1));
+    model.fields(ws.m, ws.B);
+    B = ws.B;
+    lu.compute(B);
+    w = (q.col(j + 1) - q.col(j)) / h;
+    ws.u.col(j) = lu.solve(w);
+    max_u_perp = std::max(max_u_perp, ws.u.col(j).tail(n - k).norm());
+    model.contractedJacobian(ws.m, ws.u.col(j), ws.A);  // all n inputs, spec §2.4
+    A = ws.A;
+    Mlhs = MatN::Identity(n, n) - (0.5 * h) * A;
+    Mrhs = MatN::Identity(n, n) + (0.5 * h) * A;
+    lu.compute(Mlhs);
+    ws.Phi.middleCols(j * n, n) = lu.solve(Mrhs);
+    ws.Gamma.middleCols(j * n, n) = h * lu.solve(B);
+  }
+
+  ws.eta1.col(0).setZero();
+  ws.E.topRows(n).setZero();
+  MatN Phi(n, n), Gamma(n, n);
+  for (int j = 0; j < N; ++j) {
+    Phi = ws.Phi.middleCols(j * n, n);
+    Gamma = ws.Gamma.middleCols(j * n, n);
+    w.head(k).setZero();
+    w.tail(n - k) = -alpha * ws.u.col(j).tail(n - k);
+    ws.eta1.col(j + 1).noalias() = Phi * ws.eta1.col(j);
+    ws.eta1.col(j + 1).noalias() += Gamma * w;
+    // E(j+1) = Phi E(j) + Gamma_k e(s_{j+1/2}); each e_i drives one input component.
+    for (int i = 0; i < p; ++i) {
+      auto next = node<Nd>(ws.E.col(i), j + 1, n);
+      next.noalias() = Phi * node<Nd>(ws.E.col(i), j, n);
+      next += Gamma.col(ws.basis_component[i]) * ws.basis_values(i, j);
+    }
+  }
+  return max_u_perp;
+}
+
+}  // namespace
+
 IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
   Workspace& ws = *ws_;
-  const int n = ws.n, k = ws.k, N = ws.N, p = ws.p;
+  const int n = ws.n, N = ws.N, p = ws.p;
   const double h = path.step(), S = path.length();
   Mat& q = path.samples();
   IterationReport rep;
 
-  // 1. Cell inputs, linearisation and propagators (spec §8).
-  double max_u_perp = 0.0;
-  for (int j = 0; j < N; ++j) {
-    ws.m = 0.5 * (q.col(j) + q.col(j + 1));
-    model_.fields(ws.m, ws.B);
-    ws.lu.compute(ws.B);
-    ws.w = (q.col(j + 1) - q.col(j)) / h;
-    ws.u.col(j) = ws.lu.solve(ws.w);
-    max_u_perp = std::max(max_u_perp, ws.u.col(j).tail(n - k).norm());
-    model_.contractedJacobian(ws.m, ws.u.col(j), ws.A);  // all n inputs, spec §2.4
-    ws.Mlhs = ws.I - (0.5 * h) * ws.A;
-    ws.Mrhs = ws.I + (0.5 * h) * ws.A;
-    ws.lu.compute(ws.Mlhs);
-    ws.Phi.middleCols(j * n, n) = ws.lu.solve(ws.Mrhs);
-    ws.Gamma.middleCols(j * n, n) = ws.lu.solve(ws.B);
-    ws.Gamma.middleCols(j * n, n) *= h;
+  // The basis values at the cell midpoints depend on N and S only: computed once per length.
+  if (ws.basis_length != S) {
+    ws.basis_component.resize(static_cast<std::size_t>(p));
+    for (int i = 0; i < p; ++i) ws.basis_component[i] = basis_.component(i);
+    for (int j = 0; j < N; ++j)
+      for (int i = 0; i < p; ++i) ws.basis_values(i, j) = basis_.value(i, (j + 0.5) * h, S);
+    ws.basis_length = S;
   }
-  rep.max_u_perp = max_u_perp;
 
-  // 2. Deviation correction eta_1: v_perp = -alpha u_perp, (24)-(25).
-  // 3. Basis responses E_i, (26)-(27).
-  ws.eta1.col(0).setZero();
-  ws.E.topRows(n).setZero();
-  for (int j = 0; j < N; ++j) {
-    const auto Phi = ws.Phi.middleCols(j * n, n);
-    const auto Gamma = ws.Gamma.middleCols(j * n, n);
-    ws.w.head(k).setZero();
-    ws.w.tail(n - k) = -settings_.alpha * ws.u.col(j).tail(n - k);
-    ws.eta1.col(j + 1).noalias() = Phi * ws.eta1.col(j);
-    ws.eta1.col(j + 1).noalias() += Gamma * ws.w;
-    basis_.evaluate((j + 0.5) * h, S, ws.basis);
-    ws.E.middleRows((j + 1) * n, n).noalias() = Phi * ws.E.middleRows(j * n, n);
-    ws.E.middleRows((j + 1) * n, n).noalias() += Gamma.leftCols(k) * ws.basis;
-  }
+  // 1-3. Cell inputs and propagators, eta_1 and the E_i, with fixed-size matrices for the
+  // built-in dimensions (3 and 4): the same operations, without dynamic-size overhead.
+  double max_u_perp = 0.0;
+  if (n == 4)
+    max_u_perp = propagate<4>(model_, ws, q, h, settings_.alpha);
+  else if (n == 3)
+    max_u_perp = propagate<3>(model_, ws, q, h, settings_.alpha);
+  else
+    max_u_perp = propagate<Eigen::Dynamic>(model_, ws, q, h, settings_.alpha);
+  rep.max_u_perp = max_u_perp;
 
   // 4. Potential and its gradient at the nodes (obstacles (29)-(30) + coordinate bounds).
   // 5. mu_i = int grad U^T E_i ds.
-  ws.mu.setZero();
+  // The stop test of the previous iteration evaluated the potential on this very path: reuse
+  // it when neither the path nor the obstacle set changed since.
+  const bool cached = ws.cache_valid && ws.cache_points == obstacles.version() &&
+                      ws.cache_q.cols() == q.cols() && ws.cache_q == q;
+  if (!cached) evaluatePotential(q, obstacles);
+  ws.cache_valid = false;
   for (int j = 0; j <= N; ++j) {
-    const PotentialValue pv = potential_.evaluate(obstacles, q.col(j), ws.gradj);
-    const double Ub = bound_potential_.evaluate(q.col(j), ws.gradj);
+    ws.gradj = ws.grad_raw.col(j);
     if (settings_.tangential_gradient == TangentialGradient::Remove && j > 0 && j < N) {
       // [I] Remove the gradient's component along the path: moving samples along the path
       // (re-parameterisation) then earns nothing, so the descent bends the geometry instead
@@ -226,12 +293,17 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
       const double t2 = ws.w.squaredNorm();
       if (t2 > 0.0) ws.gradj -= (ws.gradj.dot(ws.w) / t2) * ws.w;
     }
-    ws.grad.col(j) = ws.gradj;
-    rep.potential += ws.omega[j] * (pv.U + Ub);
-    rep.potential_monitor += ws.omega[j] * (pv.U_monitor + Ub);
-    ws.mu.noalias() += ws.omega[j] * (ws.E.middleRows(j * n, n).transpose() * ws.gradj);
-    ws.W.middleRows(j * n, n) = std::sqrt(ws.omega[j]) * ws.E.middleRows(j * n, n);
+    ws.grad.col(j) = ws.omega[j] * ws.gradj;  // weighted for mu
+    rep.potential += ws.omega[j] * ws.U[j];
+    rep.potential_monitor += ws.omega[j] * ws.U_monitor[j];
   }
+  // mu = sum_j omega_j E(s_j)^T grad U(q_j) = E^T (omega grad), the nodes stacked: one product.
+  const Eigen::Map<const Vec> weighted_grad(ws.grad.data(), ws.grad.size());
+  ws.mu.noalias() = ws.E.transpose() * weighted_grad;
+  // W = sqrt(omega) E: the trapezoid weights are h inside and h/2 at the two ends.
+  ws.W = std::sqrt(ws.omega[1 % (N + 1)]) * ws.E;
+  ws.W.topRows(n) = std::sqrt(ws.omega[0]) * ws.E.topRows(n);
+  ws.W.bottomRows(n) = std::sqrt(ws.omega[N]) * ws.E.bottomRows(n);
 
   // 6. P from Householder QR of the weighted responses: R^T R = G, P = R^{-1} (spec §12).
   ws.qr.compute(ws.W);
@@ -295,10 +367,14 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
 
   // 9. eta = eta_1 + sum lambda_i E_i, split into correction and obstacle parts.
   double norm_c = 0.0, norm_o = 0.0, norm = 0.0;
+  {
+    // The nodes stacked (n x (N+1) column-major is the stacked vector): two products.
+    Eigen::Map<Vec> eta_c(ws.eta_c.data(), ws.eta_c.size()), eta_o(ws.eta_o.data(), ws.eta_o.size());
+    eta_c = Eigen::Map<const Vec>(ws.eta1.data(), ws.eta1.size());
+    eta_c.noalias() += ws.E * ws.lambda_c;
+    eta_o.noalias() = ws.E * ws.lambda_o;
+  }
   for (int j = 0; j <= N; ++j) {
-    ws.eta_c.col(j) = ws.eta1.col(j);
-    ws.eta_c.col(j).noalias() += ws.E.middleRows(j * n, n) * ws.lambda_c;
-    ws.eta_o.col(j).noalias() = ws.E.middleRows(j * n, n) * ws.lambda_o;
     norm_c = std::max(norm_c, ws.eta_c.col(j).norm());
     norm_o = std::max(norm_o, ws.eta_o.col(j).norm());
     norm = std::max(norm, (ws.eta_c.col(j) + ws.eta_o.col(j)).norm());
@@ -323,8 +399,34 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
   // eta(0) = 0 exactly and eta(S) = 0 to round-off: the endpoints are left untouched.
   for (int j = 1; j < N; ++j) q.col(j) += step_c * ws.eta_c.col(j) + step_o * ws.eta_o.col(j);
 
-  rep.colliding_samples = collidingSamples(path, obstacles, &rep.min_clearance);
+  // Stop test: the potential's smallest signed distance is clearance(q, d1) (the same closest
+  // points), so one pass gives the test and the next iteration's potential.
+  const double* clear = evaluatePotential(q, obstacles);
+  int colliding = 0;
+  double lowest = settings_.d1;
+  for (int j = 0; j <= N; ++j) {
+    lowest = std::min(lowest, clear[j]);
+    if (clear[j] < ws.margin || !bound_potential_.satisfied(q.col(j))) ++colliding;
+  }
+  rep.colliding_samples = colliding;
+  rep.min_clearance = lowest;
+  ws.cache_q = q;
+  ws.cache_points = obstacles.version();
+  ws.cache_valid = true;
   return rep;
+}
+
+const double* Deformer::evaluatePotential(const Mat& q, const ObstaclePoints& obstacles) {
+  Workspace& ws = *ws_;
+  for (int j = 0; j < q.cols(); ++j) {
+    const PotentialValue pv = potential_.evaluate(obstacles, q.col(j), ws.gradj);
+    const double Ub = bound_potential_.evaluate(q.col(j), ws.gradj);
+    ws.grad_raw.col(j) = ws.gradj;
+    ws.U[j] = pv.U + Ub;
+    ws.U_monitor[j] = pv.U_monitor + Ub;
+    ws.clear[j] = pv.min_distance;
+  }
+  return ws.clear.data();
 }
 
 DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,

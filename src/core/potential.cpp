@@ -1,82 +1,155 @@
 #include "pathdeform/potential.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
-#include <nanoflann.hpp>
+#include <cstdint>
+#include <stdexcept>
 
 namespace pathdeform {
 
 // ---------------------------------------------------------------------------------------
-// ObstaclePoints: a nanoflann k-d tree over the points it owns.
-
-struct ObstaclePoints::Index {
-  std::vector<Vec2> pts;
-  // nanoflann dataset adaptor interface.
-  std::size_t kdtree_get_point_count() const { return pts.size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return pts[i][dim]; }
-  template <class BBox>
-  bool kdtree_get_bbox(BBox&) const {
-    return false;
-  }
-  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Index>,
-                                                   Index, 2, std::size_t>;
-  std::unique_ptr<Tree> tree;
-
-  explicit Index(std::vector<Vec2> p) : pts(std::move(p)) {
-    if (!pts.empty())
-      tree = std::make_unique<Tree>(2, *this, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  }
-};
+// ObstaclePoints: points sorted into horizontal bands of height kBandHeight, by x within a
+// band (structure of arrays). A disc query reads, in each band it crosses, the contiguous run
+// of points whose x lies within the disc's chord there (found by binary search): the cost is
+// the points near the query plus a few operations per band, and the reads are sequential.
+// A layer may sit on a shared base layer (a static map under the scan points).
 
 namespace {
-// A nanoflann result set that forwards every point within the radius to a callback, so a
-// query allocates nothing.
-struct CallbackResultSet {
-  double radius_sq;
-  void (*cb)(void*, std::size_t);
-  void* ctx;
-  std::size_t count = 0;
-  void init() {}
-  std::size_t size() const { return count; }
-  bool full() const { return true; }
-  double worstDist() const { return radius_sq; }
-  bool addPoint(double dist_sq, std::size_t index) {
-    if (dist_sq <= radius_sq) {
-      ++count;
-      cb(ctx, index);
-    }
-    return true;
-  }
-};
+constexpr double kBandHeight = 0.25;  // [m]: about a fifth of a typical query radius
+constexpr int kMaxBands = 1 << 20;    // wider extents get taller bands
 }  // namespace
 
-ObstaclePoints::ObstaclePoints() : index_(std::make_unique<Index>(std::vector<Vec2>{})) {}
+namespace {
+std::atomic<std::uint64_t> g_next_version{1};
+}  // namespace
+
+struct ObstaclePoints::Index {
+  std::uint64_t version = g_next_version.fetch_add(1);  // ObstaclePoints::version()
+  std::shared_ptr<const Index> base;  // points 0 .. offset - 1, or null
+  std::uint32_t offset = 0;           // index of this layer's first point
+  double y0 = 0.0, ytop = 0.0, band = kBandHeight, inv_band = 1.0 / kBandHeight;
+  int bands = 0;
+  std::vector<std::uint32_t> start;  // bands + 1: first sorted point of each band
+  std::vector<double> xs, ys;        // sorted by (band, x)
+  std::vector<std::uint32_t> id;     // index in ObstaclePoints::points()
+  // Bounding box of this layer and every layer below it (for nearest()).
+  double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
+
+  Index(const std::vector<Vec2>& pts, std::size_t first, std::shared_ptr<const Index> below)
+      : base(std::move(below)), offset(static_cast<std::uint32_t>(first)) {
+    if (pts.size() >= std::numeric_limits<std::uint32_t>::max())
+      throw std::length_error("obstacle points: too many points");
+    std::vector<std::uint32_t> order;
+    order.reserve(pts.size() - first);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::size_t i = first; i < pts.size(); ++i) {
+      if (!pts[i].allFinite()) continue;  // never within a finite radius
+      order.push_back(static_cast<std::uint32_t>(i));
+      lo = std::min(lo, pts[i].y()), hi = std::max(hi, pts[i].y());
+      xmin = std::min(xmin, pts[i].x()), xmax = std::max(xmax, pts[i].x());
+    }
+    ymin = lo, ymax = hi;
+    if (base) {
+      xmin = std::min(xmin, base->xmin), xmax = std::max(xmax, base->xmax);
+      ymin = std::min(ymin, base->ymin), ymax = std::max(ymax, base->ymax);
+    }
+    if (order.empty()) return;
+    y0 = lo, ytop = hi;
+    band = std::max(kBandHeight, (hi - lo) / (kMaxBands - 1));
+    inv_band = 1.0 / band;
+    bands = static_cast<int>(std::min<double>(kMaxBands, std::floor((hi - lo) * inv_band) + 1));
+    auto bandOf = [&](double y) {
+      return static_cast<int>(std::clamp(std::floor((y - y0) * inv_band), 0.0, bands - 1.0));
+    };
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      const int ba = bandOf(pts[a].y()), bb = bandOf(pts[b].y());
+      return ba != bb ? ba < bb : (pts[a].x() != pts[b].x() ? pts[a].x() < pts[b].x() : a < b);
+    });
+    start.assign(static_cast<std::size_t>(bands) + 1, 0);
+    for (std::uint32_t i : order) ++start[static_cast<std::size_t>(bandOf(pts[i].y())) + 1];
+    for (int b = 0; b < bands; ++b) start[b + 1] += start[b];
+    xs.reserve(order.size()), ys.reserve(order.size()), id.reserve(order.size());
+    for (std::uint32_t i : order) xs.push_back(pts[i].x()), ys.push_back(pts[i].y()), id.push_back(i);
+  }
+
+  /// f(x, y, index) for every point of this layer with |p - c| <= r.
+  template <class F>
+  void visitLayer(double cx, double cy, double r, F& f) const {
+    if (bands == 0 || !(r >= 0.0)) return;
+    const double r2 = r * r;
+    const int b0 = static_cast<int>(std::clamp(std::floor((cy - r - y0) * inv_band), 0.0, bands - 1.0));
+    const int b1 = static_cast<int>(std::clamp(std::floor((cy + r - y0) * inv_band), 0.0, bands - 1.0));
+    for (int b = b0; b <= b1; ++b) {
+      // The band's y-range; the top one also holds the points clamped into it. The small
+      // allowance covers points put in a band by a rounded floor().
+      const double ylo = y0 + b * band, yhi = b == bands - 1 ? ytop : ylo + band;
+      const double dy = std::max(0.0, std::max(ylo - cy, cy - yhi) - 1e-9);
+      const double w2 = r2 - dy * dy;
+      if (!(w2 >= 0.0)) continue;
+      const double w = std::sqrt(w2);
+      const double* first = xs.data() + start[b];
+      const double* last = xs.data() + start[b + 1];
+      const double* it = std::lower_bound(first, last, cx - w);
+      const double xhi = cx + w;
+      for (std::size_t i = static_cast<std::size_t>(it - xs.data());
+           i < start[b + 1] && xs[i] <= xhi; ++i) {
+        const double dx = xs[i] - cx, dyi = ys[i] - cy;
+        if (dx * dx + dyi * dyi <= r2) f(xs[i], ys[i], id[i]);
+      }
+    }
+  }
+
+  /// f(x, y, index) for every point of every layer with |p - c| <= r.
+  template <class F>
+  void visit(const Vec2& c, double r, F&& f) const {
+    for (const Index* layer = this; layer; layer = layer->base.get()) layer->visitLayer(c.x(), c.y(), r, f);
+  }
+};
+
+ObstaclePoints::ObstaclePoints() : index_(std::make_shared<Index>(points_, 0, nullptr)) {}
 ObstaclePoints::ObstaclePoints(std::vector<Vec2> points)
-    : index_(std::make_unique<Index>(std::move(points))) {}
+    : points_(std::move(points)), index_(std::make_shared<Index>(points_, 0, nullptr)) {}
+ObstaclePoints::ObstaclePoints(const ObstaclePoints& base, std::vector<Vec2> extra) {
+  points_.reserve(base.points_.size() + extra.size());
+  points_ = base.points_;
+  points_.insert(points_.end(), extra.begin(), extra.end());
+  index_ = std::make_shared<Index>(points_, base.points_.size(), base.index_);
+}
 ObstaclePoints::~ObstaclePoints() = default;
 ObstaclePoints::ObstaclePoints(ObstaclePoints&&) noexcept = default;
 ObstaclePoints& ObstaclePoints::operator=(ObstaclePoints&&) noexcept = default;
 
-const std::vector<Vec2>& ObstaclePoints::points() const { return index_->pts; }
+const std::vector<Vec2>& ObstaclePoints::points() const { return points_; }
+std::uint64_t ObstaclePoints::version() const { return index_ ? index_->version : 0; }
 
 void ObstaclePoints::radiusQuery(const Vec2& centre, double radius, void (*cb)(void*, std::size_t),
                                  void* ctx) const {
-  if (!index_->tree) return;
-  CallbackResultSet set{radius * radius, cb, ctx};
-  const double query[2] = {centre.x(), centre.y()};
-  index_->tree->findNeighbors(set, query, nanoflann::SearchParams(32, 0.0f, false));
+  if (!index_) return;  // moved from
+  index_->visit(centre, radius, [&](double, double, std::uint32_t i) { cb(ctx, i); });
 }
 
 int ObstaclePoints::nearest(const Vec2& centre) const {
-  if (!index_->tree) return -1;
-  std::size_t index = 0;
-  double dist_sq = 0.0;
-  nanoflann::KNNResultSet<double, std::size_t> set(1);
-  set.init(&index, &dist_sq);
-  const double query[2] = {centre.x(), centre.y()};
-  index_->tree->findNeighbors(set, query, nanoflann::SearchParams());
-  return static_cast<int>(index);
+  if (points_.empty() || !std::isfinite(index_->xmin)) return -1;
+  const Index& index = *index_;
+  // Every point within r is visited, so the nearest found within r is the nearest of all;
+  // r doubles until one is found, and beyond the bounding box's reach every point is within.
+  const double reach = std::hypot(std::max({index.xmin - centre.x(), centre.x() - index.xmax, 0.0}),
+                                  std::max({index.ymin - centre.y(), centre.y() - index.ymax, 0.0})) +
+                       std::hypot(index.xmax - index.xmin, index.ymax - index.ymin);
+  int best = -1;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (double r = kBandHeight; best < 0; r *= 2.0) {
+    const double radius = r > reach ? std::numeric_limits<double>::infinity() : r;
+    index.visit(centre, radius, [&](double x, double y, std::uint32_t i) {
+      const double d2 = (x - centre.x()) * (x - centre.x()) + (y - centre.y()) * (y - centre.y());
+      if (d2 < best_d2 || (d2 == best_d2 && static_cast<int>(i) < best))
+        best_d2 = d2, best = static_cast<int>(i);
+    });
+    if (!std::isfinite(radius)) break;
+  }
+  return best;
 }
 
 std::string to_string(InsideMode inside) {
@@ -101,7 +174,25 @@ double PotentialShape::force(double d) const {
 
 ObstaclePotential::ObstaclePotential(const KinematicModel& model, const std::vector<Body>& bodies,
                                      PotentialShape shape, InsideMode inside)
-    : model_(model), bodies_(bodies), shape_(shape), inside_(inside) {}
+    : model_(model), bodies_(bodies), shape_(shape), inside_(inside) {
+  for (const Body& body : bodies_) {
+    std::vector<Edge> edges;
+    const std::size_t m = body.polygon.size();
+    for (std::size_t i = 0; i < m; ++i) {
+      Edge e;
+      e.a = body.polygon[i];
+      e.ab = body.polygon[(i + 1) % m] - e.a;
+      e.inv_length_sq = 1.0 / e.ab.squaredNorm();
+      edges.push_back(e);
+    }
+    edges_.push_back(std::move(edges));
+    // A box given as (x0, y0), (x1, y0), (x1, y1), (x0, y1) takes the closed-form path.
+    const Vec2 lo = body.box_min, hi = body.box_max;
+    const Polygon& P = body.polygon;
+    rectangle_.push_back(P.size() == 4 && P[0] == lo && P[1] == Vec2(hi.x(), lo.y()) &&
+                         P[2] == hi && P[3] == Vec2(lo.x(), hi.y()));
+  }
+}
 
 namespace {
 
@@ -109,9 +200,9 @@ namespace {
 struct Placed {
   Vec2 o;
   double c, s;
-  Vec2 toFrame(const Vec2& p_W) const {
-    const Vec2 d = p_W - o;
-    return Vec2(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  Vec2 toFrame(double x, double y) const {
+    const double dx = x - o.x(), dy = y - o.y();
+    return Vec2(c * dx + s * dy, -s * dx + c * dy);
   }
   Vec2 rotate(const Vec2& v_F) const {
     return Vec2(c * v_F.x() - s * v_F.y(), s * v_F.x() + c * v_F.y());
@@ -121,17 +212,54 @@ struct Placed {
 Placed place(const Pose2& X) { return Placed{X.origin, std::cos(X.heading), std::sin(X.heading)}; }
 
 // True when p_F is farther than `margin` from the body's bounding box (a cheap rejection).
-bool outsideBox(const Body& body, const Vec2& p_F, double margin) {
+inline bool outsideBox(const Body& body, const Vec2& p_F, double margin) {
   return p_F.x() < body.box_min.x() - margin || p_F.x() > body.box_max.x() + margin ||
          p_F.y() < body.box_min.y() - margin || p_F.y() > body.box_max.y() + margin;
 }
 
-// d p_WM / dq projected on a direction, for a point M fixed in a frame with pose X and pose
-// Jacobian J (spec §9.3): translation rows plus J_rot (p_WM - p_WF) times the heading row.
-inline Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, kMaxDimension>
-projectedJacobian(const FrameJacobian& J, const Vec2& r_WM, const Vec2& direction) {
-  const Vec2 perp(-r_WM.y(), r_WM.x());  // [[0, -1], [1, 0]] (p_WM - p_WF)
-  return direction.x() * J.row(0) + direction.y() * J.row(1) + direction.dot(perp) * J.row(2);
+// closestBoundaryPoint (geometry.cpp) on precomputed edges, inlined: the same closest point,
+// distance and inside test, without a division per edge.
+inline BoundaryPoint closestOnEdges(const std::vector<ObstaclePotential::Edge>& edges,
+                                    const Vec2& p) {
+  BoundaryPoint best;
+  double best_sq = std::numeric_limits<double>::infinity();
+  bool inside = true;
+  for (const ObstaclePotential::Edge& e : edges) {
+    const Vec2 ap = p - e.a;
+    if (e.ab.x() * ap.y() - e.ab.y() * ap.x() <= 0.0) inside = false;
+    const double t = std::clamp(ap.dot(e.ab) * e.inv_length_sq, 0.0, 1.0);
+    const Vec2 c = e.a + t * e.ab;
+    const double d_sq = (p - c).squaredNorm();
+    if (d_sq < best_sq) {
+      best_sq = d_sq;
+      best.point = c;
+    }
+  }
+  best.distance = std::sqrt(best_sq);
+  best.inside = inside;
+  return best;
+}
+
+// The same for a box [x0, x1] x [y0, y1] in closed form: the clamp outside, the nearest
+// edge inside (ties in the polygon's edge order: bottom, right, top, left).
+inline BoundaryPoint closestOnBox(const Body& body, const Vec2& p) {
+  const double x0 = body.box_min.x(), y0 = body.box_min.y();
+  const double x1 = body.box_max.x(), y1 = body.box_max.y();
+  BoundaryPoint r;
+  if (p.x() > x0 && p.x() < x1 && p.y() > y0 && p.y() < y1) {
+    double d = p.y() - y0;
+    r.point = Vec2(p.x(), y0);
+    if (x1 - p.x() < d) d = x1 - p.x(), r.point = Vec2(x1, p.y());
+    if (y1 - p.y() < d) d = y1 - p.y(), r.point = Vec2(p.x(), y1);
+    if (p.x() - x0 < d) d = p.x() - x0, r.point = Vec2(x0, p.y());
+    r.distance = d;
+    r.inside = true;
+    return r;
+  }
+  r.point = Vec2(std::clamp(p.x(), x0, x1), std::clamp(p.y(), y0, y1));
+  r.distance = (p - r.point).norm();
+  r.inside = false;
+  return r;
 }
 
 }  // namespace
@@ -143,38 +271,53 @@ PotentialValue ObstaclePotential::evaluate(const ObstaclePoints& points, ConstVe
   grad.setZero();
   if (points.empty()) return out;
   const int n = model_.n();
-  const double v0 = shape_.value(0.0), f0 = shape_.force(0.0), d1 = shape_.d1;
-  const auto& pts = points.points();
+  const double v0 = shape_.value(0.0), f0 = shape_.force(0.0), d1 = shape_.d1, d0 = shape_.d0;
+  const double a = 1.0 / ((d1 + d0) * (d1 + d0)), c = (2.0 * d1 + d0) * a;
+  const bool zero_inside = inside_ == InsideMode::Zero;
   FrameJacobian J(3, n);
-  for (const Body& body : bodies_) {
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const Body& body = bodies_[b];
+    const std::vector<Edge>& edges = edges_[b];
     const Placed X = place(model_.framePose(body.frame, q, J));
     const Vec2 centre = X.o + X.rotate(body.center);
-    points.forEachWithin(centre, body.radius + d1, [&](std::size_t i) {
-      const Vec2 p_F = X.toFrame(pts[i]);
+    const bool rectangle = rectangle_[b];
+    // The gradient of every point's term is J^T (f_W, tau) for a force f applied at the
+    // closest point M (spec §9.3, §11): sum the forces and torques in the body frame (a
+    // rotation preserves the cross product) and apply J once per body, not once per point.
+    double fx = 0.0, fy = 0.0, tau = 0.0;
+    points.index_->visit(centre, body.radius + d1, [&](double x, double y, std::uint32_t) {
+      const Vec2 p_F = X.toFrame(x, y);
       if (outsideBox(body, p_F, d1)) return;
-      const BoundaryPoint bp = closestBoundaryPoint(body.polygon, p_F);
+      const BoundaryPoint bp = rectangle ? closestOnBox(body, p_F) : closestOnEdges(edges, p_F);
       const double d = bp.distance;
       if (!bp.inside && d >= d1) return;
-      // Closest point M held fixed in the body frame; n = (M - P)/d in the world frame.
-      const Vec2 r_WM = X.rotate(bp.point);
-      const Vec2 n_W = d > 1e-12 ? Vec2(X.rotate(bp.point - p_F) / d) : Vec2::Zero();
+      double coefficient;  // d U / d M along m = (M - P)/d
       if (!bp.inside) {
         out.min_distance = std::min(out.min_distance, d);
-        const double v = shape_.value(d);
+        // (29), as PotentialShape::value and force with one division.
+        const double inv = 1.0 / (d + d0);
+        const double v = inv + d * a - c;
         out.U += v;
         out.U_monitor += v;
-        // grad v(M) = -|f| (M - P)/d, (29); chain rule through dM/dq.
-        if (d > 1e-12) grad -= shape_.force(d) * projectedJacobian(J, r_WM, n_W).transpose();
-        return;
+        coefficient = -(inv * inv - a);  // grad v(M) = -|f| (M - P)/d, (29)
+      } else {
+        out.min_distance = std::min(out.min_distance, -d);
+        out.U_monitor += v0;
+        if (zero_inside) return;  // the paper: no value, no gradient
+        // [I] penetration: v(0) + |f(0)| depth, continuous with the outside branch; its
+        // gradient pushes the body so that P leaves through the nearest edge.
+        out.U += v0 + f0 * d;
+        coefficient = f0;
       }
-      out.min_distance = std::min(out.min_distance, -d);
-      out.U_monitor += v0;
-      if (inside_ == InsideMode::Zero) return;  // the paper: no value, no gradient
-      // [I] penetration: v(0) + |f(0)| depth, continuous with the outside branch; its
-      // gradient pushes the body so that P leaves through the nearest edge.
-      out.U += v0 + f0 * d;
-      if (d > 1e-12) grad += f0 * projectedJacobian(J, r_WM, n_W).transpose();
+      if (!(d > 1e-12)) return;
+      const double s = coefficient / d;
+      const double mx = s * (bp.point.x() - p_F.x()), my = s * (bp.point.y() - p_F.y());
+      fx += mx;
+      fy += my;
+      tau += bp.point.x() * my - bp.point.y() * mx;
     });
+    const Vec2 f_W = X.rotate(Vec2(fx, fy));
+    grad.noalias() += J.transpose() * Eigen::Vector3d(f_W.x(), f_W.y(), tau);
   }
   return out;
 }
@@ -184,21 +327,29 @@ double ObstaclePotential::clearance(const ObstaclePoints& points, ConstVecRef q,
   if (points.empty()) return best;
   const auto& pts = points.points();
   FrameJacobian J(3, model_.n());
-  for (const Body& body : bodies_) {
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const Body& body = bodies_[b];
+    const std::vector<Edge>& edges = edges_[b];
     const Placed X = place(model_.framePose(body.frame, q, J));
     const Vec2 centre = X.o + X.rotate(body.center);
+    const bool rectangle = rectangle_[b];
     auto signedDistance = [&](const Vec2& p_F) {
-      const BoundaryPoint bp = closestBoundaryPoint(body.polygon, p_F);
+      const BoundaryPoint bp = rectangle ? closestOnBox(body, p_F) : closestOnEdges(edges, p_F);
       return bp.inside ? -bp.distance : bp.distance;
     };
     // Every point closer to the body than `bound` lies within radius + bound of its centre.
     double bound = best;
-    if (!std::isfinite(bound)) bound = signedDistance(X.toFrame(pts[points.nearest(centre)]));
-    points.forEachWithin(centre, body.radius + std::max(bound, 0.0), [&](std::size_t i) {
-      const Vec2 p_F = X.toFrame(pts[i]);
-      if (outsideBox(body, p_F, std::max(best, 0.0))) return;
-      best = std::min(best, signedDistance(p_F));
-    });
+    if (!std::isfinite(bound)) {
+      const int i = points.nearest(centre);
+      if (i < 0) continue;
+      bound = signedDistance(X.toFrame(pts[i].x(), pts[i].y()));
+    }
+    points.index_->visit(centre, body.radius + std::max(bound, 0.0),
+                         [&](double x, double y, std::uint32_t) {
+                           const Vec2 p_F = X.toFrame(x, y);
+                           if (outsideBox(body, p_F, std::max(best, 0.0))) return;
+                           best = std::min(best, signedDistance(p_F));
+                         });
   }
   return best;
 }

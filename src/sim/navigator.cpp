@@ -23,27 +23,35 @@ ReactiveNavigator::ReactiveNavigator(const KinematicModel& model, std::vector<Bo
   deformation_.stall_iterations =
       std::max(deformation_.stall_iterations, deformation_.max_iterations + 1);
   checker_ = std::make_unique<Deformer>(model_, bodies_, deformation_);
-  index_ = std::make_unique<ObstaclePoints>(static_points_);
-  points_ = static_points_;
+  static_index_ = std::make_unique<ObstaclePoints>(static_points_);
+  // Known points occupy their cells: a scan point of a mapped wall adds nothing.
+  for (const Vec2& p : static_points_) static_cells_.insert(cellKey(p));
+  index_ = std::make_unique<ObstaclePoints>(*static_index_, std::vector<Vec2>{});
 }
 
-void ReactiveNavigator::rebuildPoints(double t) {
-  // Forget scan points older than `memory`; merge points closer than `point_spacing`.
-  while (!remembered_.empty() && remembered_.front().first < t - reactive_.memory)
-    remembered_.pop_front();
-  points_ = static_points_;
+long long ReactiveNavigator::cellKey(const Vec2& p) const {
   const double c = reactive_.point_spacing;
-  auto key = [c](const Vec2& p) {
-    return (static_cast<long long>(std::floor(p.x() / c)) << 32) ^
-           (static_cast<long long>(std::floor(p.y() / c)) & 0xffffffffLL);
-  };
-  // Known points occupy their cells: a scan point of a mapped wall adds nothing.
+  return (static_cast<long long>(std::floor(p.x() / c)) << 32) ^
+         (static_cast<long long>(std::floor(p.y() / c)) & 0xffffffffLL);
+}
+
+void ReactiveNavigator::rebuildPoints(double t, bool scanned) {
+  // Forget scan points older than `memory`; merge points closer than `point_spacing`.
+  bool forgot = false;
+  while (!remembered_.empty() && remembered_.front().first < t - reactive_.memory) {
+    remembered_.pop_front();
+    forgot = true;
+  }
+  if (!scanned && !forgot) return;  // the same points as last cycle
+  std::vector<Vec2> seen;
   std::unordered_set<long long> cells;
-  for (const Vec2& p : static_points_) cells.insert(key(p));
   // Newest first, so the kept representative of a cell is the latest sighting.
-  for (auto it = remembered_.rbegin(); it != remembered_.rend(); ++it)
-    if (cells.insert(key(it->second)).second) points_.push_back(it->second);
-  index_ = std::make_unique<ObstaclePoints>(points_);
+  for (auto it = remembered_.rbegin(); it != remembered_.rend(); ++it) {
+    const long long key = cellKey(it->second);
+    if (!static_cells_.count(key) && cells.insert(key).second) seen.push_back(it->second);
+  }
+  // Only the scan points are indexed; the static index underneath is shared.
+  index_ = std::make_unique<ObstaclePoints>(*static_index_, std::move(seen));
 }
 
 // Detection uses the clearance margin; deformation aims at margin + headroom, so a deformed
@@ -66,7 +74,7 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
                                      const std::vector<Vec2>& scan_points) {
   CycleReport rep;
   for (const Vec2& p : scan_points) remembered_.emplace_back(t, p);
-  rebuildPoints(t);
+  rebuildPoints(t, !scan_points.empty());
 
   const double h = path_.step();
   const int N = path_.cells();

@@ -1,1 +1,13 @@
-# (filled by its owner)
+# Performance checks that never assert a time: no allocation in the hot loop, and the
+# benchmark program's quick run writing a valid bench.json (docs/performance.md).
+
+# The counting operator new replaces the global one: its own executable.
+add_executable(pathdeform_perf_tests test_no_allocation.cpp)
+target_link_libraries(pathdeform_perf_tests PRIVATE pathdeform GTest::gtest_main)
+target_compile_options(pathdeform_perf_tests PRIVATE ${PATHDEFORM_WARNINGS})
+gtest_discover_tests(pathdeform_perf_tests DISCOVERY_TIMEOUT 60)
+
+add_test(NAME bench_quick COMMAND ${CMAKE_COMMAND}
+  -DPATHDEFORM=$<TARGET_FILE:pathdeform_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/bench_quick
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_quick.cmake)
+set_tests_properties(bench_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

@@ -5,6 +5,7 @@
 
 #include <deque>
 #include <memory>
+#include <unordered_set>
 #include <vector>
 
 #include "pathdeform/deformer.hpp"
@@ -51,12 +52,13 @@ class ReactiveNavigator {
   bool intervalActive() const { return active_; }
   double intervalStart() const { return sigma_a_; }
   /// The obstacle points in use (static and remembered scan points).
-  const std::vector<Vec2>& points() const { return points_; }
+  const std::vector<Vec2>& points() const { return index_->points(); }
 
  private:
   bool collides(int j) const;
   int firstCollision(int from) const;
-  void rebuildPoints(double t);
+  void rebuildPoints(double t, bool scanned);
+  long long cellKey(const Vec2& p) const;
 
   const KinematicModel& model_;
   std::vector<Body> bodies_;
@@ -65,7 +67,10 @@ class ReactiveNavigator {
   Path path_;
   std::vector<Vec2> static_points_;
   std::deque<std::pair<double, Vec2>> remembered_;
-  std::vector<Vec2> points_;
+  // The static points' index and cells are built once; each cycle only the remembered scan
+  // points are indexed, as a layer over the static index.
+  std::unique_ptr<ObstaclePoints> static_index_;
+  std::unordered_set<long long> static_cells_;
   std::unique_ptr<ObstaclePoints> index_;
   std::unique_ptr<Deformer> checker_;   // clearance tests on the whole path
   std::unique_ptr<Deformer> deformer_;  // the interval deformation
