@@ -13,6 +13,7 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# nanoflann: the oracle of the spatial index in the tests (tests/test_potential.cpp)
 find_package(nanoflann REQUIRED)
 
 if(PATHDEFORM_SANITIZE)
@@ -34,7 +35,7 @@ endif()
 
 set(PATHDEFORM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
-# --- core: models, paths, basis, potential, deformer (Eigen + nanoflann only) -------------
+# --- core: models, paths, basis, potential, deformer (Eigen only) ------------------------
 add_library(pathdeform
   src/core/types.cpp
   src/core/model.cpp
@@ -49,7 +50,7 @@ target_compile_features(pathdeform PUBLIC cxx_std_20)
 target_include_directories(pathdeform PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(pathdeform PUBLIC Eigen3::Eigen PRIVATE nanoflann::nanoflann)
+target_link_libraries(pathdeform PUBLIC Eigen3::Eigen)
 target_compile_options(pathdeform PRIVATE ${PATHDEFORM_WARNINGS})
 set_target_properties(pathdeform PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

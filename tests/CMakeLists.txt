@@ -9,7 +9,7 @@ add_executable(pathdeform_tests
   test_potential.cpp
   test_deformer.cpp
   test_prototype.cpp)
-target_link_libraries(pathdeform_tests PRIVATE pathdeform GTest::gtest_main rapidcheck)
+target_link_libraries(pathdeform_tests PRIVATE pathdeform GTest::gtest_main rapidcheck nanoflann::nanoflann)
 target_include_directories(pathdeform_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # RapidCheck draws from a fixed seed so that every run checks the same cases.
 gtest_discover_tests(pathdeform_tests DISCOVERY_TIMEOUT 60

@@ -1,7 +1,12 @@
 // The obstacle potential (29)-(30): shape, gradient against finite differences for every
-// model and inside mode, the k-d tree against a brute-force oracle, the bound potential.
+// model and inside mode, the spatial index against a brute-force oracle and against
+// nanoflann's k-d tree, the bound potential.
 
 #include <gtest/gtest.h>
+#include <nanoflann.hpp>
+
+#include <algorithm>
+#include <random>
 
 #include "test_support.hpp"
 
@@ -131,3 +136,58 @@ TEST(BoundPotential, GradientAndBounds) {
 
 }  // namespace
 }  // namespace pathdeform
+
+namespace {
+
+/// nanoflann's k-d tree over the same points: the library index the band index replaced,
+/// kept as the oracle of its queries.
+struct CloudAdaptor {
+  const std::vector<pathdeform::Vec2>& points;
+  std::size_t kdtree_get_point_count() const { return points.size(); }
+  double kdtree_get_pt(std::size_t i, std::size_t d) const { return points[i][static_cast<int>(d)]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const { return false; }
+};
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>,
+                                                   CloudAdaptor, 2, std::uint32_t>;
+
+}  // namespace
+
+TEST(ObstaclePoints, QueriesMatchNanoflann) {
+  using pathdeform::Vec2;
+  std::mt19937 rng(pathdeform::test::seed());
+  std::uniform_real_distribution<double> coordinate(-12.0, 12.0), radius(0.0, 3.0);
+  for (const int count : {1, 7, 300, 5000}) {
+    std::vector<Vec2> points(static_cast<std::size_t>(count));
+    for (Vec2& p : points) p = Vec2(coordinate(rng), 0.3 * coordinate(rng));  // corridor-like
+    const pathdeform::ObstaclePoints index(points);
+    const CloudAdaptor cloud{points};
+    KdTree tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+    tree.buildIndex();
+    for (int query = 0; query < 200; ++query) {
+      const Vec2 centre(coordinate(rng), 0.4 * coordinate(rng));
+      const double r = radius(rng);
+      std::vector<std::size_t> ours;
+      index.forEachWithin(centre, r, [&](std::size_t i) { ours.push_back(i); });
+      std::vector<std::pair<std::uint32_t, double>> found;
+      const double c[2] = {centre.x(), centre.y()};
+      tree.radiusSearch(c, r * r, found, nanoflann::SearchParams(32, 0.0, false));
+      std::vector<std::size_t> theirs;
+      for (const auto& [i, d2] : found)
+        if (d2 < r * r) theirs.push_back(i);  // strictly inside: boundary ties are either way
+      std::sort(ours.begin(), ours.end());
+      std::sort(theirs.begin(), theirs.end());
+      std::vector<std::size_t> ours_strict;
+      for (std::size_t i : ours)
+        if ((points[i] - centre).squaredNorm() < r * r) ours_strict.push_back(i);
+      ASSERT_EQ(ours_strict, theirs) << "count " << count << ", query " << query;
+      std::uint32_t nearest_index = 0;
+      double nearest_d2 = 0.0;
+      tree.knnSearch(c, 1, &nearest_index, &nearest_d2);
+      const int nearest = index.nearest(centre);
+      ASSERT_GE(nearest, 0);
+      EXPECT_DOUBLE_EQ((points[static_cast<std::size_t>(nearest)] - centre).squaredNorm(),
+                       nearest_d2);
+    }
+  }
+}
