@@ -1,1 +1,378 @@
-// (to be written: the independent checker)
+// The independent checker. Poses come from the coordinate layout written out below (not from
+// KinematicModel::framePose), distances and containment from check/geometry.cpp (not from
+// the core's geometry or potential).
+
+#include "pathdeform/check/checker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace pathdeform::check {
+
+std::string to_string(ModelKind kind) {
+  switch (kind) {
+    case ModelKind::Unicycle:
+      return "unicycle";
+    case ModelKind::Trailer:
+      return "trailer";
+    case ModelKind::Car:
+      return "car";
+  }
+  return "unknown";
+}
+
+Robot describe(const KinematicModel& model, const std::vector<Body>& bodies) {
+  Robot robot;
+  if (dynamic_cast<const Unicycle*>(&model)) {
+    robot.kind = ModelKind::Unicycle;
+  } else if (const auto* t = dynamic_cast<const Trailer*>(&model)) {
+    robot.kind = ModelKind::Trailer;
+    robot.l_r = t->l_r();
+    robot.l_t = t->l_t();
+    robot.max_hitch_angle = t->maxHitchAngle();
+  } else if (const auto* c = dynamic_cast<const Car*>(&model)) {
+    robot.kind = ModelKind::Car;
+    robot.wheelbase = c->wheelbase();
+    robot.max_steering = c->maxSteering();
+  } else {
+    throw std::invalid_argument("checker: model " + model.name() +
+                                " is not a built-in model (unicycle, trailer, car)");
+  }
+  for (const Body& b : bodies) {
+    if (b.frame < 0 || b.frame > (robot.kind == ModelKind::Trailer ? 1 : 0))
+      throw std::invalid_argument("checker: body frame " + std::to_string(b.frame) +
+                                  " does not exist for model " + model.name());
+    robot.footprints.push_back({b.frame, b.polygon});
+  }
+  return robot;
+}
+
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586476925286766559;
+
+struct Pose {
+  double x = 0.0, y = 0.0, heading = 0.0;
+  Vec2 apply(const Vec2& p) const {
+    const double c = std::cos(heading), s = std::sin(heading);
+    return {x + c * p.x() - s * p.y(), y + s * p.x() + c * p.y()};
+  }
+};
+
+// Frame 0: (x, y, theta). Trailer frame 1: origin at the hitch, l_r behind the robot centre,
+// heading theta + phi.
+Pose framePose(const Robot& robot, int frame, ConstVecRef q) {
+  if (frame == 0) return {q[0], q[1], q[2]};
+  return {q[0] - robot.l_r * std::cos(q[2]), q[1] - robot.l_r * std::sin(q[2]), q[2] + q[3]};
+}
+
+// Coordinates that are angles, interpolated the short way round.
+bool isAngle(const Robot& robot, int i) {
+  return i == 2 || (i == 3 && robot.kind == ModelKind::Trailer);
+}
+
+Vec difference(const Robot& robot, ConstVecRef a, ConstVecRef b) {
+  Vec d = b - a;
+  for (int i = 0; i < d.size(); ++i)
+    if (isAngle(robot, i)) d[i] = std::remainder(d[i], kTwoPi);
+  return d;
+}
+
+// Tests configurations against the world: exact contact and the distance up to a cap.
+class SampleTester {
+ public:
+  SampleTester(const Robot& robot, const World& world, double cap)
+      : robot_(robot), world_(world), cap_(cap) {
+    for (const Polygon2& p : world.polygons) boxes_.push_back(boundingBox(p));
+  }
+
+  struct Result {
+    bool collides = false;
+    double distance = 0.0;
+    std::string what;  // which body touches which obstacle
+  };
+
+  Result test(ConstVecRef q) const {
+    Result r;
+    r.distance = cap_;
+    for (std::size_t f = 0; f < robot_.footprints.size(); ++f) {
+      const Footprint& fp = robot_.footprints[f];
+      const Pose X = framePose(robot_, fp.frame, q);
+      Polygon2 placed;
+      placed.reserve(fp.polygon.size());
+      for (const Vec2& v : fp.polygon) placed.push_back(X.apply(v));
+      const Box fb = boundingBox(placed);
+      for (std::size_t k = 0; k < world_.polygons.size(); ++k) {
+        const double gap = fb.gap(boxes_[k]);
+        if (gap > r.distance) continue;
+        if (polygonsIntersect(placed, world_.polygons[k])) {
+          r.what = describe(f, "polygon", k);
+          r.collides = true;
+          r.distance = 0.0;
+          return r;
+        }
+        if (gap < r.distance) {
+          r.distance = std::min(r.distance, polygonDistance(placed, world_.polygons[k]));
+        }
+      }
+      for (std::size_t k = 0; k < world_.points.size(); ++k) {
+        const Vec2& p = world_.points[k];
+        const Box pb{p.x(), p.y(), p.x(), p.y()};
+        const double gap = fb.gap(pb);
+        if (gap > r.distance) continue;
+        if (pointInOrOnPolygon(placed, p)) {
+          r.what = describe(f, "point", k);
+          r.collides = true;
+          r.distance = 0.0;
+          return r;
+        }
+        if (gap < r.distance) {
+          r.distance = std::min(r.distance, pointPolygonDistance(placed, p));
+        }
+      }
+    }
+    return r;
+  }
+
+ private:
+  std::string describe(std::size_t body, const char* kind, std::size_t index) const {
+    const int frame = robot_.footprints[body].frame;
+    return "body " + std::to_string(body) + " (" + (frame == 0 ? "robot" : "trailer") +
+           ") touches " + kind + " " + std::to_string(index);
+  }
+
+  const Robot& robot_;
+  const World& world_;
+  double cap_;
+  std::vector<Box> boxes_;
+};
+
+std::string format(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+// Collision test of the piecewise-linear interpolation of the columns of q at `refine`
+// sub-samples per interval; param(j) is the path parameter (s or t) of column j.
+template <class Param>
+void checkCollisions(const Robot& robot, const World& world, const Mat& q, int refine,
+                     double cap, const Param& param, const char* unit, CheckReport& report) {
+  const SampleTester tester(robot, world, cap);
+  report.min_clearance = cap;
+  std::string first;
+  const Eigen::Index T = q.cols();
+  Vec x(q.rows());
+  auto visit = [&](ConstVecRef config, double at) {
+    ++report.samples_checked;
+    const SampleTester::Result r = tester.test(config);
+    report.min_clearance = std::min(report.min_clearance, r.distance);
+    if (r.collides) {
+      if (report.collision_free) {
+        report.first_collision = at;
+        first = r.what;
+      }
+      report.collision_free = false;
+      ++report.colliding_samples;
+    }
+  };
+  for (Eigen::Index j = 0; j + 1 < T; ++j) {
+    const Vec d = difference(robot, q.col(j), q.col(j + 1));
+    for (int i = 0; i < refine; ++i) {
+      const double t = double(i) / refine;
+      x = q.col(j) + t * d;
+      visit(x, param(j) + t * (param(j + 1) - param(j)));
+    }
+  }
+  if (T > 0) visit(q.col(T - 1), param(T - 1));
+  if (!report.collision_free)
+    report.violations.push_back("collision: " + first + " at " + unit + " = " +
+                                format(report.first_collision) + " (" +
+                                std::to_string(report.colliding_samples) + " of " +
+                                std::to_string(report.samples_checked) + " samples)");
+}
+
+// Lateral slip of every wheel axle over one step, divided by `scale`: the robot's own axle
+// (frame 0 origin, heading theta); for the trailer its axle l_t behind the hitch (heading
+// theta + phi); for the car the front axle, wheelbase ahead (heading theta + phi). The
+// lateral direction is taken at the mean heading, the displacement from the two poses.
+double stepSlip(const Robot& robot, ConstVecRef a, ConstVecRef b, double scale) {
+  const Vec d = difference(robot, a, b);
+  const Vec mid = a + 0.5 * d;
+  auto lateral = [](double heading, const Vec2& displacement) {
+    return std::abs(-std::sin(heading) * displacement.x() + std::cos(heading) * displacement.y());
+  };
+  double slip = lateral(mid[2], Vec2(b[0] - a[0], b[1] - a[1]));
+  if (robot.kind == ModelKind::Trailer) {
+    auto axle = [&](ConstVecRef q) {
+      const double psi = q[2] + q[3];
+      return Vec2(q[0] - robot.l_r * std::cos(q[2]) - robot.l_t * std::cos(psi),
+                  q[1] - robot.l_r * std::sin(q[2]) - robot.l_t * std::sin(psi));
+    };
+    const Vec bq = a + d;  // b with its angles brought next to a's
+    slip = std::max(slip, lateral(mid[2] + mid[3], axle(bq) - axle(a)));
+  } else if (robot.kind == ModelKind::Car) {
+    auto front = [&](ConstVecRef q) {
+      return Vec2(q[0] + robot.wheelbase * std::cos(q[2]), q[1] + robot.wheelbase * std::sin(q[2]));
+    };
+    const Vec bq = a + d;
+    slip = std::max(slip, lateral(mid[2] + mid[3], front(bq) - front(a)));
+  }
+  return slip / scale;
+}
+
+void checkBounds(const Robot& robot, const Mat& q, const CheckSettings& settings,
+                 CheckReport& report) {
+  if (robot.kind == ModelKind::Unicycle || q.cols() == 0) return;
+  const double value = q.row(3).cwiseAbs().maxCoeff();
+  Invariant& inv = robot.kind == ModelKind::Car ? report.steering : report.hitch;
+  inv.bound = robot.kind == ModelKind::Car ? robot.max_steering : robot.max_hitch_angle;
+  inv.value = value;
+  inv.passed = value <= inv.bound + settings.bound_tolerance;
+  if (!inv.passed)
+    report.violations.push_back(std::string(robot.kind == ModelKind::Car ? "steering" : "hitch") +
+                                ": max |phi| = " + format(value) + " rad exceeds the bound " +
+                                format(inv.bound) + " rad");
+}
+
+void checkFinite(const Mat& q, bool extra_finite, CheckReport& report) {
+  report.finite = q.allFinite() && extra_finite;
+  if (!report.finite) report.violations.push_back("finite: the result holds NaN or Inf");
+}
+
+void requireDimension(const Robot& robot, const Mat& q) {
+  if (q.rows() != robot.n())
+    throw std::invalid_argument("checker: configurations have " + std::to_string(q.rows()) +
+                                " coordinates, model " + to_string(robot.kind) + " has " +
+                                std::to_string(robot.n()));
+}
+
+}  // namespace
+
+std::vector<Polygon2> placeFootprints(const Robot& robot, ConstVecRef q) {
+  std::vector<Polygon2> out;
+  for (const Footprint& fp : robot.footprints) {
+    const Pose X = framePose(robot, fp.frame, q);
+    Polygon2 placed;
+    for (const Vec2& v : fp.polygon) placed.push_back(X.apply(v));
+    out.push_back(std::move(placed));
+  }
+  return out;
+}
+
+double maxAxleSlip(const Robot& robot, const Mat& samples, double h) {
+  double worst = 0.0;
+  for (Eigen::Index j = 0; j + 1 < samples.cols(); ++j)
+    worst = std::max(worst, stepSlip(robot, samples.col(j), samples.col(j + 1), h));
+  return worst;
+}
+
+CheckReport checkPath(const Robot& robot, const World& world, const Path& result,
+                      const Path& initial, const CheckSettings& settings) {
+  requireDimension(robot, result.samples());
+  CheckReport report;
+  const Mat& q = result.samples();
+  checkFinite(q, std::isfinite(result.length()), report);
+  if (!report.finite) {
+    // Nothing else can be measured on non-finite numbers: every test fails.
+    report.collision_free = false;
+    report.endpoints.passed = report.deviation.passed = false;
+    report.endpoints.value = report.deviation.value = std::numeric_limits<double>::quiet_NaN();
+    report.violations.push_back("collision: not checked (non-finite result)");
+    return report;
+  }
+
+  report.endpoints.bound = settings.endpoint_tolerance;
+  if (initial.sampleCount() == 0 || initial.n() != result.n()) {
+    report.endpoints.passed = false;
+    report.endpoints.value = std::numeric_limits<double>::infinity();
+    report.violations.push_back("endpoints: no initial path of the same dimension");
+  } else {
+    report.endpoints.value =
+        std::max((result.front() - initial.front()).lpNorm<Eigen::Infinity>(),
+                 (result.back() - initial.back()).lpNorm<Eigen::Infinity>());
+    report.endpoints.passed = report.endpoints.value <= settings.endpoint_tolerance;
+    if (!report.endpoints.passed)
+      report.violations.push_back("endpoints: moved by " + format(report.endpoints.value) +
+                                  " (tolerance " + format(settings.endpoint_tolerance) + ")");
+  }
+
+  report.deviation.bound = settings.deviation_bound;
+  report.deviation.value = maxAxleSlip(robot, q, result.step());
+  report.deviation.passed = report.deviation.value <= settings.deviation_bound;
+  if (!report.deviation.passed)
+    report.violations.push_back("deviation: axle slip " + format(report.deviation.value) +
+                                " per unit of s exceeds the bound " +
+                                format(settings.deviation_bound));
+
+  checkBounds(robot, q, settings, report);
+  const double h = result.step();
+  checkCollisions(
+      robot, world, q, std::max(1, settings.refine), settings.clearance_cap,
+      [h](Eigen::Index j) { return double(j) * h; }, "s", report);
+  return report;
+}
+
+CheckReport checkTrajectory(const Robot& robot, const World& world, const Mat& q,
+                            const std::vector<double>& t, ConstVecRef start,
+                            double nominal_speed, const CheckSettings& settings) {
+  requireDimension(robot, q);
+  if (static_cast<Eigen::Index>(t.size()) != q.cols())
+    throw std::invalid_argument("checker: trajectory has " + std::to_string(q.cols()) +
+                                " configurations and " + std::to_string(t.size()) + " times");
+  CheckReport report;
+  bool times_finite = std::isfinite(nominal_speed);
+  for (double v : t) times_finite = times_finite && std::isfinite(v);
+  checkFinite(q, times_finite, report);
+  if (!report.finite || q.cols() == 0) {
+    report.collision_free = report.finite;
+    report.endpoints.passed = report.deviation.passed = report.finite;
+    if (!report.finite) report.violations.push_back("collision: not checked (non-finite result)");
+    return report;
+  }
+
+  report.endpoints.bound = settings.endpoint_tolerance;
+  report.endpoints.value = start.size() == q.rows()
+                               ? (q.col(0) - start).lpNorm<Eigen::Infinity>()
+                               : std::numeric_limits<double>::infinity();
+  report.endpoints.passed = report.endpoints.value <= settings.endpoint_tolerance;
+  if (!report.endpoints.passed)
+    report.violations.push_back("endpoints: the trajectory starts " +
+                                format(report.endpoints.value) + " away from the start");
+
+  report.deviation.bound = settings.deviation_bound;
+  const double v = std::max(nominal_speed, 1e-9);
+  for (Eigen::Index j = 0; j + 1 < q.cols(); ++j) {
+    const double dt = t[j + 1] - t[j];
+    if (!(dt > 0.0)) continue;
+    report.deviation.value =
+        std::max(report.deviation.value, stepSlip(robot, q.col(j), q.col(j + 1), dt * v));
+  }
+  report.deviation.passed = report.deviation.value <= settings.deviation_bound;
+  if (!report.deviation.passed)
+    report.violations.push_back("deviation: axle slip speed / nominal speed " +
+                                format(report.deviation.value) + " exceeds the bound " +
+                                format(settings.deviation_bound));
+
+  checkBounds(robot, q, settings, report);
+  checkCollisions(
+      robot, world, q, std::max(1, settings.refine), settings.clearance_cap,
+      [&t](Eigen::Index j) { return t[j]; }, "t", report);
+  return report;
+}
+
+double pathClearance(const Robot& robot, const World& world, const Path& path, int refine,
+                     double cap) {
+  requireDimension(robot, path.samples());
+  CheckReport report;
+  const double h = path.step();
+  checkCollisions(
+      robot, world, path.samples(), std::max(1, refine), cap,
+      [h](Eigen::Index j) { return double(j) * h; }, "s", report);
+  return report.min_clearance;
+}
+
+}  // namespace pathdeform::check

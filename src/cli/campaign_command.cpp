@@ -1,12 +1,102 @@
-// pathdeform campaign (placeholder until the campaignmark lands).
+// pathdeform campaign: randomized, reproducible campaigns re-checked by the independent
+// checker (docs/reliability.md).
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <thread>
+#include <unistd.h>
+
 #include "commands.hpp"
+#include "pathdeform/campaign/campaign.hpp"
 
 namespace pathdeform::cli {
 
+namespace {
+
+struct CampaignOptions {
+  std::string model = "all";
+  int count = 100;
+  std::uint64_t seed = 1;
+  std::string out;
+  int threads = 0;
+  int max_failure_files = 100;
+  int closed_loop_every = 20;
+  bool no_verify = false;
+  bool strict = false;
+  bool quiet = false;
+};
+
+}  // namespace
+
 Subcommand addCampaignCommand(CLI::App& app) {
+  auto options = std::make_shared<CampaignOptions>();
   Subcommand sub;
-  sub.command = app.add_subcommand("campaign", "Randomized campaigns (not yet implemented)");
-  sub.run = [] { throw std::runtime_error("campaign: not yet implemented"); return 3; };
+  sub.command = app.add_subcommand(
+      "campaign",
+      "Random, reproducible scenarios per model (deformations and closed-loop runs), run on all "
+      "cores and re-checked by the independent checker: DIR/campaign.json, failing cases in "
+      "DIR/failures/. Exit 0 when there is no false success and no invariant violation, 1 "
+      "otherwise (docs/reliability.md)");
+  CLI::App* c = sub.command;
+  c->add_option("--model,-m", options->model, "unicycle, trailer, car or all")
+      ->check(CLI::IsMember({"unicycle", "trailer", "car", "all"}))
+      ->capture_default_str();
+  c->add_option("--count,-n", options->count, "Scenarios per model")
+      ->check(CLI::Range(1, 10'000'000))
+      ->capture_default_str();
+  c->add_option("--seed,-s", options->seed, "Campaign seed: the same seed gives the same cases")
+      ->capture_default_str();
+  c->add_option("--out,-o", options->out, "Output directory (created if needed)")->required();
+  c->add_option("--threads,-j", options->threads,
+                "Worker threads (0: all cores; the results do not depend on it)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  c->add_option("--max-failure-files", options->max_failure_files,
+                "Failing cases written as scenario files, per model (the first by index)")
+      ->check(CLI::Range(0, 10'000'000))
+      ->capture_default_str();
+  c->add_option("--closed-loop-every", options->closed_loop_every,
+                "One case in this many is a closed-loop simulation (0: none)")
+      ->check(CLI::Range(0, 1'000'000))
+      ->capture_default_str();
+  c->add_flag("--no-verify", options->no_verify,
+              "Do not reload and re-run the written failure files");
+  c->add_flag("--strict", options->strict,
+              "Also count a failed result outside the deviation, steering or hitch bound as an "
+              "invariant violation");
+  c->add_flag("--quiet,-q", options->quiet, "No progress on stderr (the table is still printed)");
+
+  sub.run = [options]() {
+    campaign::CampaignSettings settings;
+    if (options->model != "all") settings.models = {options->model};
+    settings.count = options->count;
+    settings.seed = options->seed;
+    settings.threads = options->threads;
+    settings.max_failure_files = options->max_failure_files;
+    settings.generator.closed_loop_every = options->closed_loop_every;
+    settings.verify_reproduction = !options->no_verify;
+    settings.strict = options->strict;
+    settings.out = makeOutputDirectory(options->out).string();
+
+    const bool tty = isatty(fileno(stderr)) != 0;
+    int last_percent = -1;
+    auto progress = [&](int done, int total) {
+      if (options->quiet) return;
+      const int percent = static_cast<int>(100LL * done / total);
+      if (percent == last_percent && done != total) return;
+      if (!tty && percent % 10 != 0 && done != total) return;
+      last_percent = percent;
+      std::fprintf(stderr, tty ? "\rcampaign: %d of %d cases (%d%%) " : "campaign: %d of %d cases (%d%%)\n",
+                   done, total, percent);
+      if (tty && done == total) std::fputc('\n', stderr);
+      std::fflush(stderr);
+    };
+    const campaign::CampaignResult result = campaign::runCampaign(settings, progress);
+    std::cout << campaign::summaryTable(result)
+              << "-> " << (std::filesystem::path(settings.out) / "campaign.json").string()
+              << std::endl;
+    return result.ok() ? 0 : 1;
+  };
   return sub;
 }
 

@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace pathdeform {
@@ -36,15 +37,21 @@ Path integrateInputs(const KinematicModel& model, const Vec& start,
   const int n = model.n(), k = model.k();
   if (start.size() != n) throw std::invalid_argument("path: start has the wrong size");
   if (segments.empty()) throw std::invalid_argument("path: no segments");
-  if (!(max_step > 0.0)) throw std::invalid_argument("path: step must be positive");
+  if (!(max_step > 0.0) || !std::isfinite(max_step))
+    throw std::invalid_argument("path: step must be positive and finite");
   double S = 0.0;
   for (const auto& seg : segments) {
     if (seg.inputs.size() != k)
       throw std::invalid_argument("path: segment inputs have the wrong size");
-    if (!(seg.length > 0.0)) throw std::invalid_argument("path: segment length must be positive");
+    if (!(seg.length > 0.0) || !std::isfinite(seg.length))
+      throw std::invalid_argument("path: segment length must be positive and finite");
     S += seg.length;
   }
-  const int N = std::max(1, static_cast<int>(std::ceil(S / max_step - 1e-9)));
+  // The cell count becomes an int (and a matrix of that many columns): refuse what cannot be.
+  const double cells = std::ceil(S / max_step - 1e-9);
+  if (!(cells < static_cast<double>(std::numeric_limits<int>::max())))
+    throw std::invalid_argument("path: too many cells (length / step too large)");
+  const int N = std::max(1, static_cast<int>(cells));
   const double h = S / N;
 
   // Segment boundaries in s, for the average input over each cell.
@@ -105,7 +112,9 @@ void unwrapAngles(const KinematicModel& model, Mat& samples) {
     if (i >= samples.rows()) continue;
     for (Eigen::Index j = 1; j < samples.cols(); ++j) {
       const double d = samples(i, j) - samples(i, j - 1);
-      samples(i, j) = samples(i, j - 1) + std::remainder(d, 2.0 * M_PI);
+      // Only a jump is rewritten: a + (b - a) is not always b, and a saved path must read back
+      // bit for bit.
+      if (std::abs(d) > M_PI) samples(i, j) = samples(i, j - 1) + std::remainder(d, 2.0 * M_PI);
     }
   }
 }

@@ -1,1 +1,22 @@
-# (filled by its owner)
+# The independent checker and the randomized campaign (issue 6).
+
+add_executable(pathdeform_check_tests test_checker.cpp)
+target_link_libraries(pathdeform_check_tests PRIVATE pathdeform_check GTest::gtest_main)
+target_compile_options(pathdeform_check_tests PRIVATE ${PATHDEFORM_WARNINGS})
+gtest_discover_tests(pathdeform_check_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(pathdeform_campaign_tests test_campaign.cpp)
+target_link_libraries(pathdeform_campaign_tests PRIVATE pathdeform_campaign GTest::gtest_main)
+target_compile_options(pathdeform_campaign_tests PRIVATE ${PATHDEFORM_WARNINGS})
+gtest_discover_tests(pathdeform_campaign_tests DISCOVERY_TIMEOUT 60)
+
+# The command line: bad options exit 2, a tiny campaign exits 0 and writes campaign.json.
+add_test(NAME campaign_cli COMMAND ${CMAKE_COMMAND}
+  -DPATHDEFORM=$<TARGET_FILE:pathdeform_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/campaign_cli
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/campaign_cli.cmake)
+
+# The CI campaign: 1,000 scenarios per model, fixed seed; fails (exit 1) on any false success
+# or invariant violation. About 3 minutes on 2 cores (docs/reliability.md).
+add_test(NAME campaign_ci COMMAND pathdeform_cli campaign --model all --count 1000 --seed 1
+  --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_ci --quiet)
+set_tests_properties(campaign_ci PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
