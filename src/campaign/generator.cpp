@@ -505,7 +505,11 @@ const char* generateClosedLoop(const std::string& model, Rng& rng, GeneratedCase
   const RobotDraw rd = drawRobot(model, rng);
   const KinematicModel& m = *rd.model;
   const double w = rd.half_width;
-  const double L = rng.uniform(6.0, 9.0);
+  // The trailer needs room after the last box to come back straight at the goal: with less
+  // than a few metres no admissible way round exists and stopping is the right answer.
+  const bool trailer = model == "trailer";
+  const double goal_room = trailer ? 4.0 : 1.5;  // x_max = L - goal_room [m]
+  const double L = trailer ? rng.uniform(8.0, 11.0) : rng.uniform(6.0, 9.0);
   const double hw = w + rng.uniform(0.6, 1.1);  // corridor half-width [m]
   const bool reverse = model == "trailer" && rng.chance(0.3);
   const double sx = reverse ? -1.0 : 1.0;  // the direction of travel along x
@@ -530,7 +534,7 @@ const char* generateClosedLoop(const std::string& model, Rng& rng, GeneratedCase
   double x_next = reverse ? 3.0 - rd.rear + 0.65 : 3.0;
   int placed = 0;
   for (int k = 0; k < count; ++k) {
-    const double x_max = L - 1.5;
+    const double x_max = L - goal_room;
     if (x_next > x_max) break;
     const double x = rng.uniform(x_next, count == 2 && k == 0 ? std::min(x_max, L / 2) : x_max);
     const double length = rng.uniform(0.3, 0.7);
