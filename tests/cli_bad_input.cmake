@@ -17,8 +17,16 @@ file(MAKE_DIRECTORY "${WORK}")
 set(failures 0)
 
 # Runs `pathdeform <command> <scenario>`; checks the exit code, that stderr has an error line
-# and that nothing (no result.json, no trace.json) was written.
+# (containing the fixture's "# expect: <text>" first line, when it has one: the field and the
+# reason) and that nothing (no result.json, no trace.json) was written.
 function(expect_bad_input command name scenario)
+  set(expected "")
+  if(EXISTS "${scenario}")
+    file(STRINGS "${scenario}" first_line LIMIT_COUNT 1)
+    if(first_line MATCHES "^# expect: (.+)$")
+      set(expected "${CMAKE_MATCH_1}")
+    endif()
+  endif()
   set(out "${WORK}/${command}_${name}")
   execute_process(
     COMMAND "${PATHDEFORM}" ${command} "${scenario}" --out "${out}" --no-figures
@@ -29,6 +37,11 @@ function(expect_bad_input command name scenario)
   endif()
   if(NOT stderr MATCHES "pathdeform: error: [^\n]+")
     string(APPEND problems " no 'pathdeform: error:' line on stderr;")
+  elseif(NOT expected STREQUAL "")
+    string(FIND "${stderr}" "${expected}" at)
+    if(at EQUAL -1)
+      string(APPEND problems " stderr does not name '${expected}';")
+    endif()
   endif()
   foreach(output result.json trace.json)
     if(EXISTS "${out}/${output}")
@@ -146,6 +159,66 @@ expect_run(simulate_tiny "0|1" "${WORK}/simulate_tiny" trace.json
 # demo --static: the offline deformation of the demo corridor.
 expect_run(demo_static 0 "${WORK}/demo_static" result.json collision_free demo --static
   --no-figures)
+
+# --- the rest of the bad-input list (tests/robustness/data): none crashes, hangs, or claims
+# success it did not earn.
+set(robust "${SOURCE}/robustness/data")
+# A start inside an obstacle, with a goal: every command ends start_invalid (exit 1).
+expect_run(plan_start_in_obstacle 1 "${WORK}/plan_start_in_obstacle" result.json start_invalid
+  plan "${robust}/start_in_obstacle_goal.yaml" --no-figures)
+expect_run(deform_start_in_obstacle 1 "${WORK}/deform_start_in_obstacle" result.json
+  start_invalid deform "${robust}/start_in_obstacle_goal.yaml" --no-figures)
+expect_run(simulate_start_in_obstacle_goal 1 "${WORK}/simulate_start_in_obstacle_goal" trace.json
+  start_invalid simulate "${robust}/start_in_obstacle_goal.yaml" --no-figures)
+# A given path starting inside an obstacle, closed loop: any status but goal_reached.
+expect_run(simulate_start_in_obstacle 1 "${WORK}/simulate_start_in_obstacle" trace.json
+  "collision|stopped_blocked|timeout|start_invalid|endpoint_in_collision"
+  simulate "${robust}/start_in_obstacle_simulate.yaml" --no-figures --quiet)
+# An empty scan: nothing to avoid.
+expect_run(deform_empty_scan 0 "${WORK}/deform_empty_scan" result.json collision_free
+  deform "${robust}/empty_scan.yaml" --no-figures)
+expect_run(simulate_empty_scan 0 "${WORK}/simulate_empty_scan" trace.json goal_reached
+  simulate "${robust}/empty_scan.yaml" --no-figures --quiet)
+# A path that does not move: a status, never a crash.
+expect_run(deform_zero_motion "0|1" "${WORK}/deform_zero_motion" result.json
+  "collision_free|max_iterations|stalled|rank_deficient|numerical_failure|endpoint_in_collision"
+  deform "${robust}/zero_motion.yaml" --no-figures)
+
+# A scan of 10^6 points, generated here (26 MB; not committed): 1000 blocks of 1000 points on
+# the band 5 <= y < 6, x in [0, 1000), far from the path along y = 0. deform handles it;
+# simulate refuses it with a limit message (each point is a square of the simulated world).
+set(block "")
+foreach(j RANGE 999)
+  math(EXPR fx "(${j} * 7919) % 1000")
+  string(LENGTH "${fx}" digits)
+  string(SUBSTRING "000" ${digits} -1 pad)
+  string(LENGTH "${j}" digits)
+  string(SUBSTRING "000" ${digits} -1 pad_j)
+  if(j GREATER 0)
+    string(APPEND block ", ")
+  endif()
+  string(APPEND block "[@.${pad_j}${j}, 5.${pad}${fx}]")
+endforeach()
+set(million "${WORK}/million_points.yaml")
+# The first line is what simulate must say; deform reads it as a comment.
+file(WRITE "${million}" "# expect: obstacles.points: too many for simulate (got 1000000, at most \
+20000\nrobot: {model: unicycle}\npath: {start: [0, 0, 0], segments: [{inputs: [1, 0], \
+length: 6}], step: 0.1}\ndeformation: {max_iterations: 5}\nobstacles:\n  points: [")
+foreach(i RANGE 999)
+  string(REPLACE "@" "${i}" chunk "${block}")
+  if(i GREATER 0)
+    file(APPEND "${million}" ", ")
+  endif()
+  file(APPEND "${million}" "${chunk}")
+endforeach()
+file(APPEND "${million}" "]\n")
+string(TIMESTAMP t0 "%s")
+expect_run(deform_million_points 0 "${WORK}/deform_million_points" result.json collision_free
+  deform "${million}" --no-figures)
+string(TIMESTAMP t1 "%s")
+math(EXPR seconds "${t1} - ${t0}")
+message(STATUS "deform_million_points took ${seconds} s")
+expect_bad_input(simulate million_points "${million}")
 
 if(failures GREATER 0)
   message(FATAL_ERROR "cli_bad_input: ${failures} check(s) failed")

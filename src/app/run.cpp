@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <string>
 
 namespace pathdeform::app {
 
@@ -11,6 +12,18 @@ namespace {
 
 constexpr double kBoundsMargin = 2.0;      // around the obstacles and endpoints [m]
 constexpr double kPointSquareHalf = 0.02;  // obstacles.points become 4 cm squares in the world
+// The simulated laser tests every true-world polygon for every beam, so each point costs a
+// square per beam per scan: past this many a run would take hours, not seconds.
+constexpr std::size_t kMaxSimulatedPoints = 20'000;
+
+/// Refuses what the simulation cannot do in reasonable time, as bad input (exit 2).
+void checkSimulable(const io::Scenario& scenario) {
+  if (scenario.points.size() > kMaxSimulatedPoints)
+    throw io::ScenarioError(
+        "obstacles.points: too many for simulate (got " + std::to_string(scenario.points.size()) +
+        ", at most " + std::to_string(kMaxSimulatedPoints) +
+        "; each point is a 4 cm square of the simulated world: use a map or polygons)");
+}
 
 Vec startOf(const io::Scenario& scenario) {
   if (scenario.start) return *scenario.start;
@@ -78,6 +91,7 @@ DeformOutcome deformScenario(io::Scenario& scenario, int snapshot_count) {
 }
 
 sim::SimulationInput simulationInput(const io::Scenario& scenario) {
+  checkSimulable(scenario);
   sim::SimulationInput in;
   in.model = scenario.model;
   in.bodies = scenario.bodies;
@@ -113,6 +127,7 @@ sim::SimulationInput simulationInput(const io::Scenario& scenario) {
 
 SimulateOutcome simulateScenario(io::Scenario& scenario,
                                  const std::function<void(double, double)>& progress) {
+  checkSimulable(scenario);  // before planning: bad input is refused before any work
   SimulateOutcome outcome;
   if (scenario.needsPlanning()) {
     outcome.plan = planScenario(scenario);

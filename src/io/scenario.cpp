@@ -3,6 +3,7 @@
 
 #include "pathdeform/io/scenario.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -37,6 +38,11 @@ constexpr std::size_t kMaxFileBytes = std::size_t{256} << 20;
 constexpr int kMaxSeed = std::numeric_limits<int>::max();
 constexpr int kMaxBeams = 100'000;
 constexpr double kMaxSimulationSteps = 1'000'000;  // timeout / dt: the trace keeps every step
+// A planned path's length is not known before planning: its step has a floor instead (1 km
+// of path at this step is 10^6 samples), and the planner's clock a ceiling (it becomes an
+// integer count of nanoseconds).
+constexpr double kMinPlannedStep = 1e-3;       // [m]
+constexpr double kMaxPlannerTimeLimit = 3600;  // [s]
 
 [[noreturn]] void fail(const std::string& field, const std::string& reason) {
   throw ScenarioError(field + ": " + reason);
@@ -459,8 +465,12 @@ void readPlanner(const YAML::Node& node, const std::string& path, Scenario& scen
   const Fields fields(node, path,
                       {"time_limit", "turning_radius", "reverse", "clearance", "step", "seed"});
   planning::PlannerSettings& p = scenario.planner;
-  if (const auto v = fields.get("time_limit"))
+  if (const auto v = fields.get("time_limit")) {
     p.time_limit = toPositive(*v, fields.field("time_limit"));
+    if (p.time_limit > kMaxPlannerTimeLimit)
+      fail(fields.field("time_limit"), "at most " + formatNumber(kMaxPlannerTimeLimit) +
+                                           " s (got " + v->Scalar() + ")");
+  }
   if (const auto v = fields.get("turning_radius"))
     p.turning_radius = toPositive(*v, fields.field("turning_radius"));
   if (const auto v = fields.get("reverse")) p.reverse = toBool(*v, fields.field("reverse"));
@@ -469,6 +479,10 @@ void readPlanner(const YAML::Node& node, const std::string& path, Scenario& scen
   if (const auto v = fields.get("step")) p.step = toPositive(*v, fields.field("step"));
   if (const auto v = fields.get("seed"))
     p.seed = static_cast<unsigned>(toIntIn(*v, fields.field("seed"), 0, kMaxSeed));
+  if (p.step < kMinPlannedStep)
+    fail(fields.has("step") ? fields.field("step") : "path.step",
+         "at least " + formatNumber(kMinPlannedStep) + " for a planned path (got " +
+             formatNumber(p.step) + ")");
 }
 
 void readPath(const YAML::Node& node, Scenario& scenario) {
@@ -497,6 +511,10 @@ void readPath(const YAML::Node& node, Scenario& scenario) {
     if (!has_goal) fail(fields.field("planner"), "only allowed with path.goal");
     readPlanner(*planner, fields.field("planner"), scenario);
   }
+  if (has_goal && !has_segments && !has_samples && scenario.planner.step < kMinPlannedStep)
+    fail(fields.field("step"), "at least " + formatNumber(kMinPlannedStep) +
+                                   " for a planned path (got " +
+                                   formatNumber(scenario.planner.step) + ")");
   bool reversed = false;
   if (const auto reversed_node = fields.get("reversed")) {
     reversed = toBool(*reversed_node, fields.field("reversed"));
@@ -542,6 +560,17 @@ void readPath(const YAML::Node& node, Scenario& scenario) {
     }
     if (!scenario.initial_path.samples().allFinite())
       fail(segments_field, "integration gives a non-finite configuration");
+    // An angle turning by more than pi in one cell cannot be told from the opposite turn: the
+    // samples would not describe the motion (and would not read back as path.samples).
+    const Mat& q = scenario.initial_path.samples();
+    for (int a : model.angleCoordinates())
+      for (Eigen::Index j = 1; j < q.cols(); ++j)
+        if (std::abs(q(a, j) - q(a, j - 1)) >= std::numbers::pi)
+          fail(fields.field("step"),
+               "too coarse for these inputs: " + model.coordinateNames()[std::size_t(a)] +
+                   " turns by " + formatNumber(std::abs(q(a, j) - q(a, j - 1))) +
+                   " rad in one step (less than pi needed; got step " +
+                   formatNumber(scenario.initial_path.step()) + ")");
     // A reversing manoeuvre: integrated forward from `start` (integrating a trailer backward
     // is unstable), then driven from the far end back to `start`.
     if (reversed) scenario.initial_path = scenario.initial_path.reversed();
@@ -882,15 +911,68 @@ Scenario parseDocument(const YAML::Node& root, const std::string& source,
   return scenario;
 }
 
+/// Counts the documents of a YAML stream without building them, and finds the token that
+/// yaml-cpp 0.7 cannot consume: a ',' outside brackets where a node or a document should
+/// start (", a", "- a\n, b", "[a], b"). There its parser reports an empty document forever
+/// without advancing, so YAML::LoadAll never returns: a new document starting where the
+/// previous one started is that token.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (documents_ > 0 && mark.pos == last_start_.pos) stuck_ = true;
+    last_start_ = mark;
+    ++documents_;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+  int documents() const { return documents_; }
+  bool stuck() const { return stuck_; }
+  const YAML::Mark& lastStart() const { return last_start_; }
+
+ private:
+  int documents_ = 0;
+  bool stuck_ = false;
+  YAML::Mark last_start_;
+};
+
 Scenario parse(const std::string& text, const std::string& source,
                const std::string& default_name) {
   std::vector<YAML::Node> documents;
   try {
-    documents = YAML::LoadAll(text);
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    DocumentCounter counter;
+    constexpr int kMaxDocuments = 1000;  // only one is allowed: counting further is pointless
+    while (counter.documents() < kMaxDocuments && parser.HandleNextDocument(counter) &&
+           !counter.stuck()) {
+    }
+    if (counter.stuck()) {
+      const YAML::Mark& at = counter.lastStart();
+      const char c = at.pos >= 0 && std::size_t(at.pos) < text.size() ? text[std::size_t(at.pos)] : '?';
+      fail(source, "YAML syntax error at line " + std::to_string(at.line + 1) + ", column " +
+                       std::to_string(at.column + 1) + ": unexpected '" + oneLine(std::string(1, c)) +
+                       "' outside a flow collection");
+    }
+    if (counter.documents() > 1)
+      fail(source, "expected one YAML document (got " +
+                       (counter.documents() >= kMaxDocuments ? "at least " : std::string()) +
+                       std::to_string(counter.documents()) + ")");
+    if (counter.documents() == 1) documents.push_back(YAML::Load(text));
   } catch (const YAML::Exception& e) {
-    if (e.mark.is_null()) fail(source, "YAML syntax error: " + e.msg);
+    // yaml-cpp's message may quote the offending character, a newline included.
+    if (e.mark.is_null()) fail(source, "YAML syntax error: " + oneLineMessage(e.msg));
     fail(source, "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ", column " +
-                     std::to_string(e.mark.column + 1) + ": " + e.msg);
+                     std::to_string(e.mark.column + 1) + ": " + oneLineMessage(e.msg));
   }
   if (documents.empty()) fail(source, "empty document");
   if (documents.size() > 1)
@@ -899,7 +981,7 @@ Scenario parse(const std::string& text, const std::string& source,
   try {
     return parseDocument(documents.front(), source, default_name, base_dir);
   } catch (const YAML::Exception& e) {  // conversions we did not foresee
-    fail(source, e.msg);
+    fail(source, oneLineMessage(e.msg));
   }
 }
 

@@ -129,6 +129,9 @@ class YamlReader {
 MapSpec readSpec(const std::string& yaml_file) {
   std::error_code ec;
   if (fs::is_directory(yaml_file, ec)) fail(yaml_file, "file", "cannot read (a directory)");
+  // A FIFO or a device (/dev/stdin, /dev/zero) would block or never end.
+  if (fs::exists(yaml_file, ec) && !fs::is_regular_file(yaml_file, ec))
+    fail(yaml_file, "file", "cannot read (not a regular file)");
   std::ifstream in(yaml_file, std::ios::binary);
   if (!in) fail(yaml_file, "file", "cannot read (" + std::string(std::strerror(errno)) + ")");
   const std::uintmax_t size = fs::file_size(yaml_file, ec);
@@ -369,6 +372,14 @@ Raster readPgm(const fs::path& file, const Thresholds& t, const ImageFail& bad) 
   if (maxval < 1 || maxval > 65535)
     bad("corrupt PGM: maxval must be in 1..65535 (got " + std::to_string(maxval) + ")");
 
+  // A corrupt header must not make us allocate a 20000 x 20000 grid for a 20-byte file: the
+  // pixels must fit in what is left (P5: 1 or 2 bytes each; P2: a digit and a separator).
+  std::error_code ec;
+  const std::uintmax_t file_bytes = fs::file_size(file, ec);
+  const long long least = ascii ? 2 * width * height - 1 : width * height * (maxval < 256 ? 1 : 2);
+  if (!ec && static_cast<long long>(file_bytes) < least)
+    bad("truncated pixel data (the header says " + std::to_string(width) + " x " +
+        std::to_string(height) + ", the file has only " + std::to_string(file_bytes) + " bytes)");
   const int w = int(width), h = int(height), max = int(maxval);
   Rasteriser raster(w, h, 1, max, t);
   std::vector<std::uint16_t> row(static_cast<std::size_t>(w));
@@ -432,6 +443,7 @@ struct PngState {
 struct PngBuffers {
   long long full_width = 0, full_height = 0;  // as the header says, before the size check
   int width = 0, height = 0, channels = 0, maxval = 0;
+  std::size_t source_row_bytes = 0;  // a row as stored (before the transforms), for the size test
   bool interlaced = false;
   std::vector<png_byte> bytes;  // one row, or the whole image when interlaced
   std::vector<png_bytep> rows;  // into bytes, when interlaced
@@ -469,6 +481,7 @@ bool readPngHeader(PngState& state, PngBuffers& out) {
     return true;  // the caller refuses the size before reading pixels
   out.width = int(width);
   out.height = int(height);
+  out.source_row_bytes = png_get_rowbytes(state.png, state.info);
 
   // Everything becomes 1 (grey), 2 (grey+alpha), 3 (RGB) or 4 (RGBA) channels of 8 or 16 bit.
   if (colour_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(state.png);
@@ -531,6 +544,17 @@ Raster readPng(const fs::path& file, const Thresholds& t, const ImageFail& bad) 
   PngBuffers buffers;
   if (!readPngHeader(state, buffers)) bad("corrupt PNG: " + std::string(state.error.data()));
   checkSize(buffers.full_width, buffers.full_height, bad);
+  {
+    std::error_code ec;
+    const std::uintmax_t file_bytes = fs::file_size(file, ec);
+    // The filtered rows as stored (a filter byte each); deflate's best ratio is 1032:1.
+    const double raw = double(buffers.height) * (double(buffers.source_row_bytes) + 1.0);
+    constexpr double kMaxDeflateRatio = 1032.0;
+    if (!ec && double(file_bytes) * kMaxDeflateRatio < raw)
+      bad("corrupt PNG: the header says " + std::to_string(buffers.width) + " x " +
+          std::to_string(buffers.height) + ", more than the " + std::to_string(file_bytes) +
+          "-byte file can hold (truncated)");
+  }
   Rasteriser raster(buffers.width, buffers.height, buffers.channels, buffers.maxval, t);
   if (!readPngRows(state, buffers, raster)) bad("corrupt PNG: " + std::string(state.error.data()));
   return {buffers.width, buffers.height, raster.takeCells(), raster.takeOccupancy()};
@@ -541,6 +565,7 @@ Raster readImage(const std::string& yaml_file, const MapSpec& spec) {
   std::error_code ec;
   if (!fs::exists(spec.image, ec)) bad("file not found");
   if (fs::is_directory(spec.image, ec)) bad("cannot read (a directory)");
+  if (!fs::is_regular_file(spec.image, ec)) bad("cannot read (not a regular file)");
   std::array<unsigned char, 8> magic{};
   {
     std::ifstream in(spec.image, std::ios::binary);

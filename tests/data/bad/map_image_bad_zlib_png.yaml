@@ -1,0 +1,4 @@
+# expect: corrupt PNG
+robot: {model: unicycle}
+map: ../maps/bad/bad_zlib_png.yaml
+path: {start: [2, 2, 0], goal: [5, 2, 0]}

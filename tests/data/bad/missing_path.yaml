@@ -1,0 +1,2 @@
+# expect: path: missing required key
+robot: {model: unicycle}

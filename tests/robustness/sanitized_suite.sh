@@ -1,0 +1,50 @@
+#!/bin/sh
+# ctest test sanitized_suite:  sh sanitized_suite.sh SOURCE_DIR BUILD_DIR [FUZZ_SECONDS]
+# Configures BUILD_DIR with clang-14, ASan + UBSan and the fuzzers, builds it, runs its whole
+# test suite except the tests labelled no_sanitize (and the installed-package consumer, which
+# only re-checks the install rules and would build a second project), then each fuzzer for
+# FUZZ_SECONDS on its committed corpus. Any sanitizer report fails the test. Exit 77 (ctest:
+# skipped) when clang++-14 is not installed.
+set -eu
+source_dir=$1
+build_dir=$2
+fuzz_seconds=${3:-20}
+
+if ! command -v clang++-14 >/dev/null 2>&1; then
+  echo "sanitized_suite: SKIPPED: clang++-14 not found (Debian package clang-14)"
+  exit 77
+fi
+stamp() { date -u +%H:%M:%S; }
+started=$(date +%s)
+
+# Any report is fatal, with a stack trace; leaks are reports too.
+export ASAN_OPTIONS="halt_on_error=1:abort_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+export UBSAN_OPTIONS="halt_on_error=1:abort_on_error=1:print_stacktrace=1"
+export LSAN_OPTIONS="suppressions=$source_dir/tests/robustness/lsan.supp:print_suppressions=0"
+
+# -O2: the simulation tests are Eigen-heavy, and ASan at -O1 runs them 10-15 times slower than
+# the release build; -gline-tables-only keeps stack traces with lines at a fraction of -g.
+echo "[$(stamp)] configuring $build_dir"
+CXX=clang++-14 cmake -S "$source_dir" -B "$build_dir" \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only" \
+  -DPATHDEFORM_SANITIZE=ON -DPATHDEFORM_BUILD_FUZZERS=ON -DPATHDEFORM_BUILD_PYTHON=OFF \
+  -DPATHDEFORM_IN_SANITIZED_SUITE=ON >"$build_dir.configure.log" 2>&1 ||
+  { cat "$build_dir.configure.log"; exit 1; }
+
+echo "[$(stamp)] building (-j2)"
+cmake --build "$build_dir" -j2 >"$build_dir.build.log" 2>&1 ||
+  { tail -n 60 "$build_dir.build.log"; exit 1; }
+built=$(date +%s)
+echo "[$(stamp)] built in $((built - started)) s"
+
+echo "[$(stamp)] ctest under ASan + UBSan"
+ctest --test-dir "$build_dir" -j2 --output-on-failure --timeout 900 \
+  -LE no_sanitize -E '^install_and_consume$'
+tested=$(date +%s)
+echo "[$(stamp)] tests passed in $((tested - built)) s"
+
+echo "[$(stamp)] fuzzers, $fuzz_seconds s each"
+sh "$source_dir/fuzz/run.sh" "$build_dir" "$fuzz_seconds"
+done_at=$(date +%s)
+echo "[$(stamp)] sanitized_suite passed: build $((built - started)) s, tests $((tested - built)) s," \
+  "fuzzers $((done_at - tested)) s, total $((done_at - started)) s"
