@@ -19,4 +19,6 @@ add_test(NAME campaign_cli COMMAND ${CMAKE_COMMAND}
 # or invariant violation. About 3 minutes on 2 cores (docs/reliability.md).
 add_test(NAME campaign_ci COMMAND pathdeform_cli campaign --model all --count 1000 --seed 1
   --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_ci --quiet)
-set_tests_properties(campaign_ci PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+# Under the sanitizers the 3,000-case campaign would take most of the CI budget; the
+# sanitized suite runs the campaign gtests (a few hundred cases) instead.
+set_tests_properties(campaign_ci PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE LABELS no_sanitize)

@@ -10,4 +10,5 @@ gtest_discover_tests(pathdeform_perf_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME bench_quick COMMAND ${CMAKE_COMMAND}
   -DPATHDEFORM=$<TARGET_FILE:pathdeform_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/bench_quick
   -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_quick.cmake)
-set_tests_properties(bench_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+# Timings under the sanitizers mean nothing: the bench runs in the release build only.
+set_tests_properties(bench_quick PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE LABELS no_sanitize)
