@@ -31,7 +31,8 @@ DeformOutcome deformScenario(io::Scenario& scenario, int snapshot_count = 6);
 
 /// The simulation's input from a scenario: the known obstacles are obstaclePoints(), the true
 /// world is the map (when given) plus obstacles.polygons, obstacles.points (as tiny squares)
-/// and world.obstacles.
+/// and world.obstacles. Throws io::ScenarioError when the scenario has more obstacle points
+/// than the simulated laser can ray-cast in reasonable time (20,000).
 sim::SimulationInput simulationInput(const io::Scenario& scenario);
 
 struct SimulateOutcome {
@@ -39,7 +40,8 @@ struct SimulateOutcome {
   sim::Trace trace;
   bool planned_ok() const { return !plan || plan->status == planning::PlanStatus::Planned; }
 };
-/// Plans first when needed, then runs the closed-loop simulation.
+/// Plans first when needed, then runs the closed-loop simulation. Throws io::ScenarioError as
+/// simulationInput does.
 SimulateOutcome simulateScenario(io::Scenario& scenario,
                                  const std::function<void(double, double)>& progress = {});
 
