@@ -243,3 +243,25 @@ TEST(Examples, BlockedCorridorEndsStoppedInFrontOfTheWall) {
 
 }  // namespace
 }  // namespace pathdeform::app
+
+namespace pathdeform {
+namespace {
+
+// A run that gives up returns the last iterate within the coordinate bounds: this campaign
+// case stalls, and its last iterate had the steering angle past the car's bound.
+TEST(App, AFailedDeformationKeepsTheSteeringBound) {
+  io::Scenario scenario =
+      io::loadScenario((app::kData / "car_stalled_steering_bound.yaml").string());
+  const auto& car = dynamic_cast<const Car&>(*scenario.model);
+  const app::DeformOutcome outcome = app::deformScenario(scenario);
+  const DeformationRecord& record = outcome.record;
+  ASSERT_NE(record.result.status, Status::CollisionFree);
+  EXPECT_NE(record.result.message.find("last within the coordinate bounds"), std::string::npos)
+      << record.result.message;
+  EXPECT_LE(record.final.samples().row(3).cwiseAbs().maxCoeff(), car.maxSteering());
+  EXPECT_TRUE(record.final.front() == record.initial.front());
+  EXPECT_TRUE(record.final.back() == record.initial.back());
+}
+
+}  // namespace
+}  // namespace pathdeform

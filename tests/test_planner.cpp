@@ -190,7 +190,10 @@ void expectValidPlan(const Robot& robot, const std::vector<Vec2>& points, const 
 
 PlannerSettings fastSettings() {
   PlannerSettings s;
-  s.time_limit = 1.0;
+  // A wall-clock budget: the planner stops at its first valid path, so a generous limit
+  // costs nothing when it succeeds and keeps the outcome independent of the machine's speed
+  // (the sanitized build runs several times slower).
+  s.time_limit = 20.0;
   return s;
 }
 

@@ -114,6 +114,9 @@ class Deformer {
   /// Runs iterations on `path` until it is collision-free or a budget ends (spec §12). The
   /// first and last samples never change. When an endpoint is closer than `clearance` to an
   /// obstacle (but not in collision), the stop test uses that smaller distance as margin.
+  /// [I] A run that ends without success leaves `path` at the last iterate whose samples all
+  /// keep the model's coordinate bounds (hitch, steering), when the current one does not
+  /// (the message says which iteration).
   DeformationResult deform(Path& path, const ObstaclePoints& obstacles,
                            const IterationCallback& callback = {});
 
@@ -143,6 +146,7 @@ class Deformer {
   // Potential, gradient and clearance at every node of q into the workspace; returns the
   // clearances (capped at d1).
   const double* evaluatePotential(const Mat& q, const ObstaclePoints& obstacles);
+  bool allWithinBounds(const Path& path) const;
   const KinematicModel& model_;
   std::vector<Body> bodies_;
   DeformationSettings settings_;

@@ -94,6 +94,7 @@ struct Deformer::Workspace {
   Vec mu, lambda0_perp, lambda_c, lambda_o, lambda, tmp_p, tmp_n, eta1_end;
   // Potential at the nodes (grad before the tangential projection), and the cache key.
   Mat grad_raw, cache_q;
+  Mat within_bounds;  // n x (N+1): the last iterate whose samples all keep the bounds
   Vec U, U_monitor, clear;
   bool cache_valid = false;
   std::uint64_t cache_points = 0;
@@ -118,7 +119,7 @@ struct Deformer::Workspace {
     omega.resize(N + 1);
     basis.resize(k, p);
     basis_values.resize(p, N);
-    grad_raw.resize(n, N + 1), cache_q.resize(n, N + 1);
+    grad_raw.resize(n, N + 1), cache_q.resize(n, N + 1), within_bounds.resize(n, N + 1);
     U.resize(N + 1), U_monitor.resize(N + 1), clear.resize(N + 1);
     cache_valid = false;
     basis_length = -1.0;
@@ -466,6 +467,21 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
     result.status = Status::CollisionFree;
     return result;
   }
+  // [I] A run that gives up returns the last iterate that keeps the coordinate bounds (the
+  // hitch, the steering): the bound potential is soft, and a stalled path may have pushed a
+  // sample past its bound. The initial path is the first such iterate when it keeps them.
+  int within_bounds_iteration = allWithinBounds(path) ? 0 : -1;
+  if (within_bounds_iteration == 0) ws_->within_bounds = path.samples();
+  const auto giveUp = [&](DeformationResult& r) -> DeformationResult& {
+    if (within_bounds_iteration >= 0 && within_bounds_iteration < r.iterations &&
+        !allWithinBounds(path)) {
+      path.samples() = ws_->within_bounds;
+      r.message += "; the path returned is that of iteration " +
+                   std::to_string(within_bounds_iteration) +
+                   ", the last within the coordinate bounds";
+    }
+    return r;
+  };
   int best_colliding = colliding;
   double best_monitor = std::numeric_limits<double>::infinity();
   double best_clearance = -std::numeric_limits<double>::infinity();
@@ -488,12 +504,16 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
         result.message = msg.str();
       }
       if (callback) callback(rep, path);
-      return result;
+      return giveUp(result);
     }
     if (callback) callback(rep, path);
     if (rep.colliding_samples == 0) {
       result.status = Status::CollisionFree;
       return result;
+    }
+    if (allWithinBounds(path)) {
+      ws_->within_bounds = path.samples();
+      within_bounds_iteration = it;
     }
     // Progress: fewer colliding samples, a lower monitor V_c, or more clearance.
     const double tol = 1e-6;
@@ -510,18 +530,24 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
       result.message = "no progress over " + std::to_string(settings_.stall_iterations) +
                        " iterations (" + std::to_string(rep.colliding_samples) +
                        " samples still colliding)";
-      return result;
+      return giveUp(result);
     }
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     if (elapsed > settings_.time_budget) {
       result.status = Status::TimeBudget;
       result.message = std::to_string(rep.colliding_samples) + " samples still colliding";
-      return result;
+      return giveUp(result);
     }
   }
   result.status = Status::MaxIterations;
   result.message = std::to_string(collidingSamples(path, obstacles)) + " samples still colliding";
-  return result;
+  return giveUp(result);
+}
+
+bool Deformer::allWithinBounds(const Path& path) const {
+  for (int j = 0; j < path.sampleCount(); ++j)
+    if (!bound_potential_.satisfied(path.sample(j))) return false;
+  return true;
 }
 
 Deformer::Internals Deformer::internals() const {

@@ -19,6 +19,7 @@ namespace pathdeform {
 namespace {
 constexpr double kBandHeight = 0.25;  // [m]: about a fifth of a typical query radius
 constexpr int kMaxBands = 1 << 20;    // wider extents get taller bands
+constexpr double kFarAway = 1e12;      // [m]: coordinates beyond are not indexed (no map is that large)
 }  // namespace
 
 namespace {
@@ -45,7 +46,9 @@ struct ObstaclePoints::Index {
     order.reserve(pts.size() - first);
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (std::size_t i = first; i < pts.size(); ++i) {
-      if (!pts[i].allFinite()) continue;  // never within a finite radius
+      // Never within a finite radius of a robot; beyond kFarAway the band arithmetic would
+      // overflow (hi - lo = inf), so such points are left out of the index too.
+      if (!pts[i].allFinite() || pts[i].cwiseAbs().maxCoeff() > kFarAway) continue;
       order.push_back(static_cast<std::uint32_t>(i));
       lo = std::min(lo, pts[i].y()), hi = std::max(hi, pts[i].y());
       xmin = std::min(xmin, pts[i].x()), xmax = std::max(xmax, pts[i].x());
