@@ -118,6 +118,9 @@ void bindIoAppRender(py::module_& root) {
            py::call_guard<py::gil_scoped_release>(), "Writes scenarioYaml(scenario) to file.");
   io_m.def("demoScenarioText", &io::demoScenarioText,
            "The embedded scenario of `pathdeform demo` (YAML text).");
+  io_m.def("defaultBodies", &io::defaultBodies, "model"_a,
+           "The bodies of a scenario without robot.bodies: Hilare 2's box (and its trailer's) "
+           "or the F1TENTH car's, polygons in their frames [m].");
 
   io_m.def(
       "pathJson", [](const Path& path) { return toPython(io::pathJson(path)); }, "path"_a,

@@ -134,14 +134,13 @@ struct Robot {
 };
 
 std::vector<Robot> robots() {
-  // The scenario format's default bodies (docs/scenario.md).
-  return {
-      {"unicycle", std::make_shared<Unicycle>(), {Body(0, box(-0.4, 0.4, -0.3, 0.3))}},
-      {"trailer",
-       std::make_shared<Trailer>(),
-       {Body(0, box(-0.4, 0.4, -0.3, 0.3)), Body(1, box(-1.3, -0.2, -0.35, 0.35))}},
-      {"car", std::make_shared<Car>(), {Body(0, box(-0.125, 0.455, -0.155, 0.155))}},
-  };
+  std::vector<Robot> out;
+  for (std::shared_ptr<const KinematicModel> model :
+       {std::shared_ptr<const KinematicModel>(std::make_shared<Unicycle>()),
+        std::shared_ptr<const KinematicModel>(std::make_shared<Trailer>()),
+        std::shared_ptr<const KinematicModel>(std::make_shared<Car>())})
+    out.push_back({model->name(), model, io::defaultBodies(*model)});  // the format's defaults
+  return out;
 }
 
 constexpr double kSweepLength = 8.0;  // S of the sweep paths [m]

@@ -372,7 +372,7 @@ Polygon toBodyPolygon(const YAML::Node& node, const std::string& field) {
 
 // --- robot -----------------------------------------------------------------------------------
 
-std::vector<Body> defaultBodies(const KinematicModel& model) {
+std::vector<Body> builtInBodies(const KinematicModel& model) {
   auto box = [](double x0, double x1, double y0, double y1) {
     return Polygon{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
   };
@@ -434,7 +434,7 @@ void readRobot(const YAML::Node& node, Scenario& scenario) {
 
   const auto bodies = fields.get("bodies");
   if (!bodies) {
-    scenario.bodies = defaultBodies(*scenario.model);
+    scenario.bodies = builtInBodies(*scenario.model);
     return;
   }
   const std::string bodies_field = fields.field("bodies");
@@ -986,6 +986,8 @@ Scenario parse(const std::string& text, const std::string& source,
 }
 
 }  // namespace
+
+std::vector<Body> defaultBodies(const KinematicModel& model) { return builtInBodies(model); }
 
 std::vector<Vec2> Scenario::obstaclePoints() const {
   std::vector<Vec2> all = points;
