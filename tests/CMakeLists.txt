@@ -53,7 +53,7 @@ if(PATHDEFORM_BUILD_CLI)
   add_test(NAME cli_help COMMAND pathdeform_cli --help)
   add_test(NAME cli_bad_input COMMAND ${CMAKE_COMMAND}
     -DPATHDEFORM=$<TARGET_FILE:pathdeform_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_bad
-    -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}
+    -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR} -DSANITIZED=${PATHDEFORM_SANITIZE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.cmake)
 endif()
 

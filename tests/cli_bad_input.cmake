@@ -1,5 +1,6 @@
 # The command line end to end (ctest test cli_bad_input):
-#   cmake -DPATHDEFORM=<exe> -DWORK=<scratch dir> -DSOURCE=<tests dir> -P cli_bad_input.cmake
+#   cmake -DPATHDEFORM=<exe> -DWORK=<scratch dir> -DSOURCE=<tests dir> [-DSANITIZED=ON]
+#         -P cli_bad_input.cmake
 # Every tests/data/bad/*.yaml must exit 2 with an error on stderr and write nothing, for
 # deform, plan and simulate; a missing file too; a start inside an obstacle must exit 1 and
 # write result.json with status endpoint_in_collision. plan on a good fixture exits 0 with
@@ -11,6 +12,20 @@ foreach(var PATHDEFORM WORK SOURCE)
     message(FATAL_ERROR "cli_bad_input.cmake: -D${var}=... is required")
   endif()
 endforeach()
+
+# Under ASan + UBSan (the sanitized_suite build) every run is 5 to 10 times slower and the
+# large scan needs 3 GB: the time limits are five times longer and the scan has 10^5 points
+# instead of 10^6 (the release suite keeps the million).
+if(SANITIZED)
+  set(slow 5)
+  set(blocks 99)
+else()
+  set(slow 1)
+  set(blocks 999)
+endif()
+math(EXPR timeout_short "60 * ${slow}")
+math(EXPR timeout_long "120 * ${slow}")
+set(failed_checks "")
 
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
@@ -30,7 +45,7 @@ function(expect_bad_input command name scenario)
   set(out "${WORK}/${command}_${name}")
   execute_process(
     COMMAND "${PATHDEFORM}" ${command} "${scenario}" --out "${out}" --no-figures
-    RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr TIMEOUT 60)
+    RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr TIMEOUT ${timeout_short})
   set(problems "")
   if(NOT rc STREQUAL "2")
     string(APPEND problems " exit code ${rc} (expected 2);")
@@ -52,6 +67,7 @@ function(expect_bad_input command name scenario)
     message(SEND_ERROR "${command} ${name}:${problems}\n  stdout: ${stdout}\n  stderr: ${stderr}")
     math(EXPR n "${failures} + 1")
     set(failures ${n} PARENT_SCOPE)
+    set(failed_checks "${failed_checks} ${command}_${name}:${problems}" PARENT_SCOPE)
   else()
     string(STRIP "${stderr}" stderr)
     message(STATUS "${command} ${name}: exit 2, ${stderr}")
@@ -63,7 +79,7 @@ endfunction()
 function(expect_run name code out file status)
   execute_process(
     COMMAND "${PATHDEFORM}" ${ARGN} --out "${out}"
-    RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr TIMEOUT 120)
+    RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr TIMEOUT ${timeout_long})
   set(problems "")
   if(NOT rc MATCHES "^(${code})$")
     string(APPEND problems " exit code ${rc} (expected ${code});")
@@ -81,6 +97,7 @@ function(expect_run name code out file status)
     message(SEND_ERROR "${name}:${problems}\n  stdout: ${stdout}\n  stderr: ${stderr}")
     math(EXPR n "${failures} + 1")
     set(failures ${n} PARENT_SCOPE)
+    set(failed_checks "${failed_checks} ${name}:${problems}" PARENT_SCOPE)
   else()
     string(STRIP "${stdout}" stdout)
     message(STATUS "${name}: exit ${rc}, ${stdout}")
@@ -108,7 +125,7 @@ expect_bad_input(plan no_goal "${SOURCE}/data/unicycle.yaml")
 
 # A bad command line is bad input as well.
 execute_process(COMMAND "${PATHDEFORM}" deform --no-such-flag
-  RESULT_VARIABLE rc ERROR_VARIABLE stderr OUTPUT_QUIET TIMEOUT 60)
+  RESULT_VARIABLE rc ERROR_VARIABLE stderr OUTPUT_QUIET TIMEOUT ${timeout_short})
 if(NOT rc STREQUAL "2" OR NOT stderr MATCHES "error")
   message(SEND_ERROR "bad command line: exit code ${rc} (expected 2), stderr: ${stderr}")
   math(EXPR failures "${failures} + 1")
@@ -119,7 +136,7 @@ set(out "${WORK}/endpoint_collision")
 execute_process(
   COMMAND "${PATHDEFORM}" deform "${SOURCE}/data/endpoint_collision.yaml" --out "${out}"
           --no-figures
-  RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr TIMEOUT 120)
+  RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr TIMEOUT ${timeout_long})
 if(NOT rc STREQUAL "1")
   message(SEND_ERROR "endpoint_collision: exit code ${rc} (expected 1)\n  stderr: ${stderr}")
   math(EXPR failures "${failures} + 1")
@@ -184,9 +201,9 @@ expect_run(deform_zero_motion "0|1" "${WORK}/deform_zero_motion" result.json
   "collision_free|max_iterations|stalled|rank_deficient|numerical_failure|endpoint_in_collision"
   deform "${robust}/zero_motion.yaml" --no-figures)
 
-# A scan of 10^6 points, generated here (26 MB; not committed): 1000 blocks of 1000 points on
-# the band 5 <= y < 6, x in [0, 1000), far from the path along y = 0. deform handles it;
-# simulate refuses it with a limit message (each point is a square of the simulated world).
+# A scan of 10^6 points (10^5 sanitized), generated here (26 MB; not committed): 1000 blocks
+# (100) of 1000 points on the band 5 <= y < 6, x in [0, 1000), far from the path along y = 0.
+# deform handles it; simulate refuses it with a limit message (each point is a square of the simulated world).
 set(block "")
 foreach(j RANGE 999)
   math(EXPR fx "(${j} * 7919) % 1000")
@@ -201,10 +218,11 @@ foreach(j RANGE 999)
 endforeach()
 set(million "${WORK}/million_points.yaml")
 # The first line is what simulate must say; deform reads it as a comment.
-file(WRITE "${million}" "# expect: obstacles.points: too many for simulate (got 1000000, at most \
+math(EXPR point_count "(${blocks} + 1) * 1000")
+file(WRITE "${million}" "# expect: obstacles.points: too many for simulate (got ${point_count}, at most \
 20000\nrobot: {model: unicycle}\npath: {start: [0, 0, 0], segments: [{inputs: [1, 0], \
 length: 6}], step: 0.1}\ndeformation: {max_iterations: 5}\nobstacles:\n  points: [")
-foreach(i RANGE 999)
+foreach(i RANGE ${blocks})
   string(REPLACE "@" "${i}" chunk "${block}")
   if(i GREATER 0)
     file(APPEND "${million}" ", ")
@@ -221,5 +239,6 @@ message(STATUS "deform_million_points took ${seconds} s")
 expect_bad_input(simulate million_points "${million}")
 
 if(failures GREATER 0)
-  message(FATAL_ERROR "cli_bad_input: ${failures} check(s) failed")
+  # Repeated last, in one line, so that a truncated log still says which checks failed.
+  message(FATAL_ERROR "cli_bad_input: ${failures} check(s) failed:${failed_checks}")
 endif()
