@@ -110,6 +110,67 @@ TEST(ObstaclePotential, ClearanceMatchesBruteForce) {
   }
 }
 
+// The potential over many points (the index's rectangle queries, the two-lane box kernel, a
+// layer over a base, points exactly on a body's edges) against a brute-force sum over every
+// point with closestBoundaryPoint, and its gradient against the sum of one-point gradients
+// (a single point takes the scalar path of the kernel).
+TEST(ObstaclePotential, ManyPointsMatchBruteForceAndPointByPoint) {
+  std::mt19937 rng(test::seed() + 11);
+  const PotentialShape shape{0.1, 0.6};
+  const Polygon hexagon = {Vec2(-0.4, -0.2), Vec2(0.1, -0.3), Vec2(0.45, 0.0),
+                           Vec2(0.1, 0.3),   Vec2(-0.4, 0.2), Vec2(-0.5, 0.0)};
+  std::vector<Case> all = cases();
+  all.push_back({std::make_shared<Unicycle>(), {Body(0, hexagon)}});  // not a box
+  for (const Case& c : all) {
+    const int n = c.model->n();
+    const ObstaclePotential U(*c.model, c.bodies, shape, InsideMode::Penetration);
+    for (int trial = 0; trial < 20; ++trial) {
+      Vec q = test::randomVector(rng, n, -1.0, 1.0);
+      q[2] = test::randomVector(rng, 1, -M_PI, M_PI)[0];
+      std::vector<Vec2> base, extra;
+      for (int i = 0; i < 600; ++i) base.emplace_back(test::randomVector(rng, 2, -3.0, 3.0));
+      for (int i = 0; i < 300; ++i) extra.emplace_back(test::randomVector(rng, 2, -2.0, 2.0));
+      // Points on the first body's edges (and its corners): distance 0, or a tie.
+      Mat3X J(3, n);
+      const Pose2 X0 = c.model->framePose(c.bodies[0].frame, q, J);
+      for (const Vec2& v : c.bodies[0].polygon) extra.push_back(X0.apply(v));
+      extra.push_back(X0.apply(0.5 * (c.bodies[0].polygon[0] + c.bodies[0].polygon[1])));
+      const ObstaclePoints below(base);
+      const ObstaclePoints layered(below, extra);
+      const std::vector<Vec2>& pts = layered.points();
+
+      double brute_U = 0.0, brute_monitor = 0.0, brute_min = shape.d1;
+      Vec sum_grad = Vec::Zero(n), grad(n), one_grad(n);
+      for (const Vec2& p : pts) {
+        for (const Body& b : c.bodies) {
+          const BoundaryPoint bp =
+              closestBoundaryPoint(b.polygon, c.model->framePose(b.frame, q, J).inverseApply(p));
+          if (bp.inside) {
+            brute_U += shape.value(0.0) + shape.force(0.0) * bp.distance;
+            brute_monitor += shape.value(0.0);
+            brute_min = std::min(brute_min, -bp.distance);
+          } else if (bp.distance < shape.d1) {
+            brute_U += shape.value(bp.distance);
+            brute_monitor += shape.value(bp.distance);
+            brute_min = std::min(brute_min, bp.distance);
+          }
+        }
+        U.evaluate(ObstaclePoints({p}), q, one_grad);
+        sum_grad += one_grad;
+      }
+      const PotentialValue pv = U.evaluate(layered, q, grad);
+      const std::string where = c.model->name() + " trial " + std::to_string(trial) + " seed " +
+                                std::to_string(test::seed());
+      ASSERT_GT(brute_U, 0.0) << where;
+      EXPECT_NEAR(pv.U, brute_U, 1e-10 * (1.0 + brute_U)) << where;
+      EXPECT_NEAR(pv.U_monitor, brute_monitor, 1e-10 * (1.0 + brute_monitor)) << where;
+      EXPECT_NEAR(pv.min_distance, brute_min, 1e-12) << where;
+      EXPECT_LT((grad - sum_grad).norm(), 1e-10 * (1.0 + sum_grad.norm())) << where;
+      EXPECT_NEAR(U.clearance(layered, q, shape.d1), brute_min, 1e-12) << where;
+    }
+  }
+}
+
 TEST(BoundPotential, GradientAndBounds) {
   const BoundPotential bp({{3, 0.42}}, PotentialShape{0.05, 0.25});
   for (double phi : {-0.41, -0.3, 0.0, 0.25, 0.4}) {

@@ -109,6 +109,74 @@ struct ObstaclePoints::Index {
   void visit(const Vec2& c, double r, F&& f) const {
     for (const Index* layer = this; layer; layer = layer->base.get()) layer->visitLayer(c.x(), c.y(), r, f);
   }
+
+  /// An edge of a placed rectangle, for the x-extent of the rectangle over a band.
+  struct QuadEdge {
+    double ylo, yhi;    // the edge's y-range
+    double x_at_ylo;    // x at y = ylo
+    double dxdy;        // slope dx/dy
+    double x_at_yhi;    // x at y = yhi
+    bool flat;          // |dy| <= 1e-9 m: the edge counts as a whole (its two x)
+  };
+
+  /// run(x, y, count) for runs of points of this layer (x[0..count), y[0..count), contiguous)
+  /// that hold every point inside the convex quadrilateral of `edge` (a placed rectangle) and
+  /// some points near it: in each band it crosses, the points whose x lies within the
+  /// quadrilateral's x-extent over the band's y-range (each edge clipped to the band). The
+  /// caller's own test decides; the superset only costs.
+  template <class F>
+  void visitQuadLayer(const QuadEdge (&edge)[4], double qylo, double qyhi, F& run) const {
+    if (bands == 0 || !(qylo <= qyhi)) return;
+    const int b0 = static_cast<int>(std::clamp(std::floor((qylo - y0) * inv_band), 0.0, bands - 1.0));
+    const int b1 = static_cast<int>(std::clamp(std::floor((qyhi - y0) * inv_band), 0.0, bands - 1.0));
+    for (int b = b0; b <= b1; ++b) {
+      if (start[b] == start[b + 1]) continue;
+      // The band's y-range with the allowance of visitLayer (the top band reaches ytop).
+      const double slo = y0 + b * band - 1e-9;
+      const double shi = (b == bands - 1 ? ytop : y0 + (b + 1) * band) + 1e-9;
+      double xlo = std::numeric_limits<double>::infinity(), xhi = -xlo;
+      for (const QuadEdge& e : edge) {
+        const double ya = std::max(slo, e.ylo), yb = std::min(shi, e.yhi);
+        if (!(ya <= yb)) continue;
+        const double xa = e.flat || ya == e.ylo ? e.x_at_ylo : e.x_at_ylo + (ya - e.ylo) * e.dxdy;
+        const double xb = e.flat || yb == e.yhi ? e.x_at_yhi : e.x_at_ylo + (yb - e.ylo) * e.dxdy;
+        xlo = std::min(xlo, std::min(xa, xb)), xhi = std::max(xhi, std::max(xa, xb));
+      }
+      if (!(xlo <= xhi)) continue;
+      const double* first = std::lower_bound(xs.data() + start[b], xs.data() + start[b + 1], xlo);
+      const double* last = std::upper_bound(first, xs.data() + start[b + 1], xhi);
+      if (first != last)
+        run(first, ys.data() + (first - xs.data()), static_cast<std::size_t>(last - first));
+    }
+  }
+
+  /// visitQuadLayer on every layer, for the rectangle [lo, hi] of a frame at origin o with
+  /// heading (c, s): runs holding every point inside it, in the order of visit().
+  template <class F>
+  void visitRectangle(const Vec2& o, double c, double s, Vec2 lo, Vec2 hi, F&& run) const {
+    // A relative allowance against the rounding of the corners and slopes: a point the
+    // caller's exact test puts inside is never left out.
+    const double slack = 1e-9 + 1e-12 * std::max({1.0, std::abs(o.x()), std::abs(o.y())});
+    lo.array() -= slack, hi.array() += slack;
+    const Vec2 frame_corner[4] = {lo, Vec2(hi.x(), lo.y()), hi, Vec2(lo.x(), hi.y())};
+    Vec2 corner[4];
+    double qylo = std::numeric_limits<double>::infinity(), qyhi = -qylo;
+    for (int e = 0; e < 4; ++e) {
+      const Vec2& v = frame_corner[e];
+      corner[e] = Vec2(o.x() + c * v.x() - s * v.y(), o.y() + s * v.x() + c * v.y());
+      qylo = std::min(qylo, corner[e].y()), qyhi = std::max(qyhi, corner[e].y());
+    }
+    QuadEdge edge[4];
+    for (int e = 0; e < 4; ++e) {
+      Vec2 P = corner[e], Q = corner[(e + 1) & 3];
+      if (P.y() > Q.y()) std::swap(P, Q);
+      const double dy = Q.y() - P.y();
+      const bool flat = !(dy > 1e-9);
+      edge[e] = {P.y(), Q.y(), P.x(), flat ? 0.0 : (Q.x() - P.x()) / dy, Q.x(), flat};
+    }
+    for (const Index* layer = this; layer; layer = layer->base.get())
+      layer->visitQuadLayer(edge, qylo, qyhi, run);
+  }
 };
 
 ObstaclePoints::ObstaclePoints() : index_(std::make_shared<Index>(points_, 0, nullptr)) {}
@@ -282,16 +350,12 @@ PotentialValue ObstaclePotential::evaluate(const ObstaclePoints& points, ConstVe
     const Body& body = bodies_[b];
     const std::vector<Edge>& edges = edges_[b];
     const Placed X = place(model_.framePose(body.frame, q, J));
-    const Vec2 centre = X.o + X.rotate(body.center);
-    const bool rectangle = rectangle_[b];
     // The gradient of every point's term is J^T (f_W, tau) for a force f applied at the
     // closest point M (spec §9.3, §11): sum the forces and torques in the body frame (a
     // rotation preserves the cross product) and apply J once per body, not once per point.
     double fx = 0.0, fy = 0.0, tau = 0.0;
-    points.index_->visit(centre, body.radius + d1, [&](double x, double y, std::uint32_t) {
-      const Vec2 p_F = X.toFrame(x, y);
-      if (outsideBox(body, p_F, d1)) return;
-      const BoundaryPoint bp = rectangle ? closestOnBox(body, p_F) : closestOnEdges(edges, p_F);
+    // One point's term, from its closest boundary point M = bp.point (frame coordinates).
+    auto term = [&](const Vec2& p_F, const BoundaryPoint& bp) {
       const double d = bp.distance;
       if (!bp.inside && d >= d1) return;
       double coefficient;  // d U / d M along m = (M - P)/d
@@ -318,9 +382,67 @@ PotentialValue ObstaclePotential::evaluate(const ObstaclePoints& points, ConstVe
       fx += mx;
       fy += my;
       tau += bp.point.x() * my - bp.point.y() * mx;
-    });
+    };
+    const Vec2 reach = Vec2::Constant(d1);
+    if (rectangle_[b]) {
+      // An axis-aligned box: the same term as above, written without data-dependent branches
+      // for the points outside the box (nearly all), two points at a time in SIMD lanes (the
+      // runs are contiguous in memory). A point beyond d1 adds exact zeros; a pair with a
+      // point on or inside the box takes term() one point at a time.
+      const double x0 = body.box_min.x(), y0 = body.box_min.y();
+      const double x1 = body.box_max.x(), y1 = body.box_max.y();
+      auto one = [&](double x, double y) {
+        const Vec2 p_F = X.toFrame(x, y);
+        term(p_F, closestOnBox(body, p_F));
+      };
+      using Lanes = Eigen::Array2d;
+      Lanes U2 = Lanes::Zero(), fx2 = Lanes::Zero(), fy2 = Lanes::Zero(), tau2 = Lanes::Zero();
+      Lanes min2 = Lanes::Constant(d1);
+      points.index_->visitRectangle(X.o, X.c, X.s, body.box_min - reach, body.box_max + reach,
+                                    [&](const double* xs, const double* ys, std::size_t count) {
+        std::size_t i = 0;
+        for (; i + 2 <= count; i += 2) {
+          const Lanes wx = Eigen::Map<const Lanes>(xs + i) - X.o.x();
+          const Lanes wy = Eigen::Map<const Lanes>(ys + i) - X.o.y();
+          const Lanes px = X.c * wx + X.s * wy, py = X.c * wy - X.s * wx;  // frame coordinates
+          const Lanes mx0 = px.max(x0).min(x1), my0 = py.max(y0).min(y1);  // closest point
+          const Lanes ex = mx0 - px, ey = my0 - py;
+          const Lanes d = (ex * ex + ey * ey).sqrt();
+          if (!(d > 1e-12).all()) {  // on or inside the box, or at its boundary to round-off
+            one(xs[i], ys[i]);
+            one(xs[i + 1], ys[i + 1]);
+            continue;
+          }
+          // (29) with one division: t = 1/(d (d + d0)), 1/(d + d0) = t d and
+          // |f|/d = (1/(d + d0)^2 - a)/d = t (a (d + d0) - 1/(d + d0)); times 0 beyond d1.
+          const Lanes keep = (d < d1).select(Lanes::Ones(), Lanes::Zero());
+          const Lanes t = (d * (d + d0)).inverse();
+          const Lanes inv = t * d;
+          U2 += keep * (inv + d * a - c);
+          min2 = min2.min(d);  // beyond d1, d >= d1 >= min
+          const Lanes k = keep * (t * (a * (d + d0) - inv));  // grad v(M) = -|f| (M - P)/d
+          const Lanes mx = k * ex, my = k * ey;
+          fx2 += mx;
+          fy2 += my;
+          tau2 += mx0 * my - my0 * mx;
+        }
+        for (; i < count; ++i) one(xs[i], ys[i]);
+      });
+      out.U += U2.sum();
+      out.U_monitor += U2.sum();
+      out.min_distance = std::min(out.min_distance, min2.minCoeff());
+      fx += fx2.sum(), fy += fy2.sum(), tau += tau2.sum();
+    } else {
+      points.index_->visitRectangle(X.o, X.c, X.s, body.box_min - reach, body.box_max + reach,
+                                    [&](const double* xs, const double* ys, std::size_t count) {
+        for (std::size_t i = 0; i < count; ++i) {
+          const Vec2 p_F = X.toFrame(xs[i], ys[i]);
+          if (!outsideBox(body, p_F, d1)) term(p_F, closestOnEdges(edges, p_F));
+        }
+      });
+    }
     const Vec2 f_W = X.rotate(Vec2(fx, fy));
-    grad.noalias() += J.transpose() * Eigen::Vector3d(f_W.x(), f_W.y(), tau);
+    for (int i = 0; i < n; ++i) grad[i] += J(0, i) * f_W.x() + J(1, i) * f_W.y() + J(2, i) * tau;
   }
   return out;
 }
@@ -347,12 +469,14 @@ double ObstaclePotential::clearance(const ObstaclePoints& points, ConstVecRef q,
       if (i < 0) continue;
       bound = signedDistance(X.toFrame(pts[i].x(), pts[i].y()));
     }
-    points.index_->visit(centre, body.radius + std::max(bound, 0.0),
-                         [&](double x, double y, std::uint32_t) {
-                           const Vec2 p_F = X.toFrame(x, y);
-                           if (outsideBox(body, p_F, std::max(best, 0.0))) return;
-                           best = std::min(best, signedDistance(p_F));
-                         });
+    const Vec2 reach = Vec2::Constant(std::max(bound, 0.0));
+    points.index_->visitRectangle(X.o, X.c, X.s, body.box_min - reach, body.box_max + reach,
+                                  [&](const double* xs, const double* ys, std::size_t count) {
+      for (std::size_t i = 0; i < count; ++i) {
+        const Vec2 p_F = X.toFrame(xs[i], ys[i]);
+        if (!outsideBox(body, p_F, std::max(best, 0.0))) best = std::min(best, signedDistance(p_F));
+      }
+    });
   }
   return best;
 }
