@@ -195,6 +195,21 @@ TEST(Deformer, TypedStatuses) {
     EXPECT_EQ(r.iterations, 0);
     EXPECT_EQ((path.samples() - before.samples()).norm(), 0.0);  // refused steps change nothing
   }
+  {  // fewer stacked samples than basis functions (3 x 3 < p = 18): refused, typed, no
+     // out-of-range access (found by fuzz_deformer under the sanitizers)
+    Deformer d(model, bodies, settings);
+    Path path = integrateInputs(model, Vec::Zero(3), {{Vec2(1.0, 0.0), 1.0}}, 0.5);
+    ASSERT_EQ(path.sampleCount(), 3);
+    const Path before = path;
+    const ObstaclePoints on_path({Vec2(0.5, 0.32)});
+    ASSERT_GT(d.collidingSamples(path, on_path), 0);
+    const auto r = d.deform(path, on_path);
+    EXPECT_EQ(r.status, Status::RankDeficient);
+    EXPECT_NE(r.message.find("fourier_order"), std::string::npos) << r.message;
+    EXPECT_EQ((path.samples() - before.samples()).norm(), 0.0);
+    d.prepare(path);
+    EXPECT_FALSE(d.iterate(path, on_path).updated);
+  }
   {  // a wall across the corridor cannot be passed: the budget runs out or it stalls
     settings.max_iterations = 60;
     Deformer d(model, bodies, settings);

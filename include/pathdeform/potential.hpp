@@ -12,8 +12,8 @@ namespace pathdeform {
 
 /// Obstacle points p_WP in the world frame (laser returns, sampled polygons), with a spatial
 /// index so that queries cost what the points near the query cost: the points are sorted
-/// into horizontal bands and by x within a band, so a disc query reads one contiguous run of
-/// points per band it crosses.
+/// into horizontal bands and by x within a band, so a query (a disc, or the rectangle of a
+/// body grown by d1) reads one contiguous run of points per band it crosses.
 class ObstaclePoints {
  public:
   ObstaclePoints();

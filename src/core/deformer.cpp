@@ -315,6 +315,12 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
   ws.W.bottomRows(n) = std::sqrt(ws.omega[N]) * ws.E.bottomRows(n);
 
   // 6. P from Householder QR of the weighted responses: R^T R = G, P = R^{-1} (spec §12).
+  // Fewer stacked node rows than basis functions (a path of a few cells, a high order): G
+  // has rank n (N+1) < p, there is no P.
+  if (ws.W.rows() < p) {
+    rep.updated = false;
+    return rep;
+  }
   ws.qr.compute(ws.W);
   ws.R = ws.qr.matrixQR().topRows(p).triangularView<Eigen::Upper>();
   for (int i = 0; i < p; ++i)
@@ -473,6 +479,14 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
   int colliding = collidingSamples(path, obstacles);
   if (colliding == 0) {
     result.status = Status::CollisionFree;
+    return result;
+  }
+  if (static_cast<long>(path.n()) * path.sampleCount() < basis_.size()) {
+    result.status = Status::RankDeficient;
+    result.message = "the path's " + std::to_string(path.sampleCount()) + " samples of " +
+                     std::to_string(path.n()) + " coordinates are fewer than the " +
+                     std::to_string(basis_.size()) +
+                     " basis functions: lower fourier_order or sample the path more finely";
     return result;
   }
   // [I] A run that gives up returns the last iterate that keeps the coordinate bounds (the

@@ -11,10 +11,11 @@ namespace pathdeform {
 
 // ---------------------------------------------------------------------------------------
 // ObstaclePoints: points sorted into horizontal bands of height kBandHeight, by x within a
-// band (structure of arrays). A disc query reads, in each band it crosses, the contiguous run
-// of points whose x lies within the disc's chord there (found by binary search): the cost is
-// the points near the query plus a few operations per band, and the reads are sequential.
-// A layer may sit on a shared base layer (a static map under the scan points).
+// band (structure of arrays). A query (a disc, or a placed rectangle for the potential) reads,
+// in each band it crosses, the contiguous run of points whose x lies within the shape's
+// extent there (found by binary search): the cost is the points near the query plus a few
+// operations per band, and the reads are sequential. A layer may sit on a shared base layer
+// (a static map under the scan points).
 
 namespace {
 constexpr double kBandHeight = 0.25;  // [m]: about a fifth of a typical query radius
