@@ -109,11 +109,7 @@ std::vector<std::string> writeBenchFigures(const BenchFigureData& data, const st
     throw std::runtime_error("writeBenchFigures: output directory '" + dir + "' does not exist");
   std::vector<std::string> written;
   auto write = [&](const Figure& fig, const std::string& stem) {
-    const std::string base = (fs::path(dir) / stem).string();
-    fig.writePng(base + ".png");
-    written.push_back(base + ".png");
-    fig.writeSvg(base + ".svg");
-    written.push_back(base + ".svg");
+    fig.writePngAndSvg(dir, stem, written);
   };
   write(scalingFigure(data), "bench_scaling");
   write(scenariosFigure(data), "bench_scenarios");

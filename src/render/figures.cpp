@@ -558,11 +558,7 @@ std::vector<std::string> writeFigures(const io::Scenario& scenario, const Deform
 
   std::vector<std::string> written;
   auto write = [&](const Figure& fig, const std::string& stem) {
-    const std::string base = (fs::path(dir) / stem).string();
-    fig.writePng(base + ".png");
-    written.push_back(base + ".png");
-    fig.writeSvg(base + ".svg");
-    written.push_back(base + ".svg");
+    fig.writePngAndSvg(dir, stem, written);
   };
   write(workspaceFigure(scenario, record, obstacle_points), "workspace");
   write(inputsFigure(scenario, record), "inputs");

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -1111,6 +1112,15 @@ void Figure::writePng(const std::string& file) const {
   if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_write_to_png(surface, file.c_str());
   cairo_surface_destroy(surface);
   check(status, "PNG", file);
+}
+
+void Figure::writePngAndSvg(const std::string& dir, const std::string& stem,
+                            std::vector<std::string>& written) const {
+  const std::string base = (std::filesystem::path(dir) / stem).string();
+  writePng(base + ".png");
+  written.push_back(base + ".png");
+  writeSvg(base + ".svg");
+  written.push_back(base + ".svg");
 }
 
 void Figure::writeSvg(const std::string& file) const {

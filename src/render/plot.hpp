@@ -152,6 +152,9 @@ class Figure {
   /// Throws std::runtime_error when the file cannot be written.
   void writePng(const std::string& file) const;
   void writeSvg(const std::string& file) const;
+  /// dir/stem.png and dir/stem.svg, their paths appended to `written`.
+  void writePngAndSvg(const std::string& dir, const std::string& stem,
+                      std::vector<std::string>& written) const;
 
  private:
   int width_, height_, rows_, cols_;

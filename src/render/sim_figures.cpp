@@ -725,11 +725,7 @@ std::vector<std::string> writeSimulationFigures(const io::Scenario& scenario,
 
   std::vector<std::string> written;
   auto write = [&](const Figure& fig, const std::string& stem) {
-    const std::string base = (fs::path(dir) / stem).string();
-    fig.writePng(base + ".png");
-    written.push_back(base + ".png");
-    fig.writeSvg(base + ".svg");
-    written.push_back(base + ".svg");
+    fig.writePngAndSvg(dir, stem, written);
   };
   write(simulationFigure(scenario, trace, raster, v), "simulation");
   write(snapshotsFigure(scenario, trace, raster, v), "snapshots");
