@@ -207,7 +207,7 @@ double propagate(const KinematicModel& model, WS& ws, const Mat& q, double h, do
   using VecN = Eigen::Matrix<double, Nd, 1>;
   const int n = ws.n, k = ws.k, N = ws.N, p = ws.p;
   double max_u_perp = 0.0;
-  MatN B(n, n), A(n, n), Mlhs(n, n), Mrhs(n, n), Minv(n, n);
+  MatN B(n, n), A(n, n), Mlhs(n, n), Mrhs(n, n);
   VecN w(n);
   Eigen::PartialPivLU<MatN> lu(n);
   for (int j = 0; j < N; ++j) {
@@ -229,7 +229,7 @@ double propagate(const KinematicModel& model, WS& ws, const Mat& q, double h, do
     } else {
       // I - h/2 A is the identity to O(h): its closed-form inverse (cofactors for n <= 4) is
       // as accurate as a factorisation here, and far cheaper than two triangular solves.
-      Minv = Mlhs.inverse();
+      const MatN Minv = Mlhs.inverse();
       ws.Phi.middleCols(j * n, n).noalias() = Minv * Mrhs;
       ws.Gamma.middleCols(j * n, n).noalias() = h * (Minv * B);
     }
