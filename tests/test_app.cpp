@@ -265,3 +265,20 @@ TEST(App, AFailedDeformationKeepsTheSteeringBound) {
 
 }  // namespace
 }  // namespace pathdeform
+
+namespace pathdeform {
+namespace {
+
+// The reference crosses each cell of the path at that cell's own rate: with one rate per
+// step, a cell where this deformed path hardly moves sent the reference 2.6 units of s ahead
+// in one step, and the car, left 2.3 m behind its reference, drove into the wall.
+TEST(App, TheReferenceDoesNotRunAwayFromTheRobot) {
+  io::Scenario scenario = io::loadScenario((app::kData / "car_reference_skip.yaml").string());
+  const sim::Trace tr = app::simulateScenario(scenario).trace;
+  EXPECT_EQ(tr.status, sim::SimStatus::GoalReached) << tr.message;
+  EXPECT_GT(tr.min_clearance, 0.0);
+  EXPECT_LT(tr.max_tracking_error, 0.1);
+}
+
+}  // namespace
+}  // namespace pathdeform

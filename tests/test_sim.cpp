@@ -129,5 +129,81 @@ TEST(Simulation, BlockedCorridorStopsSafely) {
   EXPECT_LT(tr.q(0, T - 1), 6.0 - 0.4);
 }
 
+// The reference crosses each cell at that cell's own rate (progressRate): over a piece where
+// the path hardly moves it is quick, and it does not carry that rate into the next piece.
+TEST(Follower, AdvanceCrossesEachCellAtItsOwnRate) {
+  const Unicycle model;
+  // 1 unit at u1 = 1, 0.2 units at u1 = 0.01 (2 mm of motion), 1 unit at u1 = 1; h = 0.04.
+  const Path path = integrateInputs(
+      model, Vec::Zero(3), {{Vec2(1.0, 0.0), 1.0}, {Vec2(0.01, 0.0), 0.2}, {Vec2(1.0, 0.0), 1.0}},
+      0.04);
+  Mat inputs;
+  recoverInputs(model, path, inputs);
+  FollowerSettings settings;
+  settings.speed = 0.5;
+  const PathFollower follower(model, settings);
+  // 2 s for the first unit, 0.2 / 50 = 0.004 s for the slow piece, then 0.5 units per second.
+  EXPECT_NEAR(follower.advance(path, inputs, 0.0, 2.0), 1.0, 1e-6);
+  EXPECT_NEAR(follower.advance(path, inputs, 0.0, 2.104), 1.25, 1e-6);
+  EXPECT_NEAR(follower.advance(path, inputs, 1.0, 0.004), 1.2, 1e-6);
+  // Many small steps give what one large step gives, and the end is never passed.
+  double s = 0.0;
+  for (int i = 0; i < 1052; ++i) s = follower.advance(path, inputs, s, 0.002);
+  EXPECT_NEAR(s, 1.25, 1e-6);
+  EXPECT_DOUBLE_EQ(follower.advance(path, inputs, 0.0, 100.0), path.length());
+  EXPECT_DOUBLE_EQ(follower.advance(path, inputs, 0.7, 0.0), 0.7);
+}
+
+// A unicycle passing 1 cm from a mapped post, with a deformation that accepts that (clearance
+// and headroom 0): the collision monitor holds it before it gets closer than safety_distance.
+SimulationInput pastAPost(double safety_distance) {
+  SimulationInput in;
+  in.model = std::make_shared<Unicycle>();
+  in.bodies = {Body(0, box(-0.3, -0.2, 0.3, 0.2))};
+  const std::vector<Polygon> post = {box(2.0, 0.21, 2.1, 0.31)};
+  in.world = World(post);
+  in.static_points = sampled(post);
+  in.planned = integrateInputs(*in.model, Vec::Zero(3), {{Vec2(1.0, 0.0), 4.0}}, 0.04);
+  in.laser.mount = Pose2{Vec2(0.3, 0.0), 0.0};
+  in.laser.noise = 0.0;
+  in.deformation.clearance = 0.0;
+  in.reactive.headroom = 0.0;
+  in.simulation.timeout = 30.0;
+  in.simulation.safety_distance = safety_distance;
+  return in;
+}
+
+TEST(Simulation, CollisionMonitorHoldsTheRobotBeforeAKnownObstacle) {
+  const Trace held = simulate(pastAPost(0.02));
+  EXPECT_EQ(held.status, SimStatus::StoppedBlocked) << held.message;
+  EXPECT_NE(held.message.find("safety_distance"), std::string::npos) << held.message;
+  EXPECT_GE(held.min_clearance, 0.02 - 1e-9);
+  const Eigen::Index T = held.q.cols();
+  ASSERT_GT(T, 51);
+  EXPECT_LT((held.q.col(T - 1) - held.q.col(T - 51)).norm(), 1e-12);  // at rest
+
+  const Trace off = simulate(pastAPost(0.0));  // the monitor off: it drives past at 1 cm
+  EXPECT_EQ(off.status, SimStatus::GoalReached) << off.message;
+  EXPECT_GT(off.min_clearance, 0.0);
+  EXPECT_LT(off.min_clearance, 0.02);
+}
+
+// A robot that cannot keep up with its reference (half the nominal speed at most) is held
+// once it is max_tracking_error behind, instead of cutting corners to catch up.
+TEST(Simulation, ARobotThatLeavesItsPathIsHeld) {
+  SimulationInput in = corridor();
+  in.follower.max_speed_factor = 0.5;
+  const Trace tr = simulate(in);
+  EXPECT_EQ(tr.status, SimStatus::StoppedBlocked) << tr.message;
+  EXPECT_NE(tr.message.find("max_tracking_error"), std::string::npos) << tr.message;
+  EXPECT_LT(tr.max_tracking_error, in.simulation.max_tracking_error + 0.05);
+  EXPECT_GT(tr.min_clearance, 0.0);
+
+  in.simulation.max_tracking_error = 0.0;  // the check off
+  const Trace off = simulate(in);
+  EXPECT_EQ(off.message.find("max_tracking_error"), std::string::npos) << off.message;
+  EXPECT_GT(off.max_tracking_error, in.simulation.max_tracking_error + 0.5);
+}
+
 }  // namespace
 }  // namespace pathdeform::sim

@@ -201,11 +201,17 @@ void bindMapsPlanningSim(py::module_& root) {
       .def_readwrite("blocked_timeout", &sim::SimulationSettings::blocked_timeout, "[s]")
       .def_readwrite("stop_margin", &sim::SimulationSettings::stop_margin, "[units of s]")
       .def_readwrite("slow_down", &sim::SimulationSettings::slow_down, "[units of s]")
+      .def_readwrite("safety_distance", &sim::SimulationSettings::safety_distance,
+                     "collision monitor: the robot is held when its next step comes closer than "
+                     "this to a point it knows [m]; 0: off")
+      .def_readwrite("max_tracking_error", &sim::SimulationSettings::max_tracking_error,
+                     "the robot is held when it is farther than this from its reference [m]; "
+                     "0: off")
       .def_readwrite("seed", &sim::SimulationSettings::seed, "sensor noise seed")
       .def_readwrite("snapshot_count", &sim::SimulationSettings::snapshot_count);
   addStructProtocol<sim::SimulationSettings>(
       ss, {"dt", "timeout", "speed", "goal_tolerance", "blocked_timeout", "stop_margin",
-           "slow_down", "seed", "snapshot_count"});
+           "slow_down", "safety_distance", "max_tracking_error", "seed", "snapshot_count"});
 
   py::class_<sim::ReactiveSettings> rs(sim_m, "ReactiveSettings");
   rs.def_readwrite("half_width", &sim::ReactiveSettings::half_width, "W [units of s]")

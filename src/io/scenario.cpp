@@ -804,7 +804,7 @@ Eigen::Vector3d toVector3(const YAML::Node& node, const std::string& field) {
 void readSimulation(const YAML::Node& node, sim::SimulationSettings& sim) {
   const Fields fields(node, "simulation",
                       {"dt", "timeout", "speed", "seed", "goal_tolerance", "blocked_timeout",
-                       "stop_margin", "slow_down"});
+                       "stop_margin", "slow_down", "safety_distance", "max_tracking_error"});
   auto positive = [&](const char* key, double& target) {
     if (const auto value = fields.get(key)) target = toPositive(*value, fields.field(key));
   };
@@ -814,8 +814,12 @@ void readSimulation(const YAML::Node& node, sim::SimulationSettings& sim) {
   positive("goal_tolerance", sim.goal_tolerance);
   positive("blocked_timeout", sim.blocked_timeout);
   positive("slow_down", sim.slow_down);
-  if (const auto v = fields.get("stop_margin"))
-    sim.stop_margin = toNonNegative(*v, fields.field("stop_margin"));
+  auto nonNegative = [&](const char* key, double& target) {
+    if (const auto value = fields.get(key)) target = toNonNegative(*value, fields.field(key));
+  };
+  nonNegative("stop_margin", sim.stop_margin);
+  nonNegative("safety_distance", sim.safety_distance);
+  nonNegative("max_tracking_error", sim.max_tracking_error);
   if (const auto v = fields.get("seed"))
     sim.seed = static_cast<unsigned>(toIntIn(*v, fields.field("seed"), 0, kMaxSeed));
   if (sim.dt > sim.timeout)

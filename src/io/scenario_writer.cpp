@@ -162,7 +162,8 @@ void writeSimulationParts(std::ostream& out, const Scenario& scenario) {
       << ", goal_tolerance: " << number(s.goal_tolerance)
       << ", blocked_timeout: " << number(s.blocked_timeout)
       << ", stop_margin: " << number(s.stop_margin) << ", slow_down: " << number(s.slow_down)
-      << "}\n";
+      << ", safety_distance: " << number(s.safety_distance)
+      << ", max_tracking_error: " << number(s.max_tracking_error) << "}\n";
 
   const sim::ReactiveSettings& r = scenario.reactive;
   out << "reactive: {half_width: " << number(r.half_width)

@@ -27,6 +27,22 @@ double PathFollower::progressRate(const Path& path, const Mat& inputs, double s)
   return 1.0 / need;
 }
 
+double PathFollower::advance(const Path& path, const Mat& inputs, double s,
+                             double duration) const {
+  const double h = path.step(), S = path.length();
+  int j = std::clamp(static_cast<int>(std::floor(s / h)), 0, path.cells() - 1);
+  while (duration > 0.0 && s < S) {
+    const double rate = progressRate(path, inputs, (j + 0.5) * h);
+    const double end = j + 1 >= path.cells() ? S : (j + 1) * h;
+    const double need = (end - s) / rate;
+    if (need >= duration) return s + rate * duration;
+    duration -= need;
+    s = end;
+    ++j;
+  }
+  return std::min(s, S);
+}
+
 // Time-varying LQR over a short horizon of the reference ahead, on the model's own
 // linearisation (21)-(22): e' = A e + B_k du, discretised with the horizon step.
 Vec PathFollower::control(const Path& path, const Mat& inputs, double s, double sdot,

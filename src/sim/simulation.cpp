@@ -53,6 +53,7 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
   Vec q = in.planned.front();
   Mat B(model.n(), model.n());
   double t = 0.0, sigma = 0.0, travelled = 0.0, next_scan = 0.0, stopped_since = -1.0;
+  double held_since = -1.0;
   double next_progress = 0.0;
   bool stopped = false, blocked = false;
   std::vector<double> ranges;
@@ -69,6 +70,18 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
     qs.push_back(q);
     qes.push_back(q_est);
     tr.speed_scale.push_back(scale);
+  };
+  // Whether the next step, from q_est at inputs u, brings the footprint closer than
+  // safety_distance to the navigator's points and closer than it is now.
+  const double cap = 2.0 * cfg.safety_distance + 0.05;
+  Vec ahead(model.n());
+  Mat B_ahead(model.n(), model.n());
+  auto approaches = [&](const Vec& q_est, const Vec& u) {
+    if (u.cwiseAbs().maxCoeff() == 0.0) return false;
+    ahead = q_est;
+    integrate(model, ahead, u, cfg.dt, B_ahead);
+    const double next = nav.clearance(ahead, cap);
+    return next < cfg.safety_distance && next < nav.clearance(q_est, cap);
   };
   auto clearanceNow = [&]() {
     double c = 10.0;
@@ -110,17 +123,38 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
     // v ~ sqrt(distance left): a constant deceleration that stops exactly at `allowed`.
     double scale = std::sqrt(std::clamp((allowed - sigma) / cfg.slow_down, 0.0, 1.0));
     if (sigma >= S) scale = 0.0;
-    const double sdot = follower.progressRate(nav.path(), inputs, sigma) * scale;
-    const Vec u = follower.control(nav.path(), inputs, sigma, sdot, q_est);
+    double sdot = follower.progressRate(nav.path(), inputs, sigma) * scale;
+    Vec u = follower.control(nav.path(), inputs, sigma, sdot, q_est);
+
+    // [I] Protective stops, checked on every step before the inputs are applied: the robot is
+    // held still (inputs zero, reference waiting) when it has left its path, or when the
+    // commanded step would bring it closer than safety_distance to a point it knows.
+    const char* hold = nullptr;
+    const double error = (q_est.head<2>() - nav.path().at(sigma).head<2>()).norm();
+    if (cfg.max_tracking_error > 0.0 && error > cfg.max_tracking_error)
+      hold = "the robot left its path (tracking error above simulation.max_tracking_error)";
+    else if (cfg.safety_distance > 0.0 && approaches(q_est, u))
+      hold = "collision monitor: the next step comes within simulation.safety_distance "
+             "of an obstacle point the robot knows";
+    if (hold) {
+      u.setZero();
+      sdot = 0.0;
+      if (held_since < 0.0) held_since = t;
+    } else {
+      held_since = -1.0;
+    }
 
     const Vec2 before = q.head<2>();
     integrate(model, q, u, cfg.dt, B);
     for (const auto& b : model.bounds()) q[b.index] = std::clamp(q[b.index], -b.max_abs, b.max_abs);
     travelled += (q.head<2>() - before).norm();
-    sigma = std::min(S, std::max(sigma, std::min(sigma + sdot * cfg.dt, allowed)));
+    if (!hold)  // the reference moves cell by cell at each cell's own rate
+      sigma = std::min(S, std::max(sigma, std::min(follower.advance(nav.path(), inputs, sigma,
+                                                                    scale * cfg.dt),
+                                                   allowed)));
     t += cfg.dt;
 
-    const bool now_stopped = scale == 0.0 && sigma < S;
+    const bool now_stopped = (scale == 0.0 || hold) && sigma < S;
     if (now_stopped && !stopped) {
       ++tr.stops;
       stopped_since = t;
@@ -145,6 +179,12 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
         (q_est_after.head<2>() - nav.path().back().head<2>()).norm() < cfg.goal_tolerance) {
       tr.status = SimStatus::GoalReached;
       tr.message.clear();
+      break;
+    }
+    if (hold && t - held_since > cfg.blocked_timeout) {
+      tr.status = SimStatus::StoppedBlocked;
+      tr.message = std::string("protective stop since t = ") + std::to_string(held_since) +
+                   " s: " + hold;
       break;
     }
     if (stopped && blocked && t - stopped_since > cfg.blocked_timeout) {

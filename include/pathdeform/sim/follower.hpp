@@ -30,6 +30,11 @@ class PathFollower {
   /// ds/dt at s for full speed: the faster of the nominal speed and turn rate limits.
   double progressRate(const Path& path, const Mat& inputs, double s) const;
 
+  /// Where the reference is after `duration` seconds at full speed from s: it crosses each
+  /// cell at that cell's own progressRate, so a cell where the path hardly moves is crossed
+  /// quickly without carrying that rate into the next cells.
+  double advance(const Path& path, const Mat& inputs, double s, double duration) const;
+
   /// Inputs u (k) at configuration q_est toward the reference at s, with the reference moving
   /// at rate sdot (units of s per second). inputs: recoverInputs of the path.
   Vec control(const Path& path, const Mat& inputs, double s, double sdot, ConstVecRef q_est) const;

@@ -53,6 +53,10 @@ class ReactiveNavigator {
   double intervalStart() const { return sigma_a_; }
   /// The obstacle points in use (static and remembered scan points).
   const std::vector<Vec2>& points() const { return index_->points(); }
+  /// Signed clearance of configuration q to those points, capped at `cap` [m].
+  double clearance(ConstVecRef q, double cap) const {
+    return checker_->clearance(q, *index_, cap);
+  }
 
  private:
   bool collides(int j) const;

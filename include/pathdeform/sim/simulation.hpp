@@ -21,6 +21,13 @@ struct SimulationSettings {
   double blocked_timeout = 6.0;  ///< stopped this long in front of a blocked interval [s]
   double stop_margin = 0.2;      ///< the robot stops this far before the interval [units of s]
   double slow_down = 0.6;        ///< the reference slows over this distance before a stop [s]
+  /// [I] Collision monitor: the robot is held still when its next step, from its estimate at
+  /// the commanded inputs, would bring its footprint closer than this to a point it knows (map
+  /// or remembered scans) and closer than it is now [m]; 0 turns the monitor off.
+  double safety_distance = 0.02;
+  /// [I] Held still when the estimated position is farther than this from the reference [m];
+  /// 0 turns the check off.
+  double max_tracking_error = 0.5;
   unsigned seed = 1;             ///< sensor noise
   int snapshot_count = 6;        ///< paths kept at several moments for the figures
 };
