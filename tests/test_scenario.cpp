@@ -607,7 +607,7 @@ world:
 sensor: {body: trailer, pose: [-1.3, 0.0, 3.14159], fov: 3.0, beams: 91, range: 7.5, noise: 0.02, rate: 12.5}
 localization_error: [0.05, -0.03, 0.02]
 localization_drift: [0.01, 0.0, -0.001]
-simulation: {dt: 0.05, timeout: 60, speed: 0.4, seed: 9, goal_tolerance: 0.2, blocked_timeout: 3, stop_margin: 0.1, slow_down: 0.8}
+simulation: {dt: 0.05, timeout: 60, speed: 0.4, seed: 9, goal_tolerance: 0.2, blocked_timeout: 3, stop_margin: 0.1, slow_down: 0.8, safety_distance: 0.03, max_tracking_error: 0.4}
 reactive: {half_width: 2.0, stop_distance: 0.8, min_length: 1.0, iterations_per_cycle: 30, memory: 5, point_spacing: 0.04}
 follower: {horizon: 4, lqr_step: 0.05, position_weight: 10, angle_weight: 3, input_weight: 2, turn_rate: 0.8, max_speed_factor: 1.5, max_rate: 1.5}
 )"));
@@ -633,6 +633,8 @@ follower: {horizon: 4, lqr_step: 0.05, position_weight: 10, angle_weight: 3, inp
   EXPECT_DOUBLE_EQ(sim.blocked_timeout, 3);
   EXPECT_DOUBLE_EQ(sim.stop_margin, 0.1);
   EXPECT_DOUBLE_EQ(sim.slow_down, 0.8);
+  EXPECT_DOUBLE_EQ(sim.safety_distance, 0.03);
+  EXPECT_DOUBLE_EQ(sim.max_tracking_error, 0.4);
   const auto& r = s.reactive;
   EXPECT_DOUBLE_EQ(r.half_width, 2.0);
   EXPECT_DOUBLE_EQ(r.stop_distance, 0.8);
@@ -762,6 +764,10 @@ TEST(Scenario, NamesTheFieldOfEveryNewError) {
        "simulation.blocked_timeout: must be positive"},
       {uni + p3 + "simulation: {stop_margin: -1}\n",
        "simulation.stop_margin: must be non-negative"},
+      {uni + p3 + "simulation: {safety_distance: -0.01}\n",
+       "simulation.safety_distance: must be non-negative"},
+      {uni + p3 + "simulation: {max_tracking_error: .nan}\n",
+       "simulation.max_tracking_error: "},
       {uni + p3 + "simulation: {dt: 2, timeout: 1}\n",
        "simulation.dt: must not exceed simulation.timeout"},
       {uni + p3 + "simulation: {dt: 1e-6, timeout: 100}\n", "simulation.dt: too many steps"},
