@@ -205,5 +205,26 @@ TEST(Simulation, ARobotThatLeavesItsPathIsHeld) {
   EXPECT_GT(off.max_tracking_error, in.simulation.max_tracking_error + 0.5);
 }
 
+// A reversing trailer whose follower barely corrects (tiny weights) jackknifes: the step that
+// would take the hitch past its stop is refused and the robot is held, instead of the
+// simulation clamping the angle and dragging the trailer sideways.
+TEST(Simulation, AJackknifingTrailerIsHeldAtItsHitchStop) {
+  SimulationInput in = corridor();
+  in.model = std::make_shared<Trailer>(0.65, 0.90, 0.15);
+  in.world = World(std::vector<Polygon>{});
+  in.static_points.clear();
+  in.planned = integrateInputs(*in.model, Vec::Zero(4), {{Vec2(1.0, 0.0), 8.0}}, 0.04).reversed();
+  in.laser.frame = 1;
+  in.laser.mount = Pose2{Vec2(-1.3, 0.0), M_PI};
+  in.localization.offset = Eigen::Vector3d(0.0, 0.1, 0.1);
+  in.follower.position_weight = 1e-4;
+  in.follower.angle_weight = 1e-4;
+  in.simulation.timeout = 60.0;
+  const Trace tr = simulate(in);
+  EXPECT_EQ(tr.status, SimStatus::StoppedBlocked) << tr.message;
+  EXPECT_NE(tr.message.find("phi past its bound"), std::string::npos) << tr.message;
+  EXPECT_LE(tr.max_abs_bound_ratio, 1.0);
+}
+
 }  // namespace
 }  // namespace pathdeform::sim

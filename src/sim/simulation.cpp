@@ -71,18 +71,34 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
     qes.push_back(q_est);
     tr.speed_scale.push_back(scale);
   };
-  // Whether the next step, from q_est at inputs u, brings the footprint closer than
+  // Whether the next step, from q_est to `ahead`, brings the footprint closer than
   // safety_distance to the navigator's points and closer than it is now.
   const double cap = 2.0 * cfg.safety_distance + 0.05;
-  Vec ahead(model.n());
-  Mat B_ahead(model.n(), model.n());
-  auto approaches = [&](const Vec& q_est, const Vec& u) {
-    if (u.cwiseAbs().maxCoeff() == 0.0) return false;
-    ahead = q_est;
-    integrate(model, ahead, u, cfg.dt, B_ahead);
+  auto approaches = [&](const Vec& q_est, const Vec& ahead) {
     const double next = nav.clearance(ahead, cap);
     return next < cfg.safety_distance && next < nav.clearance(q_est, cap);
   };
+  // A bounded coordinate that no control field drives alone (the trailer's hitch angle, unlike
+  // the car's steering angle) cannot be held at its bound without the wheels slipping: a step
+  // that takes it past the bound is refused. Returns the coordinate's index, or -1.
+  const std::vector<CoordinateBound> bounds = model.bounds();
+  std::vector<bool> actuated(model.n(), false);
+  {
+    Mat B0(model.n(), model.n());
+    model.fields(in.planned.front(), B0);
+    for (int j = 0; j < model.k(); ++j)
+      for (int i = 0; i < model.n(); ++i)
+        if (B0(i, j) != 0.0 && B0.col(j).cwiseAbs().sum() == std::abs(B0(i, j))) actuated[i] = true;
+  }
+  auto pastABound = [&](const Vec& q_est, const Vec& ahead) {
+    for (const auto& b : bounds)
+      if (!actuated[b.index] && std::abs(ahead[b.index]) > b.max_abs &&
+          std::abs(ahead[b.index]) > std::abs(q_est[b.index]))
+        return b.index;
+    return -1;
+  };
+  Vec ahead(model.n());
+  Mat B_ahead(model.n(), model.n());
   auto clearanceNow = [&]() {
     double c = 10.0;
     for (const Polygon& fp : footprints(model, in.bodies, q))
@@ -127,16 +143,26 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
     Vec u = follower.control(nav.path(), inputs, sigma, sdot, q_est);
 
     // [I] Protective stops, checked on every step before the inputs are applied: the robot is
-    // held still (inputs zero, reference waiting) when it has left its path, or when the
-    // commanded step would bring it closer than safety_distance to a point it knows.
-    const char* hold = nullptr;
+    // held still (inputs zero, reference waiting) when it has left its path, when the
+    // commanded step would bring it closer than safety_distance to a point it knows, or when
+    // it would take the hitch angle past its mechanical stop.
+    std::string hold;
+    const bool moving = u.cwiseAbs().maxCoeff() > 0.0;
+    if (moving) {
+      ahead = q_est;
+      integrate(model, ahead, u, cfg.dt, B_ahead);
+    }
     const double error = (q_est.head<2>() - nav.path().at(sigma).head<2>()).norm();
+    const int bound = moving ? pastABound(q_est, ahead) : -1;
     if (cfg.max_tracking_error > 0.0 && error > cfg.max_tracking_error)
       hold = "the robot left its path (tracking error above simulation.max_tracking_error)";
-    else if (cfg.safety_distance > 0.0 && approaches(q_est, u))
+    else if (moving && cfg.safety_distance > 0.0 && approaches(q_est, ahead))
       hold = "collision monitor: the next step comes within simulation.safety_distance "
              "of an obstacle point the robot knows";
-    if (hold) {
+    else if (bound >= 0)
+      hold = "the next step takes " + model.coordinateNames()[static_cast<std::size_t>(bound)] +
+             " past its bound (the hitch would jackknife against its stop)";
+    if (!hold.empty()) {
       u.setZero();
       sdot = 0.0;
       if (held_since < 0.0) held_since = t;
@@ -148,13 +174,13 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
     integrate(model, q, u, cfg.dt, B);
     for (const auto& b : model.bounds()) q[b.index] = std::clamp(q[b.index], -b.max_abs, b.max_abs);
     travelled += (q.head<2>() - before).norm();
-    if (!hold)  // the reference moves cell by cell at each cell's own rate
+    if (hold.empty())  // the reference moves cell by cell at each cell's own rate
       sigma = std::min(S, std::max(sigma, std::min(follower.advance(nav.path(), inputs, sigma,
                                                                     scale * cfg.dt),
                                                    allowed)));
     t += cfg.dt;
 
-    const bool now_stopped = (scale == 0.0 || hold) && sigma < S;
+    const bool now_stopped = (scale == 0.0 || !hold.empty()) && sigma < S;
     if (now_stopped && !stopped) {
       ++tr.stops;
       stopped_since = t;
@@ -181,7 +207,7 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
       tr.message.clear();
       break;
     }
-    if (hold && t - held_since > cfg.blocked_timeout) {
+    if (!hold.empty() && t - held_since > cfg.blocked_timeout) {
       tr.status = SimStatus::StoppedBlocked;
       tr.message = std::string("protective stop since t = ") + std::to_string(held_since) +
                    " s: " + hold;

@@ -26,7 +26,8 @@ struct SimulationSettings {
   /// or remembered scans) and closer than it is now [m]; 0 turns the monitor off.
   double safety_distance = 0.02;
   /// [I] Held still when the estimated position is farther than this from the reference [m];
-  /// 0 turns the check off.
+  /// 0 turns the check off. (A step that would take the hitch angle past its bound is always
+  /// refused.)
   double max_tracking_error = 0.5;
   unsigned seed = 1;             ///< sensor noise
   int snapshot_count = 6;        ///< paths kept at several moments for the figures
