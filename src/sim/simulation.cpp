@@ -86,9 +86,11 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
   {
     Mat B0(model.n(), model.n());
     model.fields(in.planned.front(), B0);
-    for (int j = 0; j < model.k(); ++j)
-      for (int i = 0; i < model.n(); ++i)
-        if (B0(i, j) != 0.0 && B0.col(j).cwiseAbs().sum() == std::abs(B0(i, j))) actuated[i] = true;
+    for (int j = 0; j < model.k(); ++j) {
+      Eigen::Index i = 0;
+      B0.col(j).cwiseAbs().maxCoeff(&i);
+      if ((B0.col(j).array() != 0.0).count() == 1) actuated[static_cast<std::size_t>(i)] = true;
+    }
   }
   auto pastABound = [&](const Vec& q_est, const Vec& ahead) {
     for (const auto& b : bounds)
@@ -139,7 +141,7 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
     // v ~ sqrt(distance left): a constant deceleration that stops exactly at `allowed`.
     double scale = std::sqrt(std::clamp((allowed - sigma) / cfg.slow_down, 0.0, 1.0));
     if (sigma >= S) scale = 0.0;
-    double sdot = follower.progressRate(nav.path(), inputs, sigma) * scale;
+    const double sdot = follower.progressRate(nav.path(), inputs, sigma) * scale;
     Vec u = follower.control(nav.path(), inputs, sigma, sdot, q_est);
 
     // [I] Protective stops, checked on every step before the inputs are applied: the robot is
@@ -161,10 +163,9 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
              "of an obstacle point the robot knows";
     else if (bound >= 0)
       hold = "the next step takes " + model.coordinateNames()[static_cast<std::size_t>(bound)] +
-             " past its bound (the hitch would jackknife against its stop)";
+             " past its bound (held at its stop, the wheels would slip)";
     if (!hold.empty()) {
       u.setZero();
-      sdot = 0.0;
       if (held_since < 0.0) held_since = t;
     } else {
       held_since = -1.0;
