@@ -15,7 +15,8 @@ robot:
 path:
   start: [35.0, 32.0, 3.14159, 0.0]    # heading west in the corridor y = 31.35 .. 32.65
   goal: [30.0, 25.5, -1.5708, 0.0]     # heading south in the corridor x = 29.2 .. 31.1
-  planner: {time_limit: 5.0, turning_radius: 1.5, reverse: true, seed: 1}
+  # RRTConnect stops at its first path (about 0.6 s here); the limit only matters on a loaded machine.
+  planner: {time_limit: 20.0, turning_radius: 1.5, reverse: true, seed: 1}
 world:
   obstacles:
     - [[29.1, 27.6], [29.6, 27.6], [29.6, 28.0], [29.1, 28.0]]     # a chair against the west wall
