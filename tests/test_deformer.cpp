@@ -6,6 +6,9 @@
 
 #include <Eigen/LU>
 
+#include <algorithm>
+#include <limits>
+
 #include "test_support.hpp"
 
 namespace pathdeform {
@@ -228,6 +231,156 @@ TEST(Deformer, TypedStatuses) {
   }
   settings.d1 = 0.05;  // d1 <= d0
   EXPECT_THROW(Deformer(model, bodies, settings), std::invalid_argument);
+}
+
+// The smallest clearance of the bodies along the linear interpolation of every cell, sampled
+// so finely that no body point moves more than 2 mm between two checks (brute force).
+double denseSweptClearance(const Deformer& d, const Path& path, const ObstaclePoints& obstacles) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int j = 0; j + 1 < path.sampleCount(); ++j) {
+    const Vec a = path.sample(j), b = path.sample(j + 1);
+    const double move = (b - a).head<2>().norm() + 1.5 * std::abs(b[2] - a[2]);
+    const int m = std::max(1, static_cast<int>(std::ceil(move / 0.002)));
+    for (int i = 0; i <= m; ++i)
+      lowest = std::min(lowest, d.clearance(a + (double(i) / m) * (b - a), obstacles, 1.0));
+  }
+  return lowest;
+}
+
+// The README tutorial with path.step 2.0: samples 2 m apart jump over the box. The samples are
+// all clear, the motion between them is not: no success may be claimed (issue 20).
+TEST(SuccessTest, ACoarseStepThatJumpsOverABoxIsNotASuccess) {
+  const Unicycle model;
+  const std::vector<Body> bodies = {Body(0, test::box(-0.4, -0.3, 0.4, 0.3))};
+  const Polygon box = {{2.8, -0.1}, {3.2, -0.1}, {3.2, 0.4}, {2.8, 0.4}};
+  ObstaclePoints obstacles(sampleBoundary(box, 0.05));
+  obstacles.setSolids({box});
+  Deformer d(model, bodies, DeformationSettings{});
+  Path path = integrateInputs(model, Vec::Zero(3), {{Vec2(1.0, 0.0), 6.0}}, 2.0);
+  ASSERT_EQ(path.sampleCount(), 4);
+  std::vector<double> clear;
+  for (int j = 0; j < path.sampleCount(); ++j) clear.push_back(d.clearance(path.sample(j), obstacles, 0.6));
+  ASSERT_GT(*std::min_element(clear.begin(), clear.end()), 0.05);  // the samples miss the box
+  int first = -2;
+  EXPECT_EQ(d.unprovenCells(path, obstacles, clear.data(), &first), 1);
+  EXPECT_EQ(first, 1);  // the cell from x = 2 to x = 4 passes through it
+  const auto r = d.deform(path, obstacles);
+  EXPECT_NE(r.status, Status::CollisionFree) << r.message;
+  EXPECT_FALSE(r.message.empty());
+}
+
+// Random coarse paths past random boxes: whenever the deformer claims success, a brute-force
+// check of the motion between samples agrees, and the path is admissible.
+TEST(SuccessTest, EverySuccessIsSweptClearAndAdmissible) {
+  std::mt19937 rng(test::seed());
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  const Unicycle model;
+  const std::vector<Body> bodies = {Body(0, test::box(-0.3, -0.2, 0.3, 0.2))};
+  int successes = 0, refused = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const double step = 0.05 + 1.2 * uni(rng);
+    const double x0 = 1.5 + 2.0 * uni(rng), y0 = (uni(rng) - 0.5) * 0.8;
+    const double w = 0.05 + 0.3 * uni(rng), hgt = 0.05 + 0.3 * uni(rng);
+    const Polygon box = test::box(x0, y0, x0 + w, y0 + hgt);
+    ObstaclePoints obstacles(sampleBoundary(box, 0.05));
+    obstacles.setSolids({box});
+    DeformationSettings settings;
+    settings.max_iterations = 200;
+    settings.eta_max = trial % 4 == 0 ? 1.0 : 0.03;  // a large step breaks the linearisation
+    Deformer d(model, bodies, settings);
+    Path path = integrateInputs(model, Vec::Zero(3),
+                                {{Vec2(1.0, 0.0), 2.0}, {Vec2(1.0, 0.3 * (uni(rng) - 0.5)), 4.0}},
+                                step);
+    const auto r = d.deform(path, obstacles);
+    if (r.status != Status::CollisionFree) {
+      ++refused;
+      continue;
+    }
+    ++successes;
+    EXPECT_GT(denseSweptClearance(d, path, obstacles), 0.0) << "trial " << trial << " step " << step;
+    EXPECT_LE(maxNonholonomicDeviation(model, path), settings.admissibility_tolerance)
+        << "trial " << trial;
+  }
+  EXPECT_GT(successes, 10);  // most fine-step cases do succeed
+  EXPECT_GT(refused, 0);     // and some coarse ones cannot
+}
+
+// A path that slides sideways (u_perp = 1) and touches nothing is not a success as given: the
+// correction makes it admissible first (or the run fails).
+TEST(SuccessTest, ANonAdmissiblePathIsCorrectedBeforeSuccess) {
+  const Unicycle model;
+  const std::vector<Body> bodies = {Body(0, test::box(-0.3, -0.2, 0.3, 0.2))};
+  Path path = integrateInputs(model, Vec::Zero(3), {{Vec2(1.0, 0.0), 4.0}}, 0.05);
+  for (int j = 1; j < path.cells(); ++j)
+    path.samples()(1, j) += 0.3 * std::sin(M_PI * path.s(j) / path.length());
+  ASSERT_GT(maxNonholonomicDeviation(model, path), 0.1);
+  Deformer d(model, bodies, DeformationSettings{});
+  const auto r = d.deform(path, ObstaclePoints({Vec2(30.0, 30.0)}));
+  ASSERT_EQ(r.status, Status::CollisionFree) << r.message;
+  EXPECT_GT(r.iterations, 0);
+  EXPECT_LE(maxNonholonomicDeviation(model, path), 0.01);
+}
+
+// A known polygon is solid: a robot in the middle of a 20 m square is in collision although no
+// boundary point is within reach, and so is the deformation's first configuration.
+TEST(SuccessTest, InsideALargeSolidIsACollision) {
+  const Unicycle model;
+  const std::vector<Body> bodies = {Body(0, test::box(-0.3, -0.2, 0.3, 0.2))};
+  const Polygon square = test::box(-10.0, -10.0, 10.0, 10.0);
+  ObstaclePoints obstacles(sampleBoundary(square, 0.05));
+  Deformer d(model, bodies, DeformationSettings{});
+  const Vec q = Vec::Zero(3);
+  EXPECT_GT(d.clearance(q, obstacles, 0.6), 0.5);  // points only: looks free
+  const std::uint64_t before = obstacles.version();
+  obstacles.setSolids({square});
+  EXPECT_NE(obstacles.version(), before);
+  // The deepest vertex, (0.3, 0.2), is 9.7 m from the nearest side.
+  EXPECT_NEAR(d.clearance(q, obstacles, 0.6), -9.7, 1e-9);
+  Path path = integrateInputs(model, q, {{Vec2(1.0, 0.0), 3.0}}, 0.05);
+  EXPECT_EQ(d.deform(path, obstacles).status, Status::EndpointInCollision);
+  // A layered set (a scan on a map) keeps the solids.
+  const ObstaclePoints layered(obstacles, {Vec2(50.0, 50.0)});
+  EXPECT_LT(d.clearance(q, layered, 0.6), 0.0);
+  // Exact distance outside: 0.5 m from the square's right side.
+  Vec outside(3);
+  outside << 10.8, 0.0, 0.0;
+  EXPECT_NEAR(d.clearance(outside, obstacles, 2.0), 0.5, 1e-9);
+}
+
+// A direction that is not finite ends numerical_failure, never rank_deficient (a NaN norm
+// used to be dropped by std::max).
+TEST(SuccessTest, NonFiniteDirectionsAreNumericalFailures) {
+  // A unicycle whose extra field vanishes for 1.5 < x < 1.65: B(q) is singular there, on the
+  // path, so the recovered inputs are not finite.
+  const FieldModel model("singular", 3, 2, [](const Vec& q) {
+    Mat B = Mat::Zero(3, 3);
+    const double c = q[0] > 1.5 && q[0] < 1.65 ? 0.0 : 1.0;
+    B(0, 0) = std::cos(q[2]);
+    B(1, 0) = std::sin(q[2]);
+    B(2, 1) = 1.0;
+    B(0, 2) = -std::sin(q[2]) * c * c;
+    B(1, 2) = std::cos(q[2]) * c * c;
+    return B;
+  });
+  const std::vector<Body> bodies = {Body(0, test::box(-0.3, -0.2, 0.3, 0.2))};
+  Path path = integrateInputs(model, Vec::Zero(3), {{Vec2(1.0, 0.0), M_PI}}, M_PI / 64);
+  Deformer d(model, bodies, DeformationSettings{});
+  const auto r = d.deform(path, ObstaclePoints(sampleBoundary(test::box(1.4, 0.1, 1.7, 0.4), 0.05)));
+  EXPECT_NE(r.status, Status::CollisionFree);
+  EXPECT_NE(r.status, Status::RankDeficient) << r.message;
+}
+
+TEST(SuccessTest, SettingsRangesKeepTheArithmeticFinite) {
+  DeformationSettings s;
+  EXPECT_EQ(s.validate(), "");
+  s.d0 = 1e-160;  // 1/d0^2 overflows
+  EXPECT_NE(s.validate().find("d0"), std::string::npos);
+  s = {};
+  s.eta_max = 1e308;
+  EXPECT_NE(s.validate().find("eta_max"), std::string::npos);
+  s = {};
+  s.admissibility_tolerance = 0.0;
+  EXPECT_NE(s.validate().find("admissibility_tolerance"), std::string::npos);
 }
 
 }  // namespace

@@ -56,6 +56,9 @@ struct DeformationSettings {
   double eta_max = 0.03;     ///< largest displacement of a configuration per iteration
   double alpha = 1.0;        ///< nonholonomic correction gain, 0 < alpha <= 1 (spec §6)
   double clearance = 0.05;   ///< stop-test margin: success needs this distance [m]
+  /// Success also needs the path admissible: max over cells of |u_perp| (spec §2.2) at most
+  /// this [per unit of s]. Typical deformed paths reach 1e-4 .. 1e-3.
+  double admissibility_tolerance = 0.01;
   int max_iterations = 500;  ///< iteration budget
   double time_budget = std::numeric_limits<double>::infinity();  ///< wall-clock budget [s]
   int stall_iterations = 100;  ///< stop as Stalled after this many iterations without progress
@@ -84,9 +87,19 @@ struct IterationReport {
   double boundary_residual = 0.0;   ///< |L lambda + eta_1(S)|
   double sigma_min = 0.0;           ///< smallest singular value of LP
   double max_u_perp = 0.0;          ///< max over cells of |u_perp| before the update
+  /// Cells whose motion between their two samples is not proven collision-free (after the
+  /// update; tested only when no sample collides, 0 otherwise). See Deformer::sweptClear.
+  int unproven_cells = 0;
+  /// max over cells of |u_perp| after the update, tested only when the path is clear
+  /// (every sample and every cell); -1 when not tested.
+  double end_u_perp = -1.0;
   double predicted_decrease = 0.0;  ///< mu^T lambda_obstacle (<= 0)
   bool updated = true;  ///< false when the step was refused (rank deficiency, non-finite)
 };
+
+/// True when an iteration's path passes the whole success test: every sample clear by the
+/// margin, the motion of every cell proven clear, and max |u_perp| within the tolerance.
+bool passesSuccessTest(const IterationReport& report, const DeformationSettings& settings);
 
 /// Outcome of a run.
 struct DeformationResult {
@@ -129,6 +142,18 @@ class Deformer {
   /// smallest clearance found.
   int collidingSamples(const Path& path, const ObstaclePoints& obstacles,
                        double* min_clearance = nullptr) const;
+  /// The swept test of the success criterion: the motion between samples j and j+1 is the
+  /// linear interpolation of the configurations; a body point moves along it by at most
+  /// delta = 1.1 (|dO| + R |dpsi|) (frame origin displacement, heading change, R the body's
+  /// largest vertex distance from its frame origin; 10 % slack for the curvature within a
+  /// sub-cell), so the clearance anywhere on the cell is at least min(c_j, c_{j+1}) - delta/2.
+  /// A cell is proven clear when that bound is positive, possibly after halving it (down to
+  /// sub-cells of 1e-4 m of motion): every body's swept motion is collision-free. Returns
+  /// the number of cells not proven clear; `clear` holds the samples' clearances (capped at
+  /// d1), `first_cell` (when given) receives the first such cell or -1.
+  int unprovenCells(const Path& path, const ObstaclePoints& obstacles, const double* clear,
+                    int* first_cell = nullptr) const;
+
   /// Signed clearance of one configuration (capped at `cap`) [m].
   double clearance(ConstVecRef q, const ObstaclePoints& obstacles,
                    double cap = std::numeric_limits<double>::infinity()) const;
@@ -147,6 +172,10 @@ class Deformer {
   // clearances (capped at d1).
   const double* evaluatePotential(const Mat& q, const ObstaclePoints& obstacles);
   bool allWithinBounds(const Path& path) const;
+  // The success test after the samples' clearances: the swept cells, then admissibility.
+  void successTest(const Path& path, const ObstaclePoints& obstacles, const double* clear,
+                   IterationReport& rep);
+  std::vector<double> body_radius_;  // per body: largest vertex distance to its frame origin
   const KinematicModel& model_;
   std::vector<Body> bodies_;
   DeformationSettings settings_;

@@ -29,6 +29,15 @@ BoundaryPoint closestBoundaryPoint(const Polygon& convex_ccw, const Vec2& p);
 /// Even-odd point-in-polygon test, for any simple polygon.
 bool pointInPolygon(const Polygon& polygon, const Vec2& p);
 
+/// Distance from p to the segment [a, b] [m].
+double pointSegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b);
+
+/// Signed distance between a convex polygon and a simple polygon (any orientation, convex or
+/// not), both in the same frame [m]: their distance when disjoint; when they overlap, minus
+/// the deepest penetration of a vertex of either into the other (0 when only edges cross).
+/// Exact, O(|a| |b|).
+double signedPolygonDistance(const Polygon& convex, const Polygon& simple);
+
 /// Points on the boundary of a polygon, at most `spacing` apart, vertices included [m].
 std::vector<Vec2> sampleBoundary(const Polygon& polygon, double spacing);
 

@@ -57,6 +57,12 @@ Path integrateInputs(const KinematicModel& model, const Vec& start,
 /// step 1), into u (n x N).
 void recoverInputs(const KinematicModel& model, const Path& path, Mat& u);
 
+/// The path's nonholonomic deviation: max over cells of |u_perp| (the Euclidean norm of the
+/// recovered inputs u_{k+1} .. u_n, spec §2.2), per unit of s. 0 for an admissible path; NaN
+/// when a recovered input is not finite. Sets *worst_cell (when given) to the cell reaching it.
+double maxNonholonomicDeviation(const KinematicModel& model, const Path& path,
+                                int* worst_cell = nullptr);
+
 /// Replaces every angle coordinate by its unwrapped value along the samples.
 void unwrapAngles(const KinematicModel& model, Mat& samples);
 

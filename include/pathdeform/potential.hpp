@@ -36,14 +36,31 @@ class ObstaclePoints {
   /// Index of the point nearest to `centre`, or -1 when empty.
   int nearest(const Vec2& centre) const;
   /// A number that identifies this set of points in the process: no two sets share it, and
-  /// an assignment changes it (a cache of results on these points can key on it).
-  std::uint64_t version() const;
+  /// an assignment or setSolids changes it (a cache of results can key on it).
+  std::uint64_t version() const { return version_; }
+
+  /// Solid obstacles: simple polygons (any orientation, convex or not, any size) whose
+  /// interior is an obstacle as well as their boundary, such as the known polygons of a
+  /// scenario. The clearance of a configuration (ObstaclePotential::clearance and the
+  /// min_distance of evaluate, hence the deformation's stop test) is measured to them exactly,
+  /// inside included; the potential's value and gradient still come from the points only, so
+  /// give their boundaries as points as well. A layered set (the constructor taking a base)
+  /// keeps the base's solids.
+  void setSolids(std::vector<Polygon> solids);
+  const std::vector<Polygon>& solids() const;
+  bool hasSolids() const { return solids_ && !solids_->polygons.empty(); }
 
  private:
   friend class ObstaclePotential;  // reads the index in place, without a callback per point
   struct Index;
   std::vector<Vec2> points_;              // every point, in the order given
   std::shared_ptr<const Index> index_;    // over points_ (its layers may be shared)
+  struct Solids {
+    std::vector<Polygon> polygons;
+    std::vector<Eigen::Vector4d> boxes;  // (min x, min y, max x, max y) of each
+  };
+  std::shared_ptr<const Solids> solids_;  // shared with the layers built on this set
+  std::uint64_t version_ = 0;
   void radiusQuery(const Vec2& centre, double radius, void (*cb)(void*, std::size_t),
                    void* ctx) const;
 };
@@ -112,6 +129,10 @@ class ObstaclePotential {
   InsideMode inside_;
   std::vector<std::vector<Edge>> edges_;  // per body
   std::vector<bool> rectangle_;            // per body: an axis-aligned box in its frame
+  // Signed distance of body b placed at (origin, c, s) to the solids, capped at cap.
+  double solidClearance(const ObstaclePoints& points, std::size_t b, const Vec2& origin,
+                        double c, double s, double cap) const;
+  mutable Polygon placed_;  // a body's vertices in the world, sized once (no allocation)
 };
 
 /// Potential keeping |q_i| <= max_abs for each bound (the car's steering bound, spec §10):

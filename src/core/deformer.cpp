@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 #include <Eigen/SVD>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <cmath>
@@ -42,32 +43,39 @@ std::string to_string(TangentialGradient mode) {
 }
 
 std::string DeformationSettings::validate() const {
-  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  // Every range keeps the arithmetic finite: 1/d0^2 and 1/d1 stay far from overflow, a step
+  // of eta_max stays within the linearisation's reach, the budgets are bounded integers.
+  const auto within = [](double v, double lo, double hi) {
+    return std::isfinite(v) && v >= lo && v <= hi;
+  };
   std::ostringstream why;
-  if (fourier_order < 1)
-    why << "fourier_order: must be at least 1 (got " << fourier_order << ")";
-  else if (!positive(d0))
-    why << "d0: must be a positive number (got " << d0 << ")";
-  else if (!positive(d1) || d1 <= d0)
-    why << "d1: must be a number greater than d0 (got " << d1 << ")";
-  else if (!positive(eta_max))
-    why << "eta_max: must be a positive number (got " << eta_max << ")";
+  if (fourier_order < 1 || fourier_order > 100)
+    why << "fourier_order: must be in [1, 100] (got " << fourier_order << ")";
+  else if (!within(d0, 1e-4, 100.0))
+    why << "d0: must be in [1e-4, 100] m (got " << d0 << ")";
+  else if (!within(d1, 0.0, 100.0) || d1 <= d0)
+    why << "d1: must be greater than d0 and at most 100 m (got " << d1 << ")";
+  else if (!within(eta_max, 1e-9, 1.0) || eta_max <= 0.0)
+    why << "eta_max: must be in (0, 1] (got " << eta_max << ")";
   else if (!(std::isfinite(alpha) && alpha >= 0.0 && alpha <= 1.0))
     why << "alpha: must be in [0, 1] (got " << alpha << ")";
   else if (!(std::isfinite(clearance) && clearance >= 0.0 && clearance < d1))
     why << "clearance: must be in [0, d1) (got " << clearance << ")";
-  else if (max_iterations < 1)
-    why << "max_iterations: must be at least 1 (got " << max_iterations << ")";
+  else if (!within(admissibility_tolerance, 1e-12, 1.0))
+    why << "admissibility_tolerance: must be in [1e-12, 1] per unit of s (got "
+        << admissibility_tolerance << ")";
+  else if (max_iterations < 1 || max_iterations > 10000000)
+    why << "max_iterations: must be in [1, 10000000] (got " << max_iterations << ")";
   else if (!(time_budget > 0.0))
     why << "time_budget: must be positive (got " << time_budget << ")";
   else if (stall_iterations < 1)
     why << "stall_iterations: must be at least 1 (got " << stall_iterations << ")";
   else if (!(std::isfinite(rank_tolerance) && rank_tolerance >= 0.0 && rank_tolerance < 1.0))
     why << "rank_tolerance: must be in [0, 1) (got " << rank_tolerance << ")";
-  else if (!positive(bound_d0))
-    why << "bound_d0: must be a positive number (got " << bound_d0 << ")";
-  else if (!positive(bound_d1) || bound_d1 <= bound_d0)
-    why << "bound_d1: must be a number greater than bound_d0 (got " << bound_d1 << ")";
+  else if (!within(bound_d0, 1e-6, 10.0) || bound_d0 <= 0.0)
+    why << "bound_d0: must be in (0, 10] rad (got " << bound_d0 << ")";
+  else if (!within(bound_d1, 0.0, 10.0) || bound_d1 <= bound_d0)
+    why << "bound_d1: must be greater than bound_d0 and at most 10 rad (got " << bound_d1 << ")";
   return why.str();
 }
 
@@ -152,6 +160,11 @@ Deformer::Deformer(const KinematicModel& model, std::vector<Body> bodies,
     if (b.frame < 0 || b.frame >= model.frameCount() || !isConvexCounterClockwise(b.polygon))
       throw std::invalid_argument(
           "body: needs a valid frame and a convex counter-clockwise polygon");
+  for (const Body& b : bodies_) {
+    double r = 0.0;
+    for (const Vec2& v : b.polygon) r = std::max(r, v.norm());
+    body_radius_.push_back(r);
+  }
   ws_->margin = settings_.clearance;
 }
 
@@ -314,6 +327,14 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
   ws.W.topRows(n) = std::sqrt(ws.omega[0]) * ws.E.topRows(n);
   ws.W.bottomRows(n) = std::sqrt(ws.omega[N]) * ws.E.bottomRows(n);
 
+  // A non-finite response or gradient (a singular field matrix, an overflowing potential)
+  // is a numerical failure, not a rank question.
+  if (!ws.W.allFinite() || !ws.mu.allFinite()) {
+    rep.updated = false;
+    rep.eta_norm = std::numeric_limits<double>::quiet_NaN();
+    return rep;
+  }
+
   // 6. P from Householder QR of the weighted responses: R^T R = G, P = R^{-1} (spec §12).
   // Fewer stacked node rows than basis functions (a path of a few cells, a high order): G
   // has rank n (N+1) < p, there is no P.
@@ -395,8 +416,11 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
     norm = std::max(norm, (ws.eta_c.col(j) + ws.eta_o.col(j)).norm());
   }
   rep.eta_norm = norm;
-  if (!std::isfinite(norm) || !ws.lambda.allFinite()) {
+  // std::max above drops a NaN norm: test the directions themselves.
+  if (!std::isfinite(norm) || !ws.lambda.allFinite() || !ws.eta_c.allFinite() ||
+      !ws.eta_o.allFinite()) {
     rep.updated = false;
+    rep.eta_norm = std::numeric_limits<double>::quiet_NaN();
     return rep;
   }
 
@@ -425,10 +449,106 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
   }
   rep.colliding_samples = colliding;
   rep.min_clearance = lowest;
+  if (colliding == 0) successTest(path, obstacles, clear, rep);
   ws.cache_q = q;
   ws.cache_points = obstacles.version();
   ws.cache_valid = true;
   return rep;
+}
+
+bool passesSuccessTest(const IterationReport& report, const DeformationSettings& settings) {
+  return report.colliding_samples == 0 && report.unproven_cells == 0 &&
+         report.end_u_perp >= 0.0 && report.end_u_perp <= settings.admissibility_tolerance;
+}
+
+int Deformer::unprovenCells(const Path& path, const ObstaclePoints& obstacles,
+                            const double* clear, int* first_cell) const {
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxDimension, 1>;
+  const Mat& q = path.samples();
+  const int n = path.n();
+  FrameJacobian J(3, n);
+  Small qa(n), qb(n), x(n);
+  // Largest motion of a body point between configurations a and b of the interpolation.
+  auto motion = [&](const Small& a, const Small& b) {
+    double delta = 0.0;
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      const Pose2 Xa = model_.framePose(bodies_[i].frame, a, J);
+      const Pose2 Xb = model_.framePose(bodies_[i].frame, b, J);
+      delta = std::max(delta, (Xb.origin - Xa.origin).norm() +
+                                  body_radius_[i] * std::abs(Xb.heading - Xa.heading));
+    }
+    return 1.1 * delta;
+  };
+  constexpr double kFinest = 1e-4;  // [m] of motion: a sub-cell not proven clear below this fails
+  constexpr int kStack = 64;
+  struct Piece {
+    double ta, tb, ca, cb;
+  };
+  int count = 0;
+  if (first_cell) *first_cell = -1;
+  for (int j = 0; j + 1 < path.sampleCount(); ++j) {
+    qa = q.col(j);
+    qb = q.col(j + 1);
+    const double c0 = std::min(clear[j], clear[j + 1]);
+    if (c0 > 0.0 && c0 - 0.5 * motion(qa, qb) > 0.0) continue;  // nearly every cell
+    // Halve until every piece is proven clear, or one touches or is too fine to tell.
+    std::array<Piece, kStack> stack;
+    int top = 0;
+    stack[top++] = {0.0, 1.0, clear[j], clear[j + 1]};
+    bool proven = true;
+    while (top > 0 && proven) {
+      const Piece piece = stack[--top];
+      const double c = std::min(piece.ca, piece.cb);
+      if (!(c > 0.0)) {
+        proven = false;
+        break;
+      }
+      qa = q.col(j) + piece.ta * (q.col(j + 1) - q.col(j));
+      qb = q.col(j) + piece.tb * (q.col(j + 1) - q.col(j));
+      const double delta = motion(qa, qb);
+      if (c - 0.5 * delta > 0.0) continue;
+      if (delta < kFinest || top + 2 > kStack) {
+        proven = false;
+        break;
+      }
+      const double tm = 0.5 * (piece.ta + piece.tb);
+      x = q.col(j) + tm * (q.col(j + 1) - q.col(j));
+      const double cm = potential_.clearance(obstacles, x, settings_.d1);
+      stack[top++] = {piece.ta, tm, piece.ca, cm};
+      stack[top++] = {tm, piece.tb, cm, piece.cb};
+    }
+    if (!proven) {
+      if (count == 0 && first_cell) *first_cell = j;
+      ++count;
+    }
+  }
+  return count;
+}
+
+void Deformer::successTest(const Path& path, const ObstaclePoints& obstacles,
+                           const double* clear, IterationReport& rep) {
+  rep.unproven_cells = unprovenCells(path, obstacles, clear);
+  rep.end_u_perp = -1.0;
+  if (rep.unproven_cells > 0) return;
+  Workspace& ws = *ws_;
+  const Mat& q = path.samples();
+  const double h = path.step();
+  const int n = ws.n, k = ws.k;
+  double worst = 0.0;
+  for (int j = 0; j + 1 < path.sampleCount(); ++j) {
+    ws.m = 0.5 * (q.col(j) + q.col(j + 1));
+    model_.fields(ws.m, ws.B);
+    ws.lu.compute(ws.B);
+    ws.w = (q.col(j + 1) - q.col(j)) / h;
+    ws.tmp_n = ws.lu.solve(ws.w);
+    const double d = ws.tmp_n.tail(n - k).norm();
+    if (!std::isfinite(d)) {
+      worst = std::numeric_limits<double>::infinity();
+      break;
+    }
+    worst = std::max(worst, d);
+  }
+  rep.end_u_perp = worst;
 }
 
 const double* Deformer::evaluatePotential(const Mat& q, const ObstaclePoints& obstacles) {
@@ -443,6 +563,25 @@ const double* Deformer::evaluatePotential(const Mat& q, const ObstaclePoints& ob
   }
   return ws.clear.data();
 }
+
+namespace {
+
+// Which part of the success test a path still fails, for the result's message.
+std::string unmet(const IterationReport& rep) {
+  std::ostringstream why;
+  if (rep.colliding_samples > 0)
+    why << rep.colliding_samples << " samples still colliding";
+  else if (rep.unproven_cells > 0)
+    why << "the motion of " << rep.unproven_cells
+        << " cells between their samples is not proven collision-free (a path step too coarse "
+           "for the bodies, or a cell passing an obstacle)";
+  else
+    why << "the path is not admissible: max |u_perp| = " << rep.end_u_perp
+        << " above deformation.admissibility_tolerance";
+  return why.str();
+}
+
+}  // namespace
 
 DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
                                    const IterationCallback& callback) {
@@ -476,8 +615,19 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
     ws_->margin = std::min(ws_->margin, c);
   }
 
-  int colliding = collidingSamples(path, obstacles);
-  if (colliding == 0) {
+  // The success test on the path as given: it may already be a proof.
+  IterationReport initial;
+  {
+    double* clear = ws_->clear.data();
+    int colliding = 0;
+    for (int j = 0; j < path.sampleCount(); ++j) {
+      clear[j] = potential_.clearance(obstacles, path.sample(j), settings_.d1);
+      if (clear[j] < ws_->margin || !bound_potential_.satisfied(path.sample(j))) ++colliding;
+    }
+    initial.colliding_samples = colliding;
+    if (colliding == 0) successTest(path, obstacles, clear, initial);
+  }
+  if (passesSuccessTest(initial, settings_)) {
     result.status = Status::CollisionFree;
     return result;
   }
@@ -504,13 +654,17 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
     }
     return r;
   };
-  int best_colliding = colliding;
+  int best_colliding = initial.colliding_samples;
+  int best_unproven = std::numeric_limits<int>::max();
+  double best_u_perp = std::numeric_limits<double>::infinity();
   double best_monitor = std::numeric_limits<double>::infinity();
   double best_clearance = -std::numeric_limits<double>::infinity();
   int last_progress = 0;
+  IterationReport last = initial;
   for (int it = 1; it <= settings_.max_iterations; ++it) {
     IterationReport rep = iterate(path, obstacles);
     rep.iteration = it;
+    last = rep;
     result.iterations = it;
     if (!rep.updated) {
       result.iterations = it - 1;
@@ -529,7 +683,7 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
       return giveUp(result);
     }
     if (callback) callback(rep, path);
-    if (rep.colliding_samples == 0) {
+    if (passesSuccessTest(rep, settings_)) {
       result.status = Status::CollisionFree;
       return result;
     }
@@ -541,28 +695,31 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
     const double tol = 1e-6;
     if (rep.colliding_samples < best_colliding ||
         rep.potential_monitor < best_monitor - tol * std::abs(best_monitor) ||
-        rep.min_clearance > best_clearance + 1e-5) {
+        rep.min_clearance > best_clearance + 1e-5 ||
+        (rep.colliding_samples == 0 && rep.unproven_cells < best_unproven) ||
+        (rep.end_u_perp >= 0.0 && rep.end_u_perp < 0.9 * best_u_perp)) {
       last_progress = it;
     }
+    if (rep.colliding_samples == 0) best_unproven = std::min(best_unproven, rep.unproven_cells);
+    if (rep.end_u_perp >= 0.0) best_u_perp = std::min(best_u_perp, rep.end_u_perp);
     best_colliding = std::min(best_colliding, rep.colliding_samples);
     best_monitor = std::min(best_monitor, rep.potential_monitor);
     best_clearance = std::max(best_clearance, rep.min_clearance);
     if (it - last_progress >= settings_.stall_iterations) {
       result.status = Status::Stalled;
       result.message = "no progress over " + std::to_string(settings_.stall_iterations) +
-                       " iterations (" + std::to_string(rep.colliding_samples) +
-                       " samples still colliding)";
+                       " iterations (" + unmet(rep) + ")";
       return giveUp(result);
     }
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     if (elapsed > settings_.time_budget) {
       result.status = Status::TimeBudget;
-      result.message = std::to_string(rep.colliding_samples) + " samples still colliding";
+      result.message = unmet(rep);
       return giveUp(result);
     }
   }
   result.status = Status::MaxIterations;
-  result.message = std::to_string(collidingSamples(path, obstacles)) + " samples still colliding";
+  result.message = unmet(last);
   return giveUp(result);
 }
 

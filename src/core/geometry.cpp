@@ -75,6 +75,56 @@ bool pointInPolygon(const Polygon& polygon, const Vec2& p) {
   return in;
 }
 
+double pointSegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double l2 = ab.squaredNorm();
+  const double t = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+namespace {
+
+bool segmentsCross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
+  const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+  return ((d1 > 0.0) != (d2 > 0.0)) && ((d3 > 0.0) != (d4 > 0.0)) && d1 != 0.0 && d2 != 0.0 &&
+         d3 != 0.0 && d4 != 0.0;
+}
+
+double segmentDistance(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  if (segmentsCross(a, b, c, d)) return 0.0;
+  return std::min(std::min(pointSegmentDistance(a, c, d), pointSegmentDistance(b, c, d)),
+                  std::min(pointSegmentDistance(c, a, b), pointSegmentDistance(d, a, b)));
+}
+
+double boundaryDistance(const Polygon& polygon, const Vec2& p) {
+  double best = std::numeric_limits<double>::infinity();
+  const std::size_t m = polygon.size();
+  for (std::size_t i = 0; i < m; ++i)
+    best = std::min(best, pointSegmentDistance(p, polygon[i], polygon[(i + 1) % m]));
+  return best;
+}
+
+}  // namespace
+
+double signedPolygonDistance(const Polygon& convex, const Polygon& simple) {
+  const std::size_t ma = convex.size(), mb = simple.size();
+  if (ma == 0 || mb == 0) return std::numeric_limits<double>::infinity();
+  double distance = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < ma; ++i)
+    for (std::size_t j = 0; j < mb; ++j)
+      distance = std::min(distance, segmentDistance(convex[i], convex[(i + 1) % ma], simple[j],
+                                                    simple[(j + 1) % mb]));
+  // Penetration: the deepest vertex of either polygon inside the other.
+  double depth = -1.0;
+  for (const Vec2& v : convex)
+    if (pointInPolygon(simple, v)) depth = std::max(depth, boundaryDistance(simple, v));
+  for (const Vec2& v : simple)
+    if (pointInPolygon(convex, v)) depth = std::max(depth, boundaryDistance(convex, v));
+  if (depth >= 0.0) return -depth;
+  return distance;
+}
+
 std::vector<Vec2> sampleBoundary(const Polygon& polygon, double spacing) {
   std::vector<Vec2> out;
   const std::size_t m = polygon.size();

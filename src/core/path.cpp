@@ -107,6 +107,27 @@ void recoverInputs(const KinematicModel& model, const Path& path, Mat& u) {
   }
 }
 
+double maxNonholonomicDeviation(const KinematicModel& model, const Path& path, int* worst_cell) {
+  Mat u;
+  recoverInputs(model, path, u);
+  const int k = model.k(), n = model.n();
+  double worst = 0.0;
+  int at = -1;
+  for (int j = 0; j < u.cols(); ++j) {
+    const double d = u.col(j).tail(n - k).norm();
+    if (!std::isfinite(d)) {
+      if (worst_cell) *worst_cell = j;
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+    if (d > worst) {
+      worst = d;
+      at = j;
+    }
+  }
+  if (worst_cell) *worst_cell = at;
+  return worst;
+}
+
 void unwrapAngles(const KinematicModel& model, Mat& samples) {
   for (int i : model.angleCoordinates()) {
     if (i >= samples.rows()) continue;

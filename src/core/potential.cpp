@@ -180,21 +180,52 @@ struct ObstaclePoints::Index {
   }
 };
 
-ObstaclePoints::ObstaclePoints() : index_(std::make_shared<Index>(points_, 0, nullptr)) {}
+ObstaclePoints::ObstaclePoints()
+    : index_(std::make_shared<Index>(points_, 0, nullptr)), version_(index_->version) {}
 ObstaclePoints::ObstaclePoints(std::vector<Vec2> points)
-    : points_(std::move(points)), index_(std::make_shared<Index>(points_, 0, nullptr)) {}
+    : points_(std::move(points)),
+      index_(std::make_shared<Index>(points_, 0, nullptr)),
+      version_(index_->version) {}
 ObstaclePoints::ObstaclePoints(const ObstaclePoints& base, std::vector<Vec2> extra) {
   points_.reserve(base.points_.size() + extra.size());
   points_ = base.points_;
   points_.insert(points_.end(), extra.begin(), extra.end());
   index_ = std::make_shared<Index>(points_, base.points_.size(), base.index_);
+  solids_ = base.solids_;
+  version_ = index_->version;
+}
+
+void ObstaclePoints::setSolids(std::vector<Polygon> solids) {
+  auto out = std::make_shared<Solids>();
+  for (Polygon& p : solids) {
+    if (p.size() < 3) continue;
+    Eigen::Vector4d box(std::numeric_limits<double>::infinity(),
+                        std::numeric_limits<double>::infinity(),
+                        -std::numeric_limits<double>::infinity(),
+                        -std::numeric_limits<double>::infinity());
+    bool finite = true;
+    for (const Vec2& v : p) {
+      finite = finite && v.allFinite();
+      box[0] = std::min(box[0], v.x()), box[1] = std::min(box[1], v.y());
+      box[2] = std::max(box[2], v.x()), box[3] = std::max(box[3], v.y());
+    }
+    if (!finite) throw std::invalid_argument("obstacle solids: non-finite vertex");
+    out->polygons.push_back(std::move(p));
+    out->boxes.push_back(box);
+  }
+  solids_ = std::move(out);
+  version_ = g_next_version.fetch_add(1);
+}
+
+const std::vector<Polygon>& ObstaclePoints::solids() const {
+  static const std::vector<Polygon> none;
+  return solids_ ? solids_->polygons : none;
 }
 ObstaclePoints::~ObstaclePoints() = default;
 ObstaclePoints::ObstaclePoints(ObstaclePoints&&) noexcept = default;
 ObstaclePoints& ObstaclePoints::operator=(ObstaclePoints&&) noexcept = default;
 
 const std::vector<Vec2>& ObstaclePoints::points() const { return points_; }
-std::uint64_t ObstaclePoints::version() const { return index_ ? index_->version : 0; }
 
 void ObstaclePoints::radiusQuery(const Vec2& centre, double radius, void (*cb)(void*, std::size_t),
                                  void* ctx) const {
@@ -264,6 +295,33 @@ ObstaclePotential::ObstaclePotential(const KinematicModel& model, const std::vec
     rectangle_.push_back(P.size() == 4 && P[0] == lo && P[1] == Vec2(hi.x(), lo.y()) &&
                          P[2] == hi && P[3] == Vec2(lo.x(), hi.y()));
   }
+  std::size_t vertices = 0;
+  for (const Body& body : bodies_) vertices = std::max(vertices, body.polygon.size());
+  placed_.reserve(vertices);
+}
+
+double ObstaclePotential::solidClearance(const ObstaclePoints& points, std::size_t b,
+                                         const Vec2& origin, double c, double s,
+                                         double cap) const {
+  const Body& body = bodies_[b];
+  placed_.resize(body.polygon.size());  // within the reserved capacity: no allocation
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  for (std::size_t i = 0; i < body.polygon.size(); ++i) {
+    const Vec2& v = body.polygon[i];
+    placed_[i] = origin + Vec2(c * v.x() - s * v.y(), s * v.x() + c * v.y());
+    x0 = std::min(x0, placed_[i].x()), y0 = std::min(y0, placed_[i].y());
+    x1 = std::max(x1, placed_[i].x()), y1 = std::max(y1, placed_[i].y());
+  }
+  double best = cap;
+  const auto& solids = *points.solids_;
+  for (std::size_t k = 0; k < solids.polygons.size(); ++k) {
+    const Eigen::Vector4d& box = solids.boxes[k];
+    // The boxes' gap is a lower bound of the distance: skip what cannot come nearer.
+    const double gap = std::max(std::max(box[0] - x1, x0 - box[2]), std::max(box[1] - y1, y0 - box[3]));
+    if (gap >= best) continue;
+    best = std::min(best, signedPolygonDistance(placed_, solids.polygons[k]));
+  }
+  return best;
 }
 
 namespace {
@@ -341,6 +399,15 @@ PotentialValue ObstaclePotential::evaluate(const ObstaclePoints& points, ConstVe
   PotentialValue out;
   out.min_distance = shape_.d1;
   grad.setZero();
+  if (points.hasSolids()) {
+    FrameJacobian Js(3, model_.n());
+    for (std::size_t b = 0; b < bodies_.size(); ++b) {
+      const Pose2 X = model_.framePose(bodies_[b].frame, q, Js);
+      out.min_distance = std::min(out.min_distance,
+                                  solidClearance(points, b, X.origin, std::cos(X.heading),
+                                                 std::sin(X.heading), shape_.d1));
+    }
+  }
   if (points.empty()) return out;
   const int n = model_.n();
   const double v0 = shape_.value(0.0), f0 = shape_.force(0.0), d1 = shape_.d1, d0 = shape_.d0;
@@ -450,6 +517,14 @@ PotentialValue ObstaclePotential::evaluate(const ObstaclePoints& points, ConstVe
 
 double ObstaclePotential::clearance(const ObstaclePoints& points, ConstVecRef q, double cap) const {
   double best = cap;
+  if (points.hasSolids()) {
+    FrameJacobian Js(3, model_.n());
+    for (std::size_t b = 0; b < bodies_.size(); ++b) {
+      const Pose2 X = model_.framePose(bodies_[b].frame, q, Js);
+      best = std::min(best, solidClearance(points, b, X.origin, std::cos(X.heading),
+                                           std::sin(X.heading), best));
+    }
+  }
   if (points.empty()) return best;
   const auto& pts = points.points();
   FrameJacobian J(3, model_.n());
