@@ -156,15 +156,34 @@ std::string format(double v) {
   return s.str();
 }
 
-// Collision test of the piecewise-linear interpolation of the columns of q at `refine`
-// sub-samples per interval; param(j) is the path parameter (s or t) of column j.
+// Largest displacement of a footprint point between configurations a and b of the linear
+// interpolation: each frame's origin displacement plus its heading change times the
+// footprint's radius about that origin (a bound on the arc each point travels, up to the
+// curvature of the origin's own path within the step, which is second order).
+double footprintMotion(const Robot& robot, ConstVecRef a, ConstVecRef b) {
+  double worst = 0.0;
+  for (const Footprint& fp : robot.footprints) {
+    double radius = 0.0;
+    for (const Vec2& v : fp.polygon) radius = std::max(radius, v.norm());
+    const Pose A = framePose(robot, fp.frame, a), B = framePose(robot, fp.frame, b);
+    worst = std::max(worst, std::hypot(B.x - A.x, B.y - A.y) + radius * std::abs(B.heading - A.heading));
+  }
+  return worst;
+}
+
+// Collision test of the piecewise-linear interpolation of the columns of q, at least `refine`
+// sub-samples per interval and no more than settings.max_motion of footprint motion apart;
+// param(j) is the path parameter (s or t) of column j.
 template <class Param>
-void checkCollisions(const Robot& robot, const World& world, const Mat& q, int refine,
-                     double cap, const Param& param, const char* unit, CheckReport& report) {
+void checkCollisions(const Robot& robot, const World& world, const Mat& q,
+                     const CheckSettings& settings, double cap, const Param& param,
+                     const char* unit, CheckReport& report) {
   const SampleTester tester(robot, world, cap);
   report.min_clearance = cap;
   std::string first;
   const Eigen::Index T = q.cols();
+  const int refine = std::max(1, settings.refine);
+  const double max_motion = settings.max_motion > 0.0 ? settings.max_motion : 0.01;
   Vec x(q.rows());
   auto visit = [&](ConstVecRef config, double at) {
     ++report.samples_checked;
@@ -179,16 +198,32 @@ void checkCollisions(const Robot& robot, const World& world, const Mat& q, int r
       ++report.colliding_samples;
     }
   };
+  std::string unchecked;
   for (Eigen::Index j = 0; j + 1 < T; ++j) {
     const Vec d = difference(robot, q.col(j), q.col(j + 1));
-    for (int i = 0; i < refine; ++i) {
-      const double t = double(i) / refine;
+    x = q.col(j) + d;
+    // A footprint point moves 1.1 x the bound at most between checks (the slack covers the
+    // curvature within a sub-step).
+    const double motion = 1.1 * footprintMotion(robot, q.col(j), x);
+    const double wanted = std::ceil(motion / max_motion);
+    if (!(wanted <= settings.max_checks_per_cell)) {
+      if (unchecked.empty())
+        unchecked = "collision: the cell at " + std::string(unit) + " = " + format(param(j)) +
+                    " moves the footprints by " + format(motion) +
+                    " m, too far to check at " + format(max_motion) + " m per check";
+      report.collision_free = false;
+      continue;
+    }
+    const int m = std::max(refine, static_cast<int>(wanted));
+    for (int i = 0; i < m; ++i) {
+      const double t = double(i) / m;
       x = q.col(j) + t * d;
       visit(x, param(j) + t * (param(j + 1) - param(j)));
     }
   }
   if (T > 0) visit(q.col(T - 1), param(T - 1));
-  if (!report.collision_free)
+  if (!unchecked.empty()) report.violations.push_back(unchecked);
+  if (report.colliding_samples > 0)
     report.violations.push_back("collision: " + first + " at " + unit + " = " +
                                 format(report.first_collision) + " (" +
                                 std::to_string(report.colliding_samples) + " of " +
@@ -311,7 +346,7 @@ CheckReport checkPath(const Robot& robot, const World& world, const Path& result
   checkBounds(robot, q, settings, report);
   const double h = result.step();
   checkCollisions(
-      robot, world, q, std::max(1, settings.refine), settings.clearance_cap,
+      robot, world, q, settings, settings.clearance_cap,
       [h](Eigen::Index j) { return double(j) * h; }, "s", report);
   return report;
 }
@@ -359,7 +394,7 @@ CheckReport checkTrajectory(const Robot& robot, const World& world, const Mat& q
 
   checkBounds(robot, q, settings, report);
   checkCollisions(
-      robot, world, q, std::max(1, settings.refine), settings.clearance_cap,
+      robot, world, q, settings, settings.clearance_cap,
       [&t](Eigen::Index j) { return t[j]; }, "t", report);
   return report;
 }
@@ -369,8 +404,10 @@ double pathClearance(const Robot& robot, const World& world, const Path& path, i
   requireDimension(robot, path.samples());
   CheckReport report;
   const double h = path.step();
+  CheckSettings settings;
+  settings.refine = std::max(1, refine);
   checkCollisions(
-      robot, world, path.samples(), std::max(1, refine), cap,
+      robot, world, path.samples(), settings, cap,
       [h](Eigen::Index j) { return double(j) * h; }, "s", report);
   return report.min_clearance;
 }

@@ -181,7 +181,8 @@ TEST(Checker, CollisionsAndClearanceOnAStraightPath) {
   CheckReport r = checkPath(robot, world, path, path);
   EXPECT_TRUE(r.passed()) << r.violations.front();
   EXPECT_NEAR(r.min_clearance, 0.5, 1e-12);
-  EXPECT_EQ(r.samples_checked, path.cells() * 4 + 1);
+  // 4 cm cells, 1.1 x 4 cm of motion each: 5 checks per cell to stay within 1 cm.
+  EXPECT_EQ(r.samples_checked, path.cells() * 5 + 1);
   EXPECT_TRUE(r.violations.empty());
 
   world.polygons.push_back(box(3.0, 0.25, 3.2, 0.5));  // overlaps the body's side
@@ -230,8 +231,35 @@ TEST(Checker, FinerSamplingCatchesCollisionsBetweenSamples) {
   world.points = {Vec2((r - 0.002) * std::cos(a), (r - 0.002) * std::sin(a))};
   CheckSettings coarse;
   coarse.refine = 1;
+  coarse.max_motion = 10.0;  // no subdivision by motion
   EXPECT_TRUE(checkPath(unicycleRobot(), world, path, path, coarse).collision_free);
   EXPECT_FALSE(checkPath(unicycleRobot(), world, path, path).collision_free);
+}
+
+// Samples 2 m apart on either side of a 40 cm box (the README tutorial with path.step 2.0):
+// no sample footprint touches it, but the motion between them does. The checker bounds the
+// motion between two checks (1 cm), whatever `refine` says.
+TEST(Checker, TheMotionBetweenSamplesIsChecked) {
+  const Unicycle m;
+  const Path path = integrateInputs(m, Vec::Zero(3), {{Vec2(1.0, 0.0), 6.0}}, 2.0);
+  ASSERT_EQ(path.cells(), 3);
+  World world;
+  world.polygons = {box(2.8, -0.1, 3.2, 0.4)};
+  CheckSettings one;
+  one.refine = 1;
+  const CheckReport r = checkPath(unicycleRobot(), world, path, path, one);
+  EXPECT_FALSE(r.collision_free);
+  EXPECT_GE(r.samples_checked, 600);  // 6 m of motion, 1 cm apart
+  ASSERT_FALSE(r.violations.empty());
+  EXPECT_NE(r.violations.front().find("collision"), std::string::npos);
+  // A cell moving a kilometre cannot be checked 1 cm apart within the budget: a violation.
+  CheckSettings budget;
+  budget.max_checks_per_cell = 1000;
+  const Path far = integrateInputs(m, Vec::Zero(3), {{Vec2(1.0, 0.0), 1000.0}}, 500.0);
+  const CheckReport f = checkPath(unicycleRobot(), World{}, far, far, budget);
+  EXPECT_FALSE(f.collision_free);
+  ASSERT_FALSE(f.violations.empty());
+  EXPECT_NE(f.violations.front().find("too far to check"), std::string::npos);
 }
 
 TEST(Checker, TrailerBodyIsPlacedBehindTheHitch) {
@@ -247,7 +275,7 @@ TEST(Checker, TrailerBodyIsPlacedBehindTheHitch) {
   EXPECT_NE(r.violations[0].find("body 1 (trailer)"), std::string::npos) << r.violations[0];
   EXPECT_EQ(r.first_collision, 0.0);
   // The trailer spans x - 1.95 .. x - 0.85: the point is inside it while x <= 0.95.
-  EXPECT_NEAR(r.colliding_samples * path.step() / 4, 0.95, 0.02);
+  EXPECT_NEAR(r.colliding_samples * path.step() / 5, 0.95, 0.02);  // 5 checks per cell
 }
 
 TEST(Checker, EndpointsFiniteAndBounds) {

@@ -5,8 +5,9 @@
 /// frame functions, so a bug there shows up here as a disagreement.
 ///
 /// Checked on every result: collisions of the full footprints (robot and trailer) with the
-/// true obstacles (points and polygons, exact tests) on the path resampled `refine` times
-/// finer; endpoints unchanged; no NaN or Inf; nonholonomic deviation below its bound; car
+/// true obstacles (points and polygons, exact tests) along the motion: the linear
+/// interpolation of each cell, checked `refine` times per cell at least and so densely that
+/// no footprint point moves more than `max_motion` between two checks; endpoints unchanged; no NaN or Inf; nonholonomic deviation below its bound; car
 /// steering and trailer hitch angle within their bounds.
 
 #include <limits>
@@ -64,7 +65,13 @@ struct World {
 
 /// Tolerances and bounds of the checks, with their units.
 struct CheckSettings {
-  int refine = 4;                    ///< collision samples per path cell (4 = four times finer)
+  int refine = 4;                    ///< collision samples per path cell at least
+  /// Largest motion of any footprint point between two checked configurations [m]: cells
+  /// are subdivided further where they move more (the motion between samples is checked,
+  /// not only the samples).
+  double max_motion = 0.01;
+  /// A cell that would need more checks than this cannot be checked: it is a violation.
+  int max_checks_per_cell = 200000;
   double endpoint_tolerance = 1e-9;  ///< |q_end - q_end,initial|_inf [m, rad]
   /// Largest lateral slip of a wheel axle per unit of path parameter (robot axle; trailer
   /// axle; car rear and front axles) [m per unit of s]. For a trajectory in time the slip
@@ -118,7 +125,8 @@ CheckReport checkTrajectory(const Robot& robot, const World& world, const Mat& q
                             double nominal_speed, const CheckSettings& settings = {});
 
 /// Smallest exact distance between the footprints and the obstacles over `path` resampled
-/// `refine` times finer, capped at `cap` (0 when anything touches) [m]. The campaign's
+/// `refine` times finer (and at most 1 cm of motion apart), capped at `cap` (0 when anything
+/// touches) [m]. The campaign's
 /// generator uses it to keep reference paths clear.
 double pathClearance(const Robot& robot, const World& world, const Path& path, int refine,
                      double cap);
