@@ -60,3 +60,28 @@ foreach(target IN LISTS replay_targets)
   add_test(NAME replay_${target} COMMAND replay_${target} ${inputs})
   set_tests_properties(replay_${target} PROPERTIES LABELS robustness TIMEOUT 300)
 endforeach()
+
+# The adversarial generator (test_adversarial.cpp, docs/reliability.md): well-formed but
+# extreme scenarios through the real command line, each success re-checked by the independent
+# checker with the motion between configurations bounded. `adversarial_corpus` replays the
+# committed corpus (the issue's classes and the reproducers found); `adversarial_generated`
+# runs PATHDEFORM_ADVERSARIAL_CASES seeded scenarios (the environment variable of the same
+# name overrides it at run time). Both are too slow under the sanitizers: no_sanitize.
+set(PATHDEFORM_ADVERSARIAL_CASES 45 CACHE STRING
+  "adversarial_generated: number of generated scenarios (about 2 s each in Release)")
+add_executable(pathdeform_adversarial_tests test_adversarial.cpp)
+target_link_libraries(pathdeform_adversarial_tests PRIVATE pathdeform_io pathdeform_check
+  GTest::gtest_main)
+target_compile_options(pathdeform_adversarial_tests PRIVATE ${PATHDEFORM_WARNINGS})
+target_compile_definitions(pathdeform_adversarial_tests PRIVATE
+  PATHDEFORM_CLI="$<TARGET_FILE:pathdeform_cli>"
+  PATHDEFORM_ADVERSARIAL_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/adversarial_corpus"
+  PATHDEFORM_ADVERSARIAL_FAILURES="${CMAKE_CURRENT_BINARY_DIR}/adversarial_failures"
+  PATHDEFORM_ADVERSARIAL_DEFAULT_CASES=${PATHDEFORM_ADVERSARIAL_CASES})
+add_dependencies(pathdeform_adversarial_tests pathdeform_cli)
+add_test(NAME adversarial_corpus COMMAND pathdeform_adversarial_tests
+  --gtest_filter=Adversarial.Corpus:Adversarial.SpecialFiles)
+add_test(NAME adversarial_generated COMMAND pathdeform_adversarial_tests
+  --gtest_filter=Adversarial.Generated)
+set_tests_properties(adversarial_corpus adversarial_generated PROPERTIES
+  LABELS "robustness;adversarial;no_sanitize" TIMEOUT 1800)
