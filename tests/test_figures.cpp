@@ -6,6 +6,8 @@
 
 #include <cairo/cairo.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,10 +20,12 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <string>
 #include <vector>
 
-#include "../src/render/plot.hpp"  // private to pathdeform_render: the raster crop
+#include "../src/render/plot.hpp"   // private to pathdeform_render: the raster crop
+#include "../src/render/scene.hpp"  // private too: the thinning of dense scans
 #include "pathdeform/maps/occupancy_map.hpp"
 #include "pathdeform/record.hpp"
 #include "pathdeform/render/figures.hpp"
@@ -49,6 +53,18 @@ io::Scenario trailerScenario() {
   sc.points = {Vec2(2.5, 0.9), Vec2(5.5, -0.8)};
   sc.polygons = {box(3.85, 4.15, 0.15, 0.45)};
   sc.polygon_spacing = 0.05;
+  return sc;
+}
+
+/// A unicycle on a straight 4 m path, nothing else: enough for an animation page.
+io::Scenario unicycleScenarioForFigures() {
+  io::Scenario sc;
+  sc.name = "page_test";
+  sc.model = std::make_shared<Unicycle>();
+  sc.bodies = {Body(0, box(-0.3, 0.3, -0.2, 0.2))};
+  Vec u(2);
+  u << 1.0, 0.0;
+  sc.initial_path = integrateInputs(*sc.model, Vec::Zero(3), {{u, 4.0}}, 0.04);
   return sc;
 }
 
@@ -279,6 +295,173 @@ TEST_F(Figures, UnwritableFileThrows) {
   EXPECT_THROW(render::writeFigures(sc, rec, out.string()), std::runtime_error);
 }
 
+std::string readFile(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {(std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()};
+}
+
+/// Files in `dir` whose name starts with '.' (the temporary files of an atomic write).
+std::vector<std::string> hiddenFiles(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (!name.empty() && name[0] == '.') names.push_back(name);
+  }
+  return names;
+}
+
+TEST_F(Figures, UnwritableFileThrowsNamingItAndLeavesNoTemporaryFile) {
+  const auto sc = trailerScenario();
+  const auto rec = handRecord(sc, 3);
+  const auto out = dir("unwritable_named");
+  fs::create_directories(out / "inputs.svg");  // the rename onto it fails
+  try {
+    render::writeFigures(sc, rec, out.string());
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("inputs.svg"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(hiddenFiles(out).empty());
+  // What was written before the failure is whole.
+  expectPng(out / "workspace.png", 1600, 480, 1200);
+}
+
+// A folder nobody may write into: a clear error, nothing left. As root every folder is
+// writable, so /proc stands in (no file can be created there).
+TEST_F(Figures, UnwritableFolderThrowsAndLeavesNothing) {
+  const auto sc = trailerScenario();
+  const auto rec = handRecord(sc, 3);
+  fs::path out = dir("read_only");
+  const bool root = ::geteuid() == 0;
+  if (root) {
+    out = "/proc";
+  } else {
+    fs::permissions(out, fs::perms::owner_read | fs::perms::owner_exec);
+  }
+  try {
+    render::writeFigures(sc, rec, out.string());
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write '" + (out / "workspace.png").string()),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(render::writeAnimation(unicycleScenarioForFigures(), sim::Trace{},
+                                      (out / "animation.html").string()),
+               std::runtime_error);
+  EXPECT_FALSE(fs::exists(out / "workspace.png"));
+  EXPECT_FALSE(fs::exists(out / "animation.html"));
+  if (!root) {
+    EXPECT_TRUE(fs::is_empty(out));
+    fs::permissions(out, fs::perms::owner_all);
+  }
+}
+
+// Two runs writing the same folder at once (two processes): every file decodes whole, no
+// temporary file is left.
+TEST_F(Figures, TwoRunsOnOneFolderLeaveWholeFiles) {
+  const auto sc = trailerScenario();
+  const auto out = dir("two_runs");
+  std::vector<pid_t> children;
+  for (int k = 0; k < 2; ++k) {
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      int code = 0;
+      try {
+        for (int round = 0; round < 3; ++round) {
+          render::writeFigures(sc, handRecord(sc, 6 + k), out.string());
+          render::writeAnimation(unicycleScenarioForFigures(), sim::Trace{},
+                                 (out / "animation.html").string());
+        }
+      } catch (...) {
+        code = 1;
+      }
+      ::_exit(code);
+    }
+    children.push_back(pid);
+  }
+  for (const pid_t pid : children) {
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
+  expectAllFigures({(out / "workspace.png").string(), (out / "workspace.svg").string(),
+                    (out / "inputs.png").string(), (out / "inputs.svg").string(),
+                    (out / "configuration.png").string(), (out / "configuration.svg").string(),
+                    (out / "convergence.png").string(), (out / "convergence.svg").string()},
+                   out);
+  EXPECT_NE(readFile(out / "animation.html").find("</html>"), std::string::npos);
+  EXPECT_TRUE(hiddenFiles(out).empty()) << hiddenFiles(out).front();
+}
+
+/// Distance from p to the polyline.
+double polylineDistance(const std::vector<Vec2>& line, const Vec2& p) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    best = std::min(best, (p - line[i]).norm());
+    if (i == 0) continue;
+    const Vec2 a = line[i - 1], d = line[i] - a;
+    const double t = std::clamp((p - a).dot(d) / std::max(d.squaredNorm(), 1e-300), 0.0, 1.0);
+    best = std::min(best, (p - (a + t * d)).norm());
+  }
+  return best;
+}
+
+// The region that is never thinned holds every point within its radius of the polylines
+// (seeded random polylines with short and long segments, random points), and reaches no
+// farther than 1.8 radii.
+TEST(DenseScans, NearRegionKeepsEveryPointWithinTheRadius) {
+  std::mt19937 rng(20);
+  std::uniform_real_distribution<double> u(-10.0, 10.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<Vec2> line;
+    const int vertices = 2 + trial % 7;
+    for (int i = 0; i < vertices; ++i) line.emplace_back(u(rng), u(rng));
+    const double radius = 0.05 + 0.1 * trial;
+    const render::scene::NearRegion near({line}, radius);
+    for (int k = 0; k < 4000; ++k) {
+      const Vec2 p(u(rng), u(rng));
+      const double d = polylineDistance(line, p);
+      if (d <= radius) ASSERT_TRUE(near.near(p)) << "trial " << trial << " d " << d;
+      if (d > 1.8 * radius + 1e-9) ASSERT_FALSE(near.near(p)) << "trial " << trial << " d " << d;
+    }
+  }
+}
+
+// thinPoints: everything near kept, the rest capped, indices increasing.
+TEST(DenseScans, ThinningKeepsNearPointsAndCapsTheOthers) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-20.0, 20.0);
+  std::vector<Vec2> points(200000);
+  for (auto& p : points) p = Vec2(u(rng), u(rng));
+  const std::vector<Vec2> line{Vec2(-5.0, 0.0), Vec2(5.0, 0.0)};
+  const render::scene::NearRegion near({line}, 0.5);
+  const auto kept = render::scene::thinPoints(points, render::scene::Box{}, 0.04, near, 1000);
+  ASSERT_TRUE(std::is_sorted(kept.begin(), kept.end()));
+  std::size_t within = 0, near_kept = 0, far_kept = 0;
+  for (const auto& p : points) within += polylineDistance(line, p) <= 0.5 ? 1 : 0;
+  for (std::size_t i : kept) (near.near(points[i]) ? near_kept : far_kept) += 1;
+  EXPECT_GE(near_kept, within);
+  EXPECT_LE(far_kept, 1000u);
+  EXPECT_GT(far_kept, 300u);  // the clutter is still shown
+}
+
+// A scan of 300 000 points (clutter over 40 m x 40 m, a dense cluster by the path): the
+// figures stay small (what is kept is the thinning tests' business).
+TEST_F(Figures, DenseScanKeepsFilesSmall) {
+  auto sc = trailerScenario();
+  sc.polygons.clear();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-16.0, 24.0), near_x(3.0, 5.0), near_y(1.0, 1.2);
+  sc.points.clear();
+  for (int k = 0; k < 300000; ++k) sc.points.emplace_back(u(rng), u(rng));
+  for (int k = 0; k < 2000; ++k) sc.points.emplace_back(near_x(rng), near_y(rng));
+  const auto out = dir("dense");
+  expectAllFigures(render::writeFigures(sc, handRecord(sc, 6), out.string()), out);
+  EXPECT_LT(fs::file_size(out / "workspace.svg"), 3u << 20);
+}
+
 // ---------------------------------------------------------------------------------------
 // Simulation figures and the animation
 
@@ -303,11 +486,6 @@ long countColour(const fs::path& file, std::uint32_t rgb) {
 
 // The map shades of the figures (src/render/scene.hpp).
 constexpr std::uint32_t kOccupiedShade = 0x4A4A4A, kUnknownShade = 0xC3CCD8;
-
-std::string readFile(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {(std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()};
-}
 
 /// A unicycle driving a straight 4 m path with an unmapped box in the way (the box is not in
 /// the scenario's obstacles: the plan ignores it, the laser sees it).

@@ -27,6 +27,7 @@ constexpr double kFramesPerSecond = 15.0;  ///< frames per simulated second
 constexpr int kMaxPathPoints = 1500;       ///< samples kept per drawn path
 constexpr int kGhosts = 16;                ///< faint footprints left along the way
 constexpr double kCropAspect = 2.4;        ///< the map is embedded at least this wide / tall
+constexpr double kDotsPerView = 900.0;     ///< far from the paths, one point per view/900
 
 /// Rounded to 3 decimals (mm, ms); non-finite values become null.
 json r3(double v) {
@@ -148,15 +149,21 @@ json animationData(const io::Scenario& scenario, const sim::Trace& trace) {
   for (const Polygon& p : scenario.polygons) known.push_back(flat(p));
   for (const Polygon& p : scenario.world_obstacles) unmapped.push_back(flat(p));
   d["known_polygons"] = known;
-  d["known_points"] = flat(scenario.points);
+  // Points in view: all of those near the robot's paths, the others thinned to about one per
+  // 1/kDotsPerView of the view (the first seen of each cell), the page stays small.
+  const scene::NearRegion near = scene::nearRegion(scenario, trace);
+  const double cell = std::max(v.x1 - v.x0, v.y1 - v.y0) / kDotsPerView;
+  std::vector<Vec2> known_points;
+  for (std::size_t i : scene::thinPoints(scenario.points, v, cell, near, scene::kMaxFarDots))
+    known_points.push_back(scenario.points[i]);
+  d["known_points"] = flat(known_points);
   d["unmapped_polygons"] = unmapped;
 
-  // Scan points in view, with the time each was first seen (non-decreasing).
+  // Scan points, with the time each was first seen (non-decreasing).
   const auto reveal = scene::scanRevealTimes(scenario, trace);
   json scan_xy = json::array(), scan_t = json::array();
-  for (std::size_t i = 0; i < trace.scan_points.size(); ++i) {
+  for (std::size_t i : scene::thinPoints(trace.scan_points, v, cell, near, scene::kMaxFarDots)) {
     const Vec2& p = trace.scan_points[i];
-    if (!(p.x() >= v.x0 && p.x() <= v.x1 && p.y() >= v.y0 && p.y() <= v.y1)) continue;
     scan_xy.push_back(r3(p.x()));
     scan_xy.push_back(r3(p.y()));
     scan_t.push_back(r3(reveal[i]));
@@ -567,11 +574,11 @@ void writeAnimation(const io::Scenario& scenario, const sim::Trace& trace,
       safe += c;
     }
   }
-  std::ofstream out(file, std::ios::binary);
-  if (!out) throw std::runtime_error("writeAnimation: cannot write '" + file + "'");
-  out << kHead << safe << kTail;
-  out.close();
-  if (!out) throw std::runtime_error("writeAnimation: cannot write '" + file + "'");
+  try {
+    plot::writeFileAtomically(file, kHead + safe + kTail);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("writeAnimation: ") + e.what());
+  }
 }
 
 }  // namespace pathdeform::render

@@ -286,17 +286,42 @@ Figure workspaceFigure(const io::Scenario& scenario, const DeformationRecord& re
     panel.polygon(std::move(xs), std::move(ys), Color{0.78, 0.78, 0.78},
                   {Color{0.45, 0.45, 0.45}, 1.0, {}}, "obstacle polygons");
   }
-  if (!obstacle_points.empty()) {
-    std::vector<double> xs, ys;
-    for (const Vec2& p : obstacle_points) {
-      xs.push_back(p.x());
-      ys.push_back(p.y());
+  const auto views = selectPaths(scenario, record, kWorkspaceSnapshots);
+  // A building-sized map: show the paths, their footprints and the given obstacles.
+  scene::Box map_view;
+  if (scenario.map) {
+    scene::Box interest;
+    for (const Polygon& poly : scenario.polygons) interest.add(poly);
+    for (const Vec2& p : scenario.points) interest.add(p);
+    for (const auto& v : views) {
+      const int stride = std::max(1, v.path->sampleCount() / 40);
+      interest.add(scene::footprintBox(scenario, v.path->samples(), stride));
     }
+    map_view = scene::view(scenario, interest);
+  }
+  if (!obstacle_points.empty()) {
+    // A dense scan: every point near the bodies along a drawn path, the others thinned to
+    // about one per 1/1000 of the view (coarser until kMaxFarDots), each pixel once.
+    std::vector<const Mat*> drawn;
+    for (const auto& v : views) drawn.push_back(&v.path->samples());
+    const scene::NearRegion near = scene::nearRegion(scenario, drawn);
+    scene::Box extent = map_view;
+    if (!extent.valid()) {
+      for (const Vec2& p : obstacle_points) extent.add(p);
+    }
+    const double cell =
+        extent.valid() ? std::max(extent.x1 - extent.x0, extent.y1 - extent.y0) / 1000.0 : 1.0;
+    std::vector<double> xs, ys;
+    for (std::size_t i :
+         scene::thinPoints(obstacle_points, map_view, cell, near, scene::kMaxFarDots)) {
+      xs.push_back(obstacle_points[i].x());
+      ys.push_back(obstacle_points[i].y());
+    }
+    const std::string count = scene::countLabel(obstacle_points.size(), xs.size());
     panel.points(std::move(xs), std::move(ys), Marker::Circle, 3.5, Color{0.15, 0.15, 0.15},
-                 "obstacle points (" + std::to_string(obstacle_points.size()) + ")");
+                 "obstacle points (" + count + ")");
   }
 
-  const auto views = selectPaths(scenario, record, kWorkspaceSnapshots);
   const PathView* initial = nullptr;
   const PathView* final_view = nullptr;
   for (const auto& v : views) {
@@ -347,17 +372,7 @@ Figure workspaceFigure(const io::Scenario& scenario, const DeformationRecord& re
     panel.points({p.back()(0)}, {p.back()(1)}, Marker::Diamond, 15.0, plot::palette::kYellow,
                  "goal", {plot::palette::kBlack, 1.5});
   }
-  if (scenario.map) {
-    // A building-sized map: show the paths, their footprints and the given obstacles.
-    scene::Box interest;
-    for (const Polygon& poly : scenario.polygons) interest.add(poly);
-    for (const Vec2& p : scenario.points) interest.add(p);
-    for (const auto& v : views) {
-      const int stride = std::max(1, v.path->sampleCount() / 40);
-      interest.add(scene::footprintBox(scenario, v.path->samples(), stride));
-    }
-    scene::setView(panel, scene::view(scenario, interest));
-  }
+  if (scenario.map) scene::setView(panel, map_view);
   fig.fitHeightToData(kWorkspaceMinHeight, kWorkspaceMaxHeight);
   return fig;
 }

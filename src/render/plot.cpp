@@ -2,16 +2,20 @@
 
 #include <cairo-svg.h>
 #include <cairo.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <stdexcept>
 #include <tuple>
+#include <unordered_set>
 #include <utility>
 
 namespace pathdeform::render::plot {
@@ -193,6 +197,50 @@ std::string rasterPng(const Raster& image) {
     throw std::runtime_error(std::string("rasterPng: ") + cairo_status_to_string(status));
   }
   return png;
+}
+
+// ---------------------------------------------------------------------------------------
+// Files
+
+void writeFileAtomically(const std::string& file, const std::string& bytes) {
+  namespace fs = std::filesystem;
+  const fs::path target(file);
+  // Unique per process and call: two runs (or two threads) never share a temporary file.
+  static std::atomic<unsigned long> counter{0};
+  std::string name = target.filename().string();
+  name.insert(name.begin(), '.');
+  name.append(".tmp.");
+  name.append(std::to_string(static_cast<long>(::getpid())));
+  name.push_back('.');
+  name.append(std::to_string(counter.fetch_add(1)));
+  const fs::path temporary = target.parent_path() / name;
+  auto fail = [&](const std::string& reason, bool remove) {
+    if (remove) ::unlink(temporary.c_str());
+    throw std::runtime_error("cannot write '" + file + "': " + reason);
+  };
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) fail(std::strerror(errno), false);
+  const char* data = bytes.data();
+  std::size_t left = bytes.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string reason = std::strerror(n < 0 ? errno : EIO);
+      ::close(fd);
+      fail(reason, true);
+    }
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  // On disk before it gets its name: after a crash the name holds the old file or the new.
+  if (::fsync(fd) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::close(fd);
+    fail(reason, true);
+  }
+  if (::close(fd) != 0) fail(std::strerror(errno), true);
+  if (::rename(temporary.c_str(), target.c_str()) != 0) fail(std::strerror(errno), true);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -583,18 +631,29 @@ void drawItem(cairo_t* cr, const Item& item, const AxisMap& xm, const AxisMap& y
       cairo_stroke(cr);
       break;
     }
-    case Item::Kind::Points:
+    case Item::Kind::Points: {
+      // Only markers inside the plot area, each device pixel at most once: a dense scan
+      // costs what the picture shows, not what the scan holds.
+      std::unordered_set<std::uint64_t> pixels;
+      auto wanted = [&](double px, double py) {
+        if (!std::isfinite(px) || !std::isfinite(py) || px < plot.x - item.size ||
+            px > plot.x + plot.w + item.size || py < plot.y - item.size ||
+            py > plot.y + plot.h + item.size) {
+          return false;
+        }
+        if (n < 2) return true;
+        const auto ix = static_cast<std::uint64_t>(static_cast<std::uint32_t>(
+            static_cast<std::int32_t>(std::floor(px))));
+        const auto iy = static_cast<std::uint64_t>(static_cast<std::uint32_t>(
+            static_cast<std::int32_t>(std::floor(py))));
+        return pixels.insert((ix << 32) | iy).second;
+      };
       if (item.stroke.width <= 0.0 && item.marker != Marker::Cross) {
         // Fill-only markers: one path for all of them (a few bytes per marker in an SVG
-        // instead of a whole element each). Only those inside the plot area.
+        // instead of a whole element each).
         for (std::size_t i = 0; i < n; ++i) {
           const double px = xm.toPixel(item.x[i]), py = ym.toPixel(item.y[i]);
-          if (!std::isfinite(px) || !std::isfinite(py) || px < plot.x - item.size ||
-              px > plot.x + plot.w + item.size || py < plot.y - item.size ||
-              py > plot.y + plot.h + item.size) {
-            continue;
-          }
-          markerPath(cr, item.marker, px, py, item.size);
+          if (wanted(px, py)) markerPath(cr, item.marker, px, py, item.size);
         }
         setColor(cr, item.fill);
         cairo_fill(cr);
@@ -602,9 +661,10 @@ void drawItem(cairo_t* cr, const Item& item, const AxisMap& xm, const AxisMap& y
       }
       for (std::size_t i = 0; i < n; ++i) {
         const double px = xm.toPixel(item.x[i]), py = ym.toPixel(item.y[i]);
-        if (std::isfinite(px) && std::isfinite(py)) drawMarker(cr, item, px, py);
+        if (wanted(px, py)) drawMarker(cr, item, px, py);
       }
       break;
+    }
     case Item::Kind::Polygon: {
       int count = 0;
       for (std::size_t i = 0; i < n; ++i) {
@@ -1038,14 +1098,8 @@ bool hasRaster(const Figure& fig) {
 }
 
 /// Cairo 1.16 writes no smoothing hint with an image: viewers would blur the map's cells.
-/// Every <image> of the file gets one (other images are at device resolution: no change).
-void pixelatedImages(const std::string& file) {
-  std::string text;
-  {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw std::runtime_error("cannot read back SVG '" + file + "'");
-    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+/// Every <image> of the SVG gets one (other images are at device resolution: no change).
+std::string pixelatedImages(const std::string& text) {
   const std::string tag = "<image ";
   const std::string hint =
       R"(<image image-rendering="optimizeSpeed" style="image-rendering:pixelated" )";
@@ -1057,10 +1111,7 @@ void pixelatedImages(const std::string& file) {
     out += hint;
   }
   out.append(text, from, std::string::npos);
-  std::ofstream o(file, std::ios::binary | std::ios::trunc);
-  o << out;
-  o.close();
-  if (!o) throw std::runtime_error("cannot write SVG '" + file + "'");
+  return out;
 }
 
 void check(cairo_status_t status, const std::string& what, const std::string& file) {
@@ -1109,9 +1160,13 @@ void Figure::writePng(const std::string& file) const {
   const cairo_status_t draw_status = cairo_status(cr);
   cairo_destroy(cr);
   cairo_status_t status = draw_status;
-  if (status == CAIRO_STATUS_SUCCESS) status = cairo_surface_write_to_png(surface, file.c_str());
+  std::string png;
+  if (status == CAIRO_STATUS_SUCCESS) {
+    status = cairo_surface_write_to_png_stream(surface, appendToString, &png);
+  }
   cairo_surface_destroy(surface);
   check(status, "PNG", file);
+  writeFileAtomically(file, png);
 }
 
 void Figure::writePngAndSvg(const std::string& dir, const std::string& stem,
@@ -1124,7 +1179,9 @@ void Figure::writePngAndSvg(const std::string& dir, const std::string& stem,
 }
 
 void Figure::writeSvg(const std::string& file) const {
-  cairo_surface_t* surface = cairo_svg_surface_create(file.c_str(), width_, height_);
+  std::string svg;
+  cairo_surface_t* surface =
+      cairo_svg_surface_create_for_stream(appendToString, &svg, width_, height_);
   cairo_status_t status = cairo_surface_status(surface);
   if (status == CAIRO_STATUS_SUCCESS) {
     cairo_t* cr = cairo_create(surface);
@@ -1136,7 +1193,7 @@ void Figure::writeSvg(const std::string& file) const {
   }
   cairo_surface_destroy(surface);
   check(status, "SVG", file);
-  if (hasRaster(*this)) pixelatedImages(file);
+  writeFileAtomically(file, hasRaster(*this) ? pixelatedImages(svg) : svg);
 }
 
 }  // namespace pathdeform::render::plot

@@ -78,6 +78,7 @@ struct Axis {
 };
 
 /// Something drawn in a panel. Non-finite coordinates are skipped (they break a line).
+/// Markers of a Points item are drawn at most once per device pixel, only inside the plot.
 struct Item {
   enum class Kind { Line, Points, Polygon, HLine, Raster } kind = Kind::Line;
   std::vector<double> x, y;  ///< data; HLine uses y[0]
@@ -149,7 +150,8 @@ class Figure {
   /// fill the panel's width, instead of leaving bands of empty space.
   void fitHeightToData(int min_height, int max_height);
 
-  /// Throws std::runtime_error when the file cannot be written.
+  /// Each is drawn in memory, then written with writeFileAtomically. Throws
+  /// std::runtime_error when the file cannot be written (nothing is left behind then).
   void writePng(const std::string& file) const;
   void writeSvg(const std::string& file) const;
   /// dir/stem.png and dir/stem.svg, their paths appended to `written`.
@@ -160,6 +162,12 @@ class Figure {
   int width_, height_, rows_, cols_;
   std::vector<Panel> panels_;
 };
+
+/// Writes `bytes` to `file` through a temporary file in the same folder (a hidden name unique
+/// to the process and the call), flushed to disk, then renamed over `file`: a reader, a second
+/// run writing the same folder, or a crash sees the old file or the new one, never a part.
+/// Throws std::runtime_error "cannot write 'FILE': REASON" and removes the temporary file.
+void writeFileAtomically(const std::string& file, const std::string& bytes);
 
 /// "Nice" tick positions (1, 2, 5 x 10^k) covering [lo, hi], about `target` of them.
 std::vector<double> niceTicks(double lo, double hi, int target);

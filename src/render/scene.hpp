@@ -4,10 +4,12 @@
 /// scenario, its obstacles and the robot's footprints as plot items, and the reconstructed
 /// times at which the scan points were first seen. Implemented in sim_figures.cpp.
 
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "pathdeform/io/scenario.hpp"
@@ -26,7 +28,11 @@ enum class MapView {
 inline constexpr MapView kDefaultMapView = MapView::RegionOfInterest;
 inline constexpr double kMapViewMargin = 3.0;      ///< around the region of interest [m]
 inline constexpr double kPlainViewMargin = 0.5;    ///< without a map [m]
-inline constexpr std::size_t kMaxScanDots = 4000;  ///< scan points drawn per panel
+inline constexpr std::size_t kMaxScanDots = 4000;  ///< scan points drawn per panel, away from the paths
+inline constexpr std::size_t kMaxFarDots = 10000;  ///< obstacle points drawn away from the paths
+/// Points within a body's bounding radius + min(d1, kNearMarginCap) of a body centre along a
+/// drawn path are never thinned [m].
+inline constexpr double kNearMarginCap = 1.0;
 
 /// Shades of the map cells (distinct in grey print too) and of the obstacles.
 inline const plot::Color kFreeCell = plot::Color::hex(0xFBFBF8);
@@ -51,6 +57,35 @@ struct Box {
   Box grown(double margin) const { return {x0 - margin, y0 - margin, x1 + margin, y1 + margin}; }
 };
 
+/// Where points are never thinned: within `radius` of polylines. Conservative (a grid of
+/// cells of a quarter radius): a point up to 1.8 radii away may count as near too, never one
+/// closer than `radius` as far.
+class NearRegion {
+ public:
+  NearRegion() = default;  ///< nothing is near
+  NearRegion(const std::vector<std::vector<Vec2>>& polylines, double radius);
+  bool near(const Vec2& p) const;
+  bool empty() const { return cells_.empty(); }
+
+ private:
+  double cell_ = 1.0;
+  std::unordered_set<std::uint64_t> cells_;
+};
+
+/// The region near the bodies along each path of `paths` (configurations as columns): body
+/// centres' polylines, radius the largest bounding radius + min(d1, kNearMarginCap).
+NearRegion nearRegion(const io::Scenario& scenario, const std::vector<const Mat*>& paths);
+/// The same for a run: planned, final, snapshot paths and the executed trajectory.
+NearRegion nearRegion(const io::Scenario& scenario, const sim::Trace& trace);
+
+/// Indices (increasing) of the points to draw: every finite point in `near` (the plot draws
+/// each device pixel once) and, of the others, the first in each `cell` x `cell` square, the
+/// cell growing until at most `max_far` are left. Only points inside `box` when it is valid.
+std::vector<std::size_t> thinPoints(const std::vector<Vec2>& points, const Box& box, double cell,
+                                    const NearRegion& near, std::size_t max_far);
+/// For a legend label: "N" when all `kept`, else "N, thinned away from the paths".
+std::string countLabel(std::size_t total, std::size_t kept);
+
 /// The world bounding box of the map's grid.
 Box mapBox(const maps::OccupancyMap& map);
 /// The map, one pixel per cell, in the shades above.
@@ -65,14 +100,17 @@ void setView(plot::Panel& panel, const Box& box);
 
 /// The raster under everything, with legend boxes for the free, occupied and unknown shades.
 void addMap(plot::Panel& panel, const std::shared_ptr<const plot::Raster>& raster);
-/// obstacles.polygons (grey) and obstacles.points (dark dots), labelled when `labels`.
-void addKnownObstacles(plot::Panel& panel, const io::Scenario& scenario, bool labels = true);
+/// obstacles.polygons (grey) and `points` (dark dots: obstacles.points as thinned by the
+/// caller), labelled when `labels`; the label counts obstacles.points and those drawn.
+void addKnownObstacles(plot::Panel& panel, const io::Scenario& scenario,
+                       const std::vector<Vec2>& points, bool labels = true);
 /// world.obstacles in their distinct colour.
 void addUnmappedObstacles(plot::Panel& panel, const io::Scenario& scenario, bool labels = true);
-/// Points as small dots, at most one per `cell` x `cell` square and at most kMaxScanDots
-/// (the cell grows until they are), only those inside `box`: a long run keeps the SVG small.
+/// Points as small dots, only those inside `box`: all of those in `near`, of the others at
+/// most one per `cell` x `cell` square and at most kMaxScanDots (the cell grows until they
+/// are). A long run keeps the SVG small; nothing near the robot's paths disappears.
 void addScanPoints(plot::Panel& panel, const std::vector<Vec2>& points, const Box& box, double cell,
-                   const std::string& label);
+                   const NearRegion& near, const std::string& label);
 
 /// The robot's (and trailer's) footprint at q: body 0 vermillion, the others blue; in the
 /// legend as "<frame name> footprint<label_suffix>" unless label_suffix is nullopt.

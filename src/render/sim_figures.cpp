@@ -53,6 +53,154 @@ std::uint32_t rgb(const Color& c) {
 
 }  // namespace
 
+namespace {
+
+std::uint64_t cellKey(double x, double y, double cell) {
+  auto index = [&](double v) {
+    const double i = std::clamp(std::floor(v / cell), -2.0e9, 2.0e9);
+    return static_cast<std::uint64_t>(static_cast<std::uint32_t>(static_cast<std::int32_t>(i)));
+  };
+  return (index(x) << 32) | index(y);
+}
+
+}  // namespace
+
+NearRegion::NearRegion(const std::vector<std::vector<Vec2>>& polylines, double radius) {
+  if (!(radius > 0.0) || !std::isfinite(radius)) return;
+  // Cells of a quarter radius; each segment walked in steps of at most half a cell. A point
+  // within `radius` of a segment is within radius + cell / 4 of a step: the cells around
+  // every step that such a point can lie in are near (what counts as near reaches at most
+  // radius + (1/4 + 2 sqrt 2) cells, 1.8 radii). A very long path gets coarser cells (more
+  // counts as near, never less).
+  double length = 0.0;
+  for (const auto& line : polylines) {
+    for (std::size_t i = 1; i < line.size(); ++i) {
+      const double d = (line[i] - line[i - 1]).norm();
+      if (std::isfinite(d)) length += d;
+    }
+  }
+  constexpr double kMaxSteps = 1e5;
+  cell_ = std::max(0.25 * radius, 2.0 * length / kMaxSteps);
+  const int reach = static_cast<int>(std::floor((radius + 0.25 * cell_) / cell_)) + 1;
+  // Only the cells that a point within radius + cell / 4 of some point of the step's cell
+  // can lie in (a disc of cells, not the square).
+  std::vector<std::pair<int, int>> offsets;
+  const double reach_sq = std::pow((radius + 0.25 * cell_) / cell_, 2);
+  for (int dx = -reach; dx <= reach; ++dx) {
+    for (int dy = -reach; dy <= reach; ++dy) {
+      const double gx = std::max(0, std::abs(dx) - 1), gy = std::max(0, std::abs(dy) - 1);
+      if (gx * gx + gy * gy <= reach_sq) offsets.emplace_back(dx, dy);
+    }
+  }
+  auto mark = [&](const Vec2& p) {
+    for (const auto& [dx, dy] : offsets) {
+      cells_.insert(cellKey(p.x() + dx * cell_, p.y() + dy * cell_, cell_));
+    }
+  };
+  for (const auto& line : polylines) {
+    const Vec2* prev = nullptr;
+    for (const Vec2& p : line) {
+      if (!p.allFinite() || std::abs(p.x()) > 1e15 || std::abs(p.y()) > 1e15) {
+        prev = nullptr;
+        continue;
+      }
+      if (prev == nullptr) {
+        mark(p);
+      } else {
+        const double d = (p - *prev).norm();
+        const int steps = static_cast<int>(std::min(std::ceil(d / (0.5 * cell_)), kMaxSteps));
+        for (int k = 1; k <= steps; ++k)
+          mark(*prev + (p - *prev) * (static_cast<double>(k) / steps));
+      }
+      prev = &p;
+    }
+  }
+}
+
+bool NearRegion::near(const Vec2& p) const {
+  return !cells_.empty() && p.allFinite() && cells_.count(cellKey(p.x(), p.y(), cell_)) > 0;
+}
+
+NearRegion nearRegion(const io::Scenario& scenario, const std::vector<const Mat*>& paths) {
+  const KinematicModel& model = *scenario.model;
+  std::vector<const Body*> bodies;
+  double radius = 0.0;
+  for (const Body& b : scenario.bodies) {
+    if (b.frame < 0 || b.frame >= model.frameCount() || b.polygon.size() < 2) continue;
+    bodies.push_back(&b);
+    if (std::isfinite(b.radius)) radius = std::max(radius, b.radius);
+  }
+  const double d1 = std::isfinite(scenario.settings.d1) ? scenario.settings.d1 : kNearMarginCap;
+  radius += std::clamp(d1, 0.0, kNearMarginCap);
+  if (!(radius > 0.0)) radius = kNearMarginCap;
+  std::vector<std::vector<Vec2>> lines;
+  FrameJacobian J(3, model.n());
+  for (const Mat* q : paths) {
+    if (q == nullptr || q->rows() != model.n() || q->cols() == 0) continue;
+    if (bodies.empty() && model.n() >= 2) {
+      std::vector<Vec2> line;
+      for (Eigen::Index j = 0; j < q->cols(); ++j) line.emplace_back((*q)(0, j), (*q)(1, j));
+      lines.push_back(std::move(line));
+    }
+    for (const Body* b : bodies) {
+      std::vector<Vec2> line;
+      line.reserve(static_cast<std::size_t>(q->cols()));
+      for (Eigen::Index j = 0; j < q->cols(); ++j) {
+        if (!q->col(j).allFinite()) {
+          line.emplace_back(std::numeric_limits<double>::quiet_NaN(), 0.0);
+          continue;
+        }
+        line.push_back(model.framePose(b->frame, q->col(j), J).apply(b->center));
+      }
+      lines.push_back(std::move(line));
+    }
+  }
+  return NearRegion(lines, radius);
+}
+
+NearRegion nearRegion(const io::Scenario& scenario, const sim::Trace& trace) {
+  std::vector<const Mat*> paths{&trace.planned.samples(), &trace.final_path.samples(), &trace.q};
+  for (const auto& snap : trace.snapshots) paths.push_back(&snap.second.samples());
+  if (trace.planned.sampleCount() == 0) paths.push_back(&scenario.initial_path.samples());
+  return nearRegion(scenario, paths);
+}
+
+std::vector<std::size_t> thinPoints(const std::vector<Vec2>& points, const Box& box, double cell,
+                                    const NearRegion& near, std::size_t max_far) {
+  std::vector<std::size_t> kept, far;
+  const bool clip = box.valid();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Vec2& p = points[i];
+    if (!p.allFinite()) continue;
+    if (clip && !(p.x() >= box.x0 && p.x() <= box.x1 && p.y() >= box.y0 && p.y() <= box.y1)) {
+      continue;
+    }
+    (near.near(p) ? kept : far).push_back(i);
+  }
+  if (!(cell > 0.0) || !std::isfinite(cell)) cell = 1e-6;
+  std::vector<std::size_t> chosen;
+  // Coarser cells until few enough: a real scan lies on walls (a few thousand cells), but a
+  // noisy or very long one must not make an SVG of many MB.
+  for (int pass = 0; pass < 40; ++pass) {
+    std::unordered_set<std::uint64_t> taken;
+    chosen.clear();
+    for (std::size_t i : far) {
+      if (taken.insert(cellKey(points[i].x(), points[i].y(), cell)).second) chosen.push_back(i);
+    }
+    if (chosen.size() <= max_far) break;
+    cell *= std::max(1.2, std::sqrt(static_cast<double>(chosen.size()) / static_cast<double>(max_far)));
+  }
+  if (chosen.size() > max_far) chosen.resize(max_far);
+  kept.insert(kept.end(), chosen.begin(), chosen.end());
+  std::sort(kept.begin(), kept.end());
+  return kept;
+}
+
+std::string countLabel(std::size_t total, std::size_t kept) {
+  if (kept >= total) return std::to_string(total);
+  return std::to_string(total) + ", thinned away from the paths";
+}
+
 Box mapBox(const maps::OccupancyMap& map) {
   const Eigen::Vector4d b = map.bounds();
   Box box;
@@ -142,19 +290,22 @@ void polygonItem(Panel& panel, const Polygon& polygon, Color fill, Stroke edge, 
 
 }  // namespace
 
-void addKnownObstacles(Panel& panel, const io::Scenario& scenario, bool labels) {
+void addKnownObstacles(Panel& panel, const io::Scenario& scenario,
+                       const std::vector<Vec2>& points, bool labels) {
   for (const Polygon& polygon : scenario.polygons) {
     polygonItem(panel, polygon, kKnownFill, {kKnownEdge, 1.0, {}},
                 labels ? "known obstacles (planned around)" : "");
   }
-  if (!scenario.points.empty()) {
+  if (!points.empty()) {
     std::vector<double> xs, ys;
-    for (const Vec2& p : scenario.points) {
+    for (const Vec2& p : points) {
       xs.push_back(p.x());
       ys.push_back(p.y());
     }
     panel.points(std::move(xs), std::move(ys), Marker::Circle, 4.0, Color{0.2, 0.2, 0.2},
-                 labels ? "known obstacle points" : "");
+                 labels ? "known obstacle points (" +
+                              countLabel(scenario.points.size(), points.size()) + ")"
+                        : "");
   }
 }
 
@@ -166,24 +317,11 @@ void addUnmappedObstacles(Panel& panel, const io::Scenario& scenario, bool label
 }
 
 void addScanPoints(Panel& panel, const std::vector<Vec2>& points, const Box& box, double cell,
-                   const std::string& label) {
+                   const NearRegion& near, const std::string& label) {
   std::vector<double> xs, ys;
-  cell = std::max(cell, 1e-6);
-  // Coarser cells until the dots are few enough: a real scan lies on walls (a few thousand
-  // cells), but a noisy or very long run must not make an SVG of many MB.
-  for (int pass = 0; pass < 12; ++pass, cell *= 1.5) {
-    std::unordered_set<long long> taken;
-    xs.clear();
-    ys.clear();
-    for (const Vec2& p : points) {
-      if (!(p.x() >= box.x0 && p.x() <= box.x1 && p.y() >= box.y0 && p.y() <= box.y1)) continue;
-      const auto cx = static_cast<long long>(std::floor((p.x() - box.x0) / cell));
-      const auto cy = static_cast<long long>(std::floor((p.y() - box.y0) / cell));
-      if (!taken.insert((cx << 32) ^ cy).second) continue;
-      xs.push_back(p.x());
-      ys.push_back(p.y());
-    }
-    if (xs.size() <= kMaxScanDots) break;
+  for (std::size_t i : thinPoints(points, box, std::max(cell, 1e-6), near, kMaxScanDots)) {
+    xs.push_back(points[i].x());
+    ys.push_back(points[i].y());
   }
   panel.points(std::move(xs), std::move(ys), Marker::Square, 2.6, kScanColor, label);
 }
@@ -402,15 +540,31 @@ void addStartGoal(Panel& panel, const io::Scenario& scenario, const sim::Trace& 
 /// long run stays a few thousand dots.
 double scanCell(const Box& v) { return std::max({v.x1 - v.x0, v.y1 - v.y0}) / kScanDotsPerView; }
 
+/// What the map figures draw of the points: the region where nothing is thinned and the
+/// known obstacle points kept (scene::thinPoints).
+struct Dots {
+  scene::NearRegion near;
+  std::vector<Vec2> known;
+};
+
+Dots sceneDots(const io::Scenario& scenario, const sim::Trace& trace, const Box& v) {
+  Dots d;
+  d.near = scene::nearRegion(scenario, trace);
+  for (std::size_t i : scene::thinPoints(scenario.points, v, scanCell(v), d.near, scene::kMaxFarDots))
+    d.known.push_back(scenario.points[i]);
+  return d;
+}
+
 /// The common base of the map figures: view, map, obstacles.
 void sceneBase(Panel& panel, const io::Scenario& scenario,
-               const std::shared_ptr<const plot::Raster>& raster, const Box& v, bool labels) {
+               const std::shared_ptr<const plot::Raster>& raster, const Box& v, const Dots& dots,
+               bool labels) {
   panel.equal_aspect = true;
   panel.x.label = "x [m]";
   panel.y.label = "y [m]";
   scene::setView(panel, v);
   scene::addMap(panel, raster);
-  scene::addKnownObstacles(panel, scenario, labels);
+  scene::addKnownObstacles(panel, scenario, dots.known, labels);
   scene::addUnmappedObstacles(panel, scenario, labels);
 }
 
@@ -418,7 +572,8 @@ void sceneBase(Panel& panel, const io::Scenario& scenario,
 // simulation
 
 Figure simulationFigure(const io::Scenario& scenario, const sim::Trace& trace,
-                        const std::shared_ptr<const plot::Raster>& raster, const Box& v) {
+                        const std::shared_ptr<const plot::Raster>& raster, const Box& v,
+                        const Dots& dots) {
   const KinematicModel& model = *scenario.model;
   const int n = model.n();
   const bool steps = scene::hasSteps(trace, n);
@@ -431,8 +586,8 @@ Figure simulationFigure(const io::Scenario& scenario, const sim::Trace& trace,
   fig.side_legend_panel = 0;
   Panel& panel = fig.panel(0);
   panel.empty_message = "nothing to draw";
-  sceneBase(panel, scenario, raster, v, true);
-  scene::addScanPoints(panel, trace.scan_points, v, scanCell(v),
+  sceneBase(panel, scenario, raster, v, dots, true);
+  scene::addScanPoints(panel, trace.scan_points, v, scanCell(v), dots.near,
                        "scan points (" + std::to_string(trace.scan_points.size()) + ")");
 
   addPathLine(panel, trace.planned, n, kPlannedStroke, "planned path");
@@ -519,7 +674,8 @@ int snapshotColumns(int count, const Box& v) {
 }
 
 Figure snapshotsFigure(const io::Scenario& scenario, const sim::Trace& trace,
-                       const std::shared_ptr<const plot::Raster>& raster, const Box& v) {
+                       const std::shared_ptr<const plot::Raster>& raster, const Box& v,
+                       const Dots& dots) {
   const KinematicModel& model = *scenario.model;
   const int n = model.n();
   const bool steps = scene::hasSteps(trace, n);
@@ -543,7 +699,7 @@ Figure snapshotsFigure(const io::Scenario& scenario, const sim::Trace& trace,
     const double time = has ? trace.snapshots[chosen[static_cast<std::size_t>(k)]].first
                             : (steps ? trace.t.back() : 0.0);
     const bool labels = k == count - 1;
-    sceneBase(panel, scenario, raster, v, labels);
+    sceneBase(panel, scenario, raster, v, dots, labels);
     panel.title = "t = " + formatNumber("%.1f", time) + " s";
     if (!has) panel.title = "no snapshots recorded (t = " + formatNumber("%.1f", time) + " s)";
     if (has && k == 0 && chosen.size() > 1 && time <= 0.0) panel.title += " (planned)";
@@ -558,7 +714,7 @@ Figure snapshotsFigure(const io::Scenario& scenario, const sim::Trace& trace,
     for (std::size_t i = 0; i < trace.scan_points.size(); ++i) {
       if (reveal[i] <= time + 1e-9) seen.push_back(trace.scan_points[i]);
     }
-    scene::addScanPoints(panel, seen, v, cell, labels ? "scan points seen so far" : "");
+    scene::addScanPoints(panel, seen, v, cell, dots.near, labels ? "scan points seen so far" : "");
     addPathLine(panel, trace.planned, n, {Color{0.35, 0.35, 0.35, 0.8}, 1.5, {6.0, 4.0}},
                 labels ? "planned path" : "");
     if (has) {
@@ -727,8 +883,9 @@ std::vector<std::string> writeSimulationFigures(const io::Scenario& scenario,
   auto write = [&](const Figure& fig, const std::string& stem) {
     fig.writePngAndSvg(dir, stem, written);
   };
-  write(simulationFigure(scenario, trace, raster, v), "simulation");
-  write(snapshotsFigure(scenario, trace, raster, v), "snapshots");
+  const Dots dots = sceneDots(scenario, trace, v);
+  write(simulationFigure(scenario, trace, raster, v, dots), "simulation");
+  write(snapshotsFigure(scenario, trace, raster, v, dots), "snapshots");
   write(timelineFigure(scenario, trace), "timeline");
   return written;
 }
