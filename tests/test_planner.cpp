@@ -172,8 +172,11 @@ void expectValidPlan(const Robot& robot, const std::vector<Vec2>& points, const 
       min_clearance = std::min(min_clearance, d);
     }
   }
-  EXPECT_NEAR(r.min_clearance, min_clearance, 1e-9);
+  // The planner's own minimum is over configurations at most kMotionResolution apart in any
+  // body point: within half of that of the minimum over any other set of the path's points.
+  EXPECT_NEAR(r.min_clearance, min_clearance, 0.5 * kMotionResolution);
   EXPECT_GE(r.min_clearance, settings.clearance);
+  EXPECT_LE(maxNonholonomicDeviation(model, path), kAdmissibilityTolerance);
 
   // Coordinate bounds on every sample.
   for (int j = 0; j < path.sampleCount(); ++j) {
@@ -629,6 +632,181 @@ TEST(Planner, TrailerDubinsOnTheWillowMapDoesNotAbort) {
     for (const auto& seg : r.segments) EXPECT_EQ(seg.inputs[0], 1.0);
     std::cout << "  seed " << seed << ": " << to_string(r.status) << ", " << r.message << "\n";
   }
+}
+
+}  // namespace
+}  // namespace pathdeform::planning
+
+namespace pathdeform::planning {
+namespace {
+
+// --- Issue 20: no crash, no hang, no false `planned` -------------------------------------
+
+// A radius below the documented lower bound is refused, naming the field; OMPL's
+// Reeds-Shepp code used to abort at 1e-9 m, and at 1e-7 m (and the Dubins curves at 1e-9 m)
+// the motion checks ignored the time limit and grew to a gigabyte.
+TEST(Planner, TinyTurningRadiiAreRefused) {
+  const auto world = lCorridor();
+  const Robot robot = unicycle();
+  for (const bool reverse : {true, false})
+    for (const double rho : {1e-12, 1e-9, 1e-7, 1e-5, 1e-3, 0.0099}) {
+      auto settings = fastSettings();
+      settings.reverse = reverse;
+      settings.turning_radius = rho;
+      const PlanResult r = plan(*robot.model, robot.bodies, world->world, config({1.2, 1.4, 0}),
+                                config({4.6, 4.8, kPi / 2}), settings);
+      EXPECT_EQ(r.status, PlanStatus::InvalidInput) << rho;
+      EXPECT_NE(r.message.find("planner.turning_radius: must be at least 0.01 m"),
+                std::string::npos)
+          << r.message;
+    }
+  // A full turn per step at most: a coarse step raises the bound.
+  auto settings = fastSettings();
+  settings.turning_radius = 0.05;
+  settings.step = 0.5;  // bound 0.5 / 2 pi = 0.0796 m
+  PlanResult r = plan(*robot.model, robot.bodies, world->world, config({1.2, 1.4, 0}),
+                      config({4.6, 4.8, kPi / 2}), settings);
+  EXPECT_EQ(r.status, PlanStatus::InvalidInput);
+  EXPECT_NE(r.message.find("full turn per planner.step"), std::string::npos) << r.message;
+  // The world's diagonal in turning radii: 1e5 m across needs at least 0.14 m.
+  PlanningWorld huge = world->world;
+  huge.bounds = Eigen::Vector4d(0, 0, 1e5, 1e5);
+  settings = fastSettings();
+  settings.turning_radius = 0.1;
+  r = plan(*robot.model, robot.bodies, huge, config({1.2, 1.4, 0}), config({4.6, 4.8, kPi / 2}),
+           settings);
+  EXPECT_EQ(r.status, PlanStatus::InvalidInput);
+  EXPECT_NE(r.message.find("world's diagonal"), std::string::npos) << r.message;
+}
+
+// At the smallest radius allowed, with a goal that cannot be reached, every loop (the
+// motion checks, the simplifier, the final check) stops at the time limit: the planner
+// returns no_path. Not a timing test: the bound below is 60x the budget.
+TEST(Planner, SmallestRadiusHonoursTheTimeLimit) {
+  const Robot robot = unicycle();
+  const auto world = walledWorld(8, 4,
+                                 {box(5.0, 1.0, 7.0, 1.1), box(5.0, 2.9, 7.0, 3.0),
+                                  box(5.0, 1.1, 5.1, 2.9), box(6.9, 1.1, 7.0, 2.9)});
+  for (const bool reverse : {true, false}) {
+    auto settings = fastSettings();
+    settings.time_limit = 0.5;
+    settings.reverse = reverse;
+    settings.turning_radius = kMinTurningRadius;
+    const auto t0 = std::chrono::steady_clock::now();
+    const PlanResult r = plan(*robot.model, robot.bodies, world->world, config({1.5, 2.0, 0}),
+                              config({6.0, 2.0, 0}), settings);
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.status, PlanStatus::NoPath) << r.message;
+    EXPECT_LT(elapsed, 30.0);
+  }
+}
+
+// At the smallest radius a reachable goal is planned, and the plan holds.
+TEST(Planner, SmallestRadiusPlans) {
+  const auto world = lCorridor();
+  const Robot robot = unicycle();
+  auto settings = fastSettings();
+  settings.turning_radius = kMinTurningRadius;
+  const Vec start = config({1.2, 1.4, 0.0}), goal = config({4.6, 4.8, kPi / 2});
+  const PlanResult r = plan(*robot.model, robot.bodies, world->world, start, goal, settings);
+  expectValidPlan(robot, world->points.points(), start, goal, settings, r);
+}
+
+// The car's default turning radius is its own minimum, and a plan with it succeeds.
+TEST(Planner, CarDefaultTurningRadiusIsItsMinimumAndPlans) {
+  const Robot robot = car();
+  EXPECT_NEAR(defaultTurningRadius(*robot.model), 0.3302 / std::tan(0.4189), 1e-15);
+  // The F1TENTH defaults (0.3302 m, 0.4189 rad): 0.742 m (not 0.919 m as issue 20 says).
+  EXPECT_NEAR(defaultTurningRadius(Car()), 0.7416, 1e-4);
+  EXPECT_EQ(defaultTurningRadius(Unicycle()), 0.8);
+  EXPECT_EQ(defaultTurningRadius(Trailer()), 0.8);
+  const auto world = walledWorld(8, 6, {});
+  auto settings = fastSettings();
+  settings.turning_radius = defaultTurningRadius(*robot.model);
+  const Vec start = config({1.5, 1.5, 0, 0}), goal = config({6.0, 4.0, kPi / 2, 0});
+  const PlanResult r = plan(*robot.model, robot.bodies, world->world, start, goal, settings);
+  expectValidPlan(robot, world->points.points(), start, goal, settings, r);
+}
+
+/// Whether any placed footprint overlaps any wall along `path` resampled `refine` times
+/// finer (the test's own trigonometry and polygon tests).
+bool crossesAWall(const Robot& robot, const std::vector<Polygon>& walls, const Path& path,
+                  int refine) {
+  const Path fine = path.resampled(refine * path.cells());
+  for (int j = 0; j < fine.sampleCount(); ++j) {
+    const Vec q = fine.sample(j);
+    for (const Body& body : robot.bodies) {
+      if (body.frame != 0) continue;
+      const double c = std::cos(q[2]), s = std::sin(q[2]);
+      Polygon placed;
+      for (const Vec2& v : body.polygon)
+        placed.emplace_back(q[0] + c * v.x() - s * v.y(), q[1] + s * v.x() + c * v.y());
+      for (const Polygon& wall : walls) {
+        for (const Vec2& v : placed)
+          if (pointInPolygon(wall, v)) return true;
+        for (const Vec2& v : wall)
+          if (pointInPolygon(placed, v)) return true;
+      }
+    }
+  }
+  return false;
+}
+
+// A 5 cm wall across the room and a step far larger than the robot: the samples could fall
+// on both sides of the wall; the final check follows the motion between them, so the wall
+// is never crossed by a `planned` path (here there is no way around: no_path).
+TEST(Planner, ThinWallAndCoarseStepNeverGivePlannedThroughIt) {
+  const std::vector<Polygon> thin = {box(2.975, 0.2, 3.025, 3.8)};
+  const auto world = walledWorld(6, 4, thin);
+  const Robot small{
+      Kind::Unicycle, std::make_unique<Unicycle>(), {Body(0, box(-0.05, -0.05, 0.05, 0.05))}};
+  for (const bool reverse : {true, false})
+    for (const unsigned seed : {1u, 2u, 3u}) {
+      auto settings = fastSettings();
+      settings.time_limit = 1.0;
+      settings.reverse = reverse;
+      settings.seed = seed;
+      settings.step = 0.6;
+      settings.turning_radius = 0.5;
+      settings.clearance = 0.01;
+      const PlanResult r = plan(*small.model, small.bodies, world->world, config({1.5, 2.0, 0}),
+                                config({4.5, 2.0, 0}), settings);
+      EXPECT_NE(r.status, PlanStatus::Planned) << r.message;
+      if (r.status == PlanStatus::Planned) EXPECT_FALSE(crossesAWall(small, thin, r.path, 256));
+    }
+}
+
+// A known polygon counts as a whole: a robot in the middle of a 20 m square (its boundary
+// points 10 m away) is in collision, at the start or the goal, and a path never enters one.
+TEST(Planner, InsideAKnownPolygonIsACollision) {
+  const Robot robot = unicycle();
+  const Polygon square = box(-10, -10, 10, 10);
+  const ObstaclePoints points(sampleBoundary(square, 0.05));
+  PlanningWorld world;
+  world.obstacles = &points;
+  world.polygons = {square};
+  world.bounds = Eigen::Vector4d(-15, -15, 15, 15);
+  const auto settings = fastSettings();
+  PlanResult r =
+      plan(*robot.model, robot.bodies, world, config({0, 0, 0}), config({12.5, 0, 0}), settings);
+  EXPECT_EQ(r.status, PlanStatus::StartInvalid);
+  EXPECT_NE(r.message.find("obstacles.polygons[0]"), std::string::npos) << r.message;
+  r = plan(*robot.model, robot.bodies, world, config({12.5, 0, kPi / 2}), config({1, 2, 0}),
+           settings);
+  EXPECT_EQ(r.status, PlanStatus::GoalInvalid);
+  EXPECT_NE(r.message.find("obstacles.polygons[0]"), std::string::npos) << r.message;
+
+  // Polygons alone (no boundary points, no free-space predicate): the path goes around.
+  const Polygon block = box(2.0, -3.0, 3.0, 3.0);
+  PlanningWorld only;
+  only.polygons = {block};
+  only.bounds = Eigen::Vector4d(-1, -6, 6, 6);
+  const PlanResult p =
+      plan(*robot.model, robot.bodies, only, config({0.5, 0, 0}), config({4.5, 0, 0}), settings);
+  ASSERT_EQ(p.status, PlanStatus::Planned) << p.message;
+  EXPECT_FALSE(crossesAWall(robot, {block}, p.path, 64));
+  EXPECT_GE(p.min_clearance, settings.clearance);
 }
 
 }  // namespace

@@ -46,11 +46,15 @@ namespace og = ompl::geometric;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kPi = std::numbers::pi;
-/// Largest displacement of any body point between two states OMPL checks on a motion [m].
-/// The OMPL checker asks for this much clearance on top of settings.clearance, so that the
-/// motion between checks, and the ~1e-4 m by which the integrated path differs from OMPL's
-/// curves, stay clear: the full check of the result then rarely rejects a plan.
-constexpr double kMotionResolution = 0.01;
+// kMotionResolution (planner.hpp): the largest displacement of any body point between two
+// states OMPL checks on a motion [m]. The OMPL checker asks for this much clearance on top
+// of settings.clearance, so that the motion between checks, and the ~1e-4 m by which the
+// integrated path differs from OMPL's curves, stay clear: the final check of the result
+// then rarely rejects a plan.
+/// Smallest motion bound of the final check [m] (with planner.clearance 0).
+constexpr double kMinFinalResolution = 1e-3;
+/// The motion checks and the final check look at the clock every this many configurations.
+constexpr int kClockInterval = 64;
 /// Steering rate of the car's standstill steering segments [rad per unit s].
 constexpr double kSteeringRate = 1.0;
 /// Tolerances on the end reached by integrateInputs against the goal.
@@ -84,6 +88,66 @@ class ScopedOmplLogLevel {
 };
 
 // ---------------------------------------------------------------------------------------
+// Exact polygon distances, for the known polygons.
+
+double pointSegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 d = b - a;
+  const double len2 = d.squaredNorm();
+  const double t = len2 > 0.0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * d)).norm();
+}
+
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/// Segments ab and cd share a point (touching counts).
+bool segmentsMeet(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
+  const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
+    return true;
+  // Collinear or touching: an endpoint on the other segment.
+  return pointSegmentDistance(c, a, b) == 0.0 || pointSegmentDistance(d, a, b) == 0.0 ||
+         pointSegmentDistance(a, c, d) == 0.0 || pointSegmentDistance(b, c, d) == 0.0;
+}
+
+/// Axis-aligned box (min x, min y, max x, max y) of a polygon.
+Eigen::Vector4d boxOf(const Polygon& polygon) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  Eigen::Vector4d box(inf, inf, -inf, -inf);
+  for (const Vec2& v : polygon) {
+    box[0] = std::min(box[0], v.x());
+    box[1] = std::min(box[1], v.y());
+    box[2] = std::max(box[2], v.x());
+    box[3] = std::max(box[3], v.y());
+  }
+  return box;
+}
+
+/// Distance between two polygons [m], 0 when they overlap (either inside the other
+/// included); any value >= cap when their boxes are at least cap apart.
+double polygonDistance(const Polygon& a, const Eigen::Vector4d& box_a, const Polygon& b,
+                       const Eigen::Vector4d& box_b, double cap) {
+  const double gap_x = std::max({box_a[0] - box_b[2], box_b[0] - box_a[2], 0.0});
+  const double gap_y = std::max({box_a[1] - box_b[3], box_b[1] - box_a[3], 0.0});
+  const double gap = std::hypot(gap_x, gap_y);
+  if (gap > 0.0 && gap >= cap) return gap;
+  if (a.empty() || b.empty()) return std::numeric_limits<double>::infinity();
+  if (pointInPolygon(b, a.front()) || pointInPolygon(a, b.front())) return 0.0;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Vec2& a0 = a[i];
+    const Vec2& a1 = a[(i + 1) % a.size()];
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      const Vec2& b0 = b[j];
+      const Vec2& b1 = b[(j + 1) % b.size()];
+      if (segmentsMeet(a0, a1, b0, b1)) return 0.0;
+      best = std::min({best, pointSegmentDistance(a0, b0, b1), pointSegmentDistance(b0, a0, a1)});
+    }
+  }
+  return best;
+}
+
+// ---------------------------------------------------------------------------------------
 // Validity of a configuration.
 
 /// Clearance of every body, free space at every body's frame origin and centre, the model's
@@ -98,7 +162,12 @@ class Validity {
     for (const Body& body : bodies)
       checks_.push_back(
           {body, ObstaclePotential(model, {body}, PotentialShape{}, InsideMode::Penetration)});
+    for (const Polygon& polygon : world_.polygons) polygon_boxes_.push_back(boxOf(polygon));
   }
+
+  /// The clearance this configuration must have at least (settings.clearance unless raised).
+  double required() const { return clearance_; }
+  void setRequired(double clearance) { clearance_ = clearance; }
 
   bool valid(ConstVecRef q, bool robot_only, double margin) const {
     if (!inWorld(q)) return false;
@@ -112,24 +181,50 @@ class Validity {
         const Pose2 X = model_.framePose(c.body.frame, q, J);
         if (!world_.is_free(X.origin) || !world_.is_free(X.apply(c.body.center))) return false;
       }
+    const double need = clearance_ + margin;
     if (hasObstacles()) {
-      const double need = clearance_ + margin;
       for (const auto& c : checks_) {
         if (robot_only && c.body.frame != 0) continue;
         if (c.potential.clearance(*world_.obstacles, q, need) < need) return false;
       }
     }
+    if (!world_.polygons.empty())
+      for (const auto& c : checks_) {
+        if (robot_only && c.body.frame != 0) continue;
+        const double d = polygonClearance(c.body, q, need).first;
+        if (!(d > 0.0) || d < need) return false;
+      }
     return true;
+  }
+
+  /// Smallest distance of `body` at q to the known polygons [m] (0 when it overlaps one, any
+  /// value >= cap when all are at least cap away) and the index of the nearest (-1: none).
+  std::pair<double, int> polygonClearance(const Body& body, ConstVecRef q, double cap) const {
+    std::pair<double, int> best{std::numeric_limits<double>::infinity(), -1};
+    if (world_.polygons.empty()) return best;
+    FrameJacobian J(3, model_.n());
+    const Pose2 X = model_.framePose(body.frame, q, J);
+    Polygon placed;
+    placed.reserve(body.polygon.size());
+    for (const Vec2& v : body.polygon) placed.push_back(X.apply(v));
+    const Eigen::Vector4d box = boxOf(placed);
+    for (std::size_t i = 0; i < world_.polygons.size(); ++i) {
+      const double d = polygonDistance(placed, box, world_.polygons[i], polygon_boxes_[i],
+                                       std::min(cap, best.first));
+      if (d < best.first) best = {d, static_cast<int>(i)};
+      if (!(d > 0.0)) break;
+    }
+    return best;
   }
 
   /// Smallest clearance over the (robot-only) bodies [m]; +inf without obstacles or bodies.
   double clearance(ConstVecRef q, bool robot_only) const {
-    double best = std::numeric_limits<double>::infinity();
-    if (!hasObstacles()) return best;
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    double best = inf;
     for (const auto& c : checks_) {
       if (robot_only && c.body.frame != 0) continue;
-      best = std::min(best, c.potential.clearance(*world_.obstacles, q,
-                                                  std::numeric_limits<double>::infinity()));
+      if (hasObstacles()) best = std::min(best, c.potential.clearance(*world_.obstacles, q, inf));
+      best = std::min(best, polygonClearance(c.body, q, inf).first);
     }
     return best;
   }
@@ -170,6 +265,16 @@ class Validity {
           return why.str();
         }
       }
+      const auto [d, polygon] = polygonClearance(c.body, q, clearance_);
+      if (!(d > 0.0)) {
+        why << bodyName(i) << " overlaps (or lies inside) obstacles.polygons[" << polygon << "]";
+        return why.str();
+      }
+      if (d < clearance_) {
+        why << bodyName(i) << " collides: clearance " << d << " m to obstacles.polygons[" << polygon
+            << "] < required " << clearance_ << " m";
+        return why.str();
+      }
     }
     return {};
   }
@@ -199,6 +304,7 @@ class Validity {
   double clearance_;
   std::vector<CoordinateBound> bounds_;
   std::vector<BodyCheck> checks_;
+  std::vector<Eigen::Vector4d> polygon_boxes_;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -258,6 +364,147 @@ class SeededPathSimplifier : public og::PathSimplifier {
       : og::PathSimplifier(si, goal) {
     rng_.setLocalSeed(seed);
   }
+};
+
+// ---------------------------------------------------------------------------------------
+// Motion checks with a distance bound, a clock and constant memory.
+
+/// Checks the Reeds-Shepp or Dubins curve between two states at configurations at most
+/// `resolution` apart in the displacement of any body point of frame 0: along a curve of
+/// length L with turning radius rho, a point at distance r from the reference point moves at
+/// most L (1 + r / rho). OMPL's DiscreteMotionValidator takes a resolution as a fraction of
+/// the space's extent, which is no distance bound on a large map, and keeps a queue of every
+/// pending interval (memory grows with the number of checks); this one computes the count
+/// from the geometry, visits the configurations in bisection order (coarse first, so a
+/// collision shows early) without a queue, and gives up (invalid) past the deadline.
+class BoundedMotionValidator : public ob::MotionValidator {
+ public:
+  BoundedMotionValidator(const ob::SpaceInformationPtr& si, bool reeds_shepp, double rho,
+                         double per_metre, Clock::time_point deadline)
+      : ob::MotionValidator(si),
+        reeds_shepp_(reeds_shepp),
+        rho_(rho),
+        per_metre_(per_metre),
+        deadline_(deadline) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    if (!si_->isValid(s2)) {
+      ++invalid_;
+      return false;
+    }
+    const Curve curve(*this, s1, s2);
+    const double count = checksOf(curve.length());
+    if (!std::isfinite(count)) return fail();
+    const auto n = static_cast<std::uint64_t>(count);
+    if (n <= 1) {
+      ++valid_;
+      return true;
+    }
+    ob::State* state = si_->allocState();
+    bool ok = true;
+    std::uint64_t done = 0;
+    // Bisection order without a queue: the odd multiples of every power of two below n,
+    // largest power first; every interior index 1 .. n-1 is visited exactly once.
+    std::uint64_t stride = 1;
+    while (stride * 2 < n) stride *= 2;
+    for (; stride >= 1 && ok; stride /= 2) {
+      for (std::uint64_t i = stride; i < n && ok; i += 2 * stride) {
+        if (++done % kClockInterval == 0 && Clock::now() > deadline_) ok = false;
+        curve.at(static_cast<double>(i) / static_cast<double>(n), state);
+        if (ok && !si_->isValid(state)) ok = false;
+      }
+      if (stride == 1) break;
+    }
+    si_->freeState(state);
+    if (!ok) return fail();
+    ++valid_;
+    return true;
+  }
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    const Curve curve(*this, s1, s2);
+    const double count = checksOf(curve.length());
+    const auto n = std::isfinite(count)
+                       ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(count))
+                       : std::uint64_t{0};
+    ob::State* state = si_->allocState();
+    bool ok = n > 0;
+    std::uint64_t i = 1;
+    for (; ok && i <= n; ++i) {
+      if (i % kClockInterval == 0 && Clock::now() > deadline_) {
+        ok = false;
+        break;
+      }
+      curve.at(static_cast<double>(i) / static_cast<double>(n), state);
+      if (!si_->isValid(state)) ok = false;
+    }
+    si_->freeState(state);
+    if (ok) {
+      ++valid_;
+      return true;
+    }
+    const double t = n > 0 ? static_cast<double>(i - 1) / static_cast<double>(n) : 0.0;
+    if (last_valid.first) curve.at(t, last_valid.first);
+    last_valid.second = t;
+    ++invalid_;
+    return false;
+  }
+
+ private:
+  /// One curve between two states: its length [m] and its states at fractions t in [0, 1],
+  /// the Reeds-Shepp path or Dubins word computed once.
+  class Curve {
+   public:
+    Curve(const BoundedMotionValidator& v, const ob::State* from, const ob::State* to)
+        : v_(v), from_(from), to_(to) {
+      const ob::StateSpace* space = v.si_->getStateSpace().get();
+      if (v.reeds_shepp_) {
+        rs_ = space->as<ob::ReedsSheppStateSpace>()->reedsShepp(from, to);
+        length_ = v.rho_ * rs_.length();
+      } else {
+        const auto* c = from->as<ob::SE2StateSpace::StateType>();
+        start_ = {c->getX(), c->getY(), c->getYaw()};
+        word_ = space->as<DubinsSpace>()->word(from, to);
+        length_ = v.rho_ * word_.length();
+      }
+    }
+    double length() const { return length_; }
+    void at(double t, ob::State* state) const {
+      const ob::StateSpace* space = v_.si_->getStateSpace().get();
+      if (v_.reeds_shepp_) {
+        bool first = false;  // the path is given
+        space->as<ob::ReedsSheppStateSpace>()->interpolate(from_, to_, t, first, rs_, state);
+        return;
+      }
+      const SE2Pose p = dubinsPoseAt(start_, word_, v_.rho_, t * word_.length());
+      auto* s = state->as<ob::SE2StateSpace::StateType>();
+      s->setXY(p.x, p.y);
+      s->setYaw(p.theta);
+      space->as<DubinsSpace>()->getSubspace(1)->enforceBounds(
+          s->as<ob::SO2StateSpace::StateType>(1));
+    }
+
+   private:
+    const BoundedMotionValidator& v_;
+    const ob::State* from_;
+    const ob::State* to_;
+    mutable ob::ReedsSheppStateSpace::ReedsSheppPath rs_;
+    SE2Pose start_;
+    DubinsWord word_;
+    double length_ = 0.0;
+  };
+
+  double checksOf(double length) const { return std::ceil(length * per_metre_); }
+  bool fail() const {
+    ++invalid_;
+    return false;
+  }
+
+  bool reeds_shepp_;
+  double rho_;        ///< turning radius [m]
+  double per_metre_;  ///< checks per metre of curve: (1 + reach / rho) / resolution
+  Clock::time_point deadline_;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -352,7 +599,8 @@ Eigen::Vector3d endError(const Path& path, const Vec& goal) {
 /// finite-difference Jacobian of the discrete map on a fixed grid) removes this; the
 /// segments stay exact inputs, so the path stays exactly admissible.
 Path integrateToGoal(const KinematicModel& model, const Vec& start, const Vec& goal,
-                     std::vector<InputSegment>& segments, double max_step) {
+                     std::vector<InputSegment>& segments, double max_step,
+                     Clock::time_point deadline) {
   std::vector<std::size_t> moving;
   for (std::size_t i = 0; i < segments.size(); ++i)
     if (segments[i].inputs[0] != 0.0) moving.push_back(i);
@@ -382,13 +630,14 @@ Path integrateToGoal(const KinematicModel& model, const Vec& start, const Vec& g
       return segs;
     };
     constexpr double kFdStep = 1e-6;  // relative length change of the finite differences
-    for (int it = 0; it < 6 && m > 0 && !small(best_F); ++it) {
+    for (int it = 0; it < 6 && m > 0 && !small(best_F) && Clock::now() < deadline; ++it) {
       Eigen::Matrix<double, 3, Eigen::Dynamic> J(3, m);
       for (int k = 0; k < m; ++k) {
         Eigen::VectorXd rk = r;
         rk[k] += kFdStep;
         J.col(k) = (endError(integrate(withLengths(rk)), goal) - best_F) / kFdStep;
       }
+      if (Clock::now() > deadline) break;  // the end check of the caller rejects the result
       const Eigen::VectorXd next = r - J.completeOrthogonalDecomposition().solve(best_F);
       if (!next.allFinite() || next.minCoeff() <= -0.5) break;
       std::vector<InputSegment> segs = withLengths(next);
@@ -406,6 +655,87 @@ Path integrateToGoal(const KinematicModel& model, const Vec& start, const Vec& g
     }
     ++N;  // the corrections lengthened the path past the step: one more cell
   }
+}
+
+// ---------------------------------------------------------------------------------------
+// The final check of the sampled path.
+
+/// What bounds the displacement of body points along the linear interpolation between two
+/// configurations: a point of a frame-0 body at most reach0 from (x, y) moves at most
+/// |dxy| + reach0 |dtheta|; a trailer body point (origin at the hitch, l_r behind (x, y),
+/// heading theta + phi, at most reach1 from the hitch) at most |dxy| + l_r |dtheta| +
+/// reach1 (|dtheta| + |dphi|).
+struct CellMotion {
+  double reach0 = 0.0, reach1 = 0.0, l_r = 0.0;
+  bool trailer = false;
+  double bound(ConstVecRef a, ConstVecRef b) const {
+    const double dxy = (b.head<2>() - a.head<2>()).norm();
+    const double dth = std::abs(b[2] - a[2]);
+    double d = dxy + reach0 * dth;
+    if (trailer) d = std::max(d, dxy + l_r * dth + reach1 * (dth + std::abs(b[3] - a[3])));
+    return d;
+  }
+};
+
+CellMotion cellMotionOf(Kind kind, const KinematicModel& model, const std::vector<Body>& bodies) {
+  CellMotion m;
+  for (const Body& b : bodies)
+    (b.frame == 0 ? m.reach0 : m.reach1) =
+        std::max(b.frame == 0 ? m.reach0 : m.reach1, b.center.norm() + b.radius);
+  if (kind == Kind::Trailer) {
+    m.trailer = true;
+    m.l_r = static_cast<const Trailer&>(model).l_r();
+  }
+  return m;
+}
+
+struct FinalCheck {
+  std::string rejection;  ///< empty when the path passes
+  double min_clearance = std::numeric_limits<double>::infinity();
+};
+
+/// Every sample and, in every cell, enough interpolated configurations that consecutive ones
+/// are at most `resolution` apart (CellMotion) in any body point; each must pass
+/// validity.explain with a clearance of at least max(clearance, resolution / 2).
+FinalCheck finalCheck(const Path& path, const Validity& validity, double clearance,
+                      const CellMotion& motion, Clock::time_point deadline) {
+  FinalCheck out;
+  const double resolution =
+      std::min(kMotionResolution, std::max(2.0 * clearance, kMinFinalResolution));
+  Validity strict = validity;
+  strict.setRequired(std::max(clearance, 0.5 * resolution));
+  std::int64_t checked = 0;
+  Vec q(path.n());
+  auto test = [&](double s, ConstVecRef config) {
+    if (++checked % kClockInterval == 0 && Clock::now() > deadline) {
+      out.rejection = "the time limit ended the final check";
+      return false;
+    }
+    if (std::string why = strict.explain(config, false); !why.empty()) {
+      std::ostringstream at;
+      at << "at s = " << s << " m: " << why;
+      out.rejection = at.str();
+      return false;
+    }
+    out.min_clearance = std::min(out.min_clearance, strict.clearance(config, false));
+    return true;
+  };
+  if (!test(path.s(0), path.sample(0))) return out;
+  for (int j = 0; j < path.cells(); ++j) {
+    const Vec a = path.sample(j), b = path.sample(j + 1);
+    const double pieces = std::ceil(motion.bound(a, b) / resolution);
+    if (!std::isfinite(pieces) || pieces > 1e9) {
+      out.rejection = "a cell moves the bodies too far to be checked";
+      return out;
+    }
+    const int m = std::max(1, static_cast<int>(pieces));
+    for (int i = 1; i <= m; ++i) {
+      const double t = static_cast<double>(i) / m;
+      q = i == m ? b : Vec((1.0 - t) * a + t * b);
+      if (!test(path.s(j) + t * (path.s(j + 1) - path.s(j)), q)) return out;
+    }
+  }
+  return out;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -448,9 +778,28 @@ std::string checkInputs(const KinematicModel& model, const std::vector<Body>& bo
     }
   if (const auto* car = dynamic_cast<const Car*>(&model)) {
     const double r_min = car->wheelbase() / std::tan(car->maxSteering());
-    if (settings.turning_radius < r_min)
+    if (settings.turning_radius < r_min) {
       why << "planner.turning_radius: must be at least wheelbase / tan(max_steering) = " << r_min
           << " m for this car (got " << settings.turning_radius << ")";
+      return why.str();
+    }
+  }
+  if (const double r_min = turningRadiusLowerBound(world.bounds, settings.step);
+      settings.turning_radius < r_min) {
+    const double diagonal =
+        std::hypot(world.bounds[2] - world.bounds[0], world.bounds[3] - world.bounds[1]);
+    why << "planner.turning_radius: must be at least " << r_min << " m (got "
+        << settings.turning_radius << "): ";
+    if (r_min == diagonal / kMaxWorldInTurningRadii)
+      why << "the world's diagonal of " << diagonal << " m would span more than "
+          << kMaxWorldInTurningRadii << " turning radii, where OMPL's Reeds-Shepp arithmetic fails";
+    else if (r_min == settings.step / kMaxTurnPerStep)
+      why << "the path would turn by more than a full turn per planner.step of " << settings.step
+          << " m, which its samples cannot follow (a smaller step allows a "
+          << "smaller radius)";
+    else
+      why << "the planner checks motions at " << kMotionResolution
+          << " m and a smaller radius only multiplies the checks (1 cm is a turn on the spot)";
   }
   return why.str();
 }
@@ -530,7 +879,9 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
   double reach = 0.0;
   for (const Body& b : bodies)
     if (b.frame == 0) reach = std::max(reach, b.center.norm() + b.radius);
-  const double segment_length = kMotionResolution / (1.0 + reach / rho);
+  const CellMotion motion = cellMotionOf(kind, model, bodies);
+  // Motion checks per metre of Reeds-Shepp / Dubins curve (see BoundedMotionValidator).
+  const double checks_per_metre = (1.0 + reach / rho) / kMotionResolution;
 
   // OMPL's log level is process-wide: concurrent plan() calls may leave it at LOG_ERROR.
   const ScopedOmplLogLevel quiet(ompl::msg::LOG_ERROR);
@@ -570,7 +921,8 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
             configurationOf(state, q);
             return validity.valid(q, true, margin);
           });
-      si->setStateValidityCheckingResolution(segment_length / space->getMaximumExtent());
+      si->setMotionValidator(std::make_shared<BoundedMotionValidator>(si, settings.reverse, rho,
+                                                                      checks_per_metre, deadline));
 
       ob::ScopedState<ob::SE2StateSpace> s0(space), s1(space);
       s0->setXY(start[0], start[1]);
@@ -608,7 +960,7 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
         last_rejection = "start and goal coincide";
         break;
       }
-      Path candidate = integrateToGoal(model, start, goal, segments, settings.step);
+      Path candidate = integrateToGoal(model, start, goal, segments, settings.step, deadline);
       const Eigen::Vector3d end_error = endError(candidate, goal);
       const double end_position = end_error.head<2>().norm();
       const double end_heading = std::abs(end_error[2]);
@@ -620,24 +972,30 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
         rejection = why.str();
       }
 
-      // The full check: every body and bound, on the samples and 4x finer. For the trailer
-      // this is where its footprint and hitch angle are first tested: a geometric plan for
-      // the robot with the trailer integrated along it and checked in full is fast, and the
-      // deformation repairs small residual problems later.
+      // The admissibility of the sampled path (integrated from inputs: ~1e-12).
+      if (rejection.empty()) {
+        int cell = -1;
+        const double deviation = maxNonholonomicDeviation(model, candidate, &cell);
+        if (!(deviation <= kAdmissibilityTolerance)) {
+          std::ostringstream why;
+          why << "max |u_perp| " << deviation << " in cell " << cell << " above the tolerance "
+              << kAdmissibilityTolerance;
+          rejection = why.str();
+        }
+      }
+      // The final check: every body and bound, on configurations at most `resolution` apart
+      // in the displacement of any body point along the linear interpolation of the samples
+      // (the motion the deformation and the checker see), with at least max(clearance,
+      // resolution / 2) at each: between them no body point comes nearer an obstacle than
+      // that half. For the trailer this is where its footprint and hitch angle are first
+      // tested: a geometric plan for the robot with the trailer integrated along it and
+      // checked in full is fast, and the deformation repairs small residual problems later.
       double min_clearance = std::numeric_limits<double>::infinity();
       if (rejection.empty()) {
-        const Path fine = candidate.resampled(4 * candidate.cells());
-        for (const Path* p : {static_cast<const Path*>(&candidate), &fine}) {
-          for (int j = 0; j < p->sampleCount() && rejection.empty(); ++j) {
-            const Vec q = p->sample(j);
-            if (std::string why = validity.explain(q, false); !why.empty()) {
-              std::ostringstream at;
-              at << "at s = " << p->s(j) << " m: " << why;
-              rejection = at.str();
-            }
-            min_clearance = std::min(min_clearance, validity.clearance(q, false));
-          }
-        }
+        const FinalCheck check =
+            finalCheck(candidate, validity, settings.clearance, motion, deadline);
+        rejection = check.rejection;
+        min_clearance = check.min_clearance;
       }
       if (!rejection.empty()) {
         ++rejected;

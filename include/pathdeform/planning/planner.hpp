@@ -1,7 +1,10 @@
 #pragma once
 /// Initial paths from a sampling-based planner (OMPL), admissible for the model.
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -14,16 +17,69 @@ namespace pathdeform::planning {
 
 /// Every parameter of the planner, with its unit and default.
 struct PlannerSettings {
-  double time_limit = 2.0;      ///< wall-clock budget [s]
-  double turning_radius = 0.8;  ///< minimum turning radius of the reference point [m]
-  bool reverse = true;          ///< Reeds-Shepp (true) or Dubins, forward only (false)
-  double clearance = 0.05;      ///< required distance from every body to every obstacle [m]
-  double step = 0.04;           ///< sampling step of the output path in s [m]
-  unsigned seed = 1;            ///< OMPL random seed: same seed, same path
+  double time_limit = 2.0;  ///< wall-clock budget [s], honoured by every loop of plan()
+  /// Minimum turning radius of the reference point [m]. The scenario reader's default is
+  /// defaultTurningRadius(model) (the car's own minimum). Lower bounds, refused as
+  /// invalid_input: turningRadiusLowerBound().
+  double turning_radius = 0.8;
+  bool reverse = true;      ///< Reeds-Shepp (true) or Dubins, forward only (false)
+  double clearance = 0.05;  ///< required distance from every body to every obstacle [m]
+  double step = 0.04;       ///< sampling step of the output path in s [m]
+  unsigned seed = 1;        ///< OMPL random seed: same seed, same path
 };
 
+/// The default `planner.turning_radius` of a model [m]: for the car its own minimum,
+/// wheelbase / tan(max_steering) (0.742 m for the F1TENTH defaults 0.3302 m, 0.4189 rad);
+/// 0.8 m otherwise.
+inline double defaultTurningRadius(const KinematicModel& model) {
+  if (const auto* car = dynamic_cast<const Car*>(&model))
+    return car->wheelbase() / std::tan(car->maxSteering());
+  return PlannerSettings{}.turning_radius;
+}
+
+// Lower bounds on `planner.turning_radius` (turningRadiusLowerBound), from what failed below
+// them (measured on the Nav2 depot, 4-segment plans, step 0.05 m unless said):
+/// The motion checks are at most kMotionResolution apart in any body point, so a curve of
+/// length L needs L (1 + reach / radius) / kMotionResolution of them: below 1 cm the cost
+/// grows as 1 / radius (a plan took 0.03 s at 0.5 m, 0.65 s at 1 mm, and found nothing in 5 s
+/// at 1e-5 m). At 1 cm a unicycle already turns on the spot at the planner's resolution.
+inline constexpr double kMinTurningRadius = 0.01;  // [m]
+/// The planned path turns its heading by step / turning_radius per sample: at most this
+/// [rad], one full turn. Beyond it a cell holds whole turns the midpoint integration cannot
+/// follow: the integrated end missed the goal (no_path) from ~40 rad per step (step 0.4 m,
+/// radius 0.01 m; step 0.05 m, radius 1e-4 m).
+inline constexpr double kMaxTurnPerStep = 2.0 * std::numbers::pi;
+/// The world's diagonal is at most this many turning radii. OMPL's Reeds-Shepp code works in
+/// units of the radius and asserts its identities to 1e-6: rounding (~1e-16 x distance /
+/// radius) breaks them and aborts the process (exit 134) from ~1e9 radii (200,000 random
+/// pairs on a 50 m square: none at 1e8, aborts at 1e9); the Dubins words miss their end from
+/// ~1e8. 1e6 keeps a 100x margin.
+inline constexpr double kMaxWorldInTurningRadii = 1e6;
+
+/// Lower bound on `settings.turning_radius` for a world of the given bounds (min x, min y,
+/// max x, max y) [m] and output step: max(kMinTurningRadius, step / kMaxTurnPerStep,
+/// diagonal / kMaxWorldInTurningRadii).
+inline double turningRadiusLowerBound(const Eigen::Vector4d& bounds, double step) {
+  const double diagonal = std::hypot(bounds[2] - bounds[0], bounds[3] - bounds[1]);
+  return std::max({kMinTurningRadius, step / kMaxTurnPerStep, diagonal / kMaxWorldInTurningRadii});
+}
+
+/// Largest displacement of any body point between two configurations the planner checks [m]
+/// (OMPL's motion checks and the final check of the sampled path), the motion between
+/// samples being the linear interpolation the deformation and the checker use. The final
+/// check uses min(this, max(2 clearance, 1e-3)) and requires at every checked configuration
+/// a clearance of at least max(clearance, half that): then no body point comes nearer an
+/// obstacle point or a known polygon than that half between checks, and `planned` is a proof.
+inline constexpr double kMotionResolution = 0.01;
+/// `planned` requires max |u_perp| (pathdeform::maxNonholonomicDeviation) at most this
+/// [per unit of s], the default of DeformationSettings::admissibility_tolerance. Planned paths
+/// are integrated from their inputs and reach ~1e-12; a path beyond it is rejected and the
+/// planner retries (status no_path at the time limit).
+inline constexpr double kAdmissibilityTolerance = 0.01;
+
 enum class PlanStatus {
-  Planned,       ///< an admissible, collision-free path
+  Planned,       ///< an admissible (max |u_perp| <= kAdmissibilityTolerance) path whose swept
+                 ///< motion keeps the clearance (see kMotionResolution)
   StartInvalid,  ///< the start collides, violates a bound or lies outside free space
   GoalInvalid,   ///< the same for the goal
   NoPath,        ///< no admissible collision-free path found within the time limit
@@ -32,12 +88,14 @@ enum class PlanStatus {
 /// "planned", "start_invalid", "goal_invalid", "no_path", "invalid_input".
 std::string to_string(PlanStatus status);
 
-/// The world the planner sees: obstacle points for the footprint clearance test, a
-/// free-space predicate for the reference point of every body frame (a map's free cells; it
-/// rules out a robot lying wholly inside an unknown or occupied region) and the bounds of the
-/// sampled workspace (min x, min y, max x, max y) [m].
+/// The world the planner sees: obstacle points for the footprint clearance test, the known
+/// polygons (a body overlapping one, or inside it however large, is a collision; the clearance
+/// is measured to it exactly), a free-space predicate for the origin and centre of every body
+/// (a map's free cells; it rules out a robot lying wholly inside an unknown or occupied
+/// region) and the bounds of the sampled workspace (min x, min y, max x, max y) [m].
 struct PlanningWorld {
   const ObstaclePoints* obstacles = nullptr;
+  std::vector<Polygon> polygons;             ///< simple polygons, world frame [m]
   std::function<bool(const Vec2&)> is_free;  ///< empty: everywhere free
   Eigen::Vector4d bounds = Eigen::Vector4d::Zero();
 };
@@ -47,7 +105,7 @@ struct PlanResult {
   Path path;                           ///< N+1 samples, step <= settings.step, when Planned
   std::vector<InputSegment> segments;  ///< the inputs that integrate to `path` from the start
   double planning_time = 0.0;          ///< [s]
-  double min_clearance = 0.0;  ///< of the returned path, checked 4x finer than its samples [m]
+  double min_clearance = 0.0;  ///< of the returned path, over its checked configurations [m]
   std::string message;
 };
 
