@@ -55,6 +55,15 @@ if(PATHDEFORM_BUILD_CLI)
     -DPATHDEFORM=$<TARGET_FILE:pathdeform_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_bad
     -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR} -DSANITIZED=${PATHDEFORM_SANITIZE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.cmake)
+  # The README's and the docs' snippets that show what they print, run and compared.
+  find_program(PATHDEFORM_PYTHON3 NAMES python3 REQUIRED)
+  set(_docs_python "")
+  if(TARGET _pathdeform)
+    set(_docs_python --pythonpath ${CMAKE_BINARY_DIR}/python)
+  endif()
+  add_test(NAME docs_snippets COMMAND ${PATHDEFORM_PYTHON3}
+    ${CMAKE_CURRENT_SOURCE_DIR}/docs_snippets.py --pathdeform $<TARGET_FILE:pathdeform_cli>
+    --source ${CMAKE_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/docs_snippets ${_docs_python})
 endif()
 
 if(PATHDEFORM_BUILD_CLI)
