@@ -10,6 +10,10 @@
 #include <numbers>
 #include <random>
 #include <sstream>
+#include <utility>
+#include <vector>
+
+#include <sys/stat.h>
 
 #include "pathdeform/io/scenario.hpp"
 
@@ -129,8 +133,8 @@ TEST(Scenario, SamplesAreKeptAsGivenWithAnglesUnwrapped) {
   const Scenario s = loadScenario((kData / "samples.yaml").string());
   const Path& path = s.initial_path;
   ASSERT_EQ(path.sampleCount(), 3);
-  EXPECT_DOUBLE_EQ(path.length(), 2.0);
-  EXPECT_DOUBLE_EQ(path.samples()(0, 1), -1.0);
+  EXPECT_DOUBLE_EQ(path.length(), 0.2);
+  EXPECT_DOUBLE_EQ(path.samples()(0, 1), -0.1);
   EXPECT_NEAR(path.samples()(2, 0), 3.1, 1e-12);
   EXPECT_NEAR(path.samples()(2, 1), 2 * std::numbers::pi - 3.1, 1e-12);
   EXPECT_NEAR(path.samples()(2, 2), 3.1, 1e-12);
@@ -139,9 +143,10 @@ TEST(Scenario, SamplesAreKeptAsGivenWithAnglesUnwrapped) {
 TEST(Scenario, SamplesLengthDefaultsToThePolylineLength) {
   const Scenario s = parseScenario(R"(
 robot: {model: unicycle}
-path: {samples: [[0, 0, 0], [3, 4, 0], [3, 5, 0]]}
+path: {samples: [[0, 0, 0.9272952180016122], [0.03, 0.04, 0.9272952180016122],
+                 [0.06, 0.08, 0.9272952180016122]]}
 )");
-  EXPECT_DOUBLE_EQ(s.initial_path.length(), 6.0);
+  EXPECT_DOUBLE_EQ(s.initial_path.length(), 0.1);
   EXPECT_EQ(s.initial_path.cells(), 2);
 }
 
@@ -432,7 +437,7 @@ TEST(Scenario, MissingFileIsAScenarioError) {
     loadScenario(file);
     FAIL() << "no error";
   } catch (const ScenarioError& e) {
-    EXPECT_EQ(std::string(e.what()), file + ": cannot read file");
+    EXPECT_EQ(std::string(e.what()), file + ": cannot read file (No such file or directory)");
   }
   EXPECT_THROW(loadScenario(kData.string()), ScenarioError);  // a directory
 }
@@ -554,7 +559,7 @@ deformation: {clearance: 0.08}
   EXPECT_DOUBLE_EQ(u.planner.step, 0.04);
 }
 
-TEST(Scenario, GoalWithSegmentsIsInformative) {
+TEST(Scenario, GoalWithAPathMustBeWhereThePathEnds) {
   const Scenario s = parseScenario(R"(
 robot: {model: unicycle}
 path: {start: [0, 0, 0], goal: [4, 0, 0], segments: [{inputs: [1, 0], length: 4}]}
@@ -564,7 +569,7 @@ path: {start: [0, 0, 0], goal: [4, 0, 0], segments: [{inputs: [1, 0], length: 4}
   ASSERT_TRUE(s.goal);
   const Scenario t = parseScenario(R"(
 robot: {model: unicycle}
-path: {goal: [1, 0, 0], samples: [[0, 0, 0], [1, 0, 0]]}
+path: {goal: [0.1, 0, 6.283185307179586], samples: [[0, 0, 0], [0.1, 0, 0]]}
 )");
   EXPECT_FALSE(t.needsPlanning());
   EXPECT_FALSE(t.start);
@@ -768,9 +773,11 @@ TEST(Scenario, NamesTheFieldOfEveryNewError) {
        "simulation.safety_distance: must be non-negative"},
       {uni + p3 + "simulation: {max_tracking_error: .nan}\n",
        "simulation.max_tracking_error: "},
-      {uni + p3 + "simulation: {dt: 2, timeout: 1}\n",
+      {uni + p3 + "simulation: {dt: 0.5, timeout: 0.1}\n",
        "simulation.dt: must not exceed simulation.timeout"},
-      {uni + p3 + "simulation: {dt: 1e-6, timeout: 100}\n", "simulation.dt: too many steps"},
+      {uni + p3 + "simulation: {dt: 2, timeout: 10}\n",
+       "simulation.dt: must be in [1e-4, 1] s (got 2)"},
+      {uni + p3 + "simulation: {dt: 1e-4, timeout: 1000}\n", "simulation.dt: too many steps"},
       {uni + p3 + "simulation: {rate: 1}\n", "simulation.rate: unknown key"},
       {uni + p3 + "simulation: 1\n", "simulation: expected a mapping"},
       // reactive
@@ -814,6 +821,321 @@ TEST(Scenario, MissingMapFileIsAScenarioErrorNamingTheKey) {
     EXPECT_EQ(message.rfind("map: ", 0), 0u) << message;
     EXPECT_NE(message.find("no_such_map.yaml"), std::string::npos) << message;
   }
+}
+
+
+// --- issue 20: every number has a range, the path's cells are small, samples drivable, a goal
+// where the path ends, polygons' repeated vertices, UTF-8, non-regular files ---------------
+
+/// Expects parsing to fail with a message that starts with `expect`.
+void expectError(const std::string& text, const std::string& expect) {
+  const std::string message = errorOf(text);
+  EXPECT_EQ(message.rfind(expect, 0), 0u) << "text:\n"
+                                          << text << "message: \"" << message
+                                          << "\"\nexpected to start with: \"" << expect << "\"";
+  EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+}
+
+const std::string kUni = "robot: {model: unicycle}\n";
+const std::string kLine =
+    "path: {start: [0, 0, 0], segments: [{inputs: [1, 0], length: 2}]}\n";
+
+TEST(ScenarioRanges, EveryNumberHasARangeNamedWithTheField) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      // path
+      {kUni + "path: {start: [1e300, 0, 0], segments: [{inputs: [1, 0], length: 2}]}\n",
+       "path.start[0]: must be in [-1e6, 1e6] m (got 1e+300)"},
+      {kUni + "path: {start: [0, 0, 1e10], segments: [{inputs: [1, 0], length: 2}]}\n",
+       "path.start[2]: must be in [-1000, 1000] rad (got 1e+10)"},
+      {kUni + "path: {start: [0, 0, 0], goal: [0, 2e6, 0]}\n", "path.goal[1]: must be in [-1e6, 1e6] m"},
+      {kUni + "path: {samples: [[0, 0, 0], [0.1, 0, 1e4]]}\n", "path.samples[1][2]: must be in [-1000, 1000] rad"},
+      {kUni + "path: {start: [0, 0, 0], segments: [{inputs: [1e6, 0], length: 1e-6}]}\n",
+       "path.segments[0].inputs[0]: must be in [-1000, 1000] (got 1e+06)"},
+      {kUni + "path: {start: [0, 0, 0], segments: [{inputs: [1, 0], length: 2}], step: 2000}\n",
+       "path.step: must be at most 1000 (got 2000)"},
+      {kUni + "path: {samples: [[0, 0, 0], [0.1, 0, 0]], length: 1e10}\n",
+       "path.length: must be at most 1e9 (got 1e10)"},
+      // robot
+      {"robot: {model: trailer, l_r: 1e6}\npath: {start: [0, 0, 0, 0], goal: [1, 0, 0, 0]}\n",
+       "robot.l_r: must be in [0.001, 100] m (got 1e6)"},
+      {"robot: {model: car, wheelbase: 1e-9}\npath: {start: [0, 0, 0, 0], goal: [1, 0, 0, 0]}\n",
+       "robot.wheelbase: must be in [0.001, 100] m (got 1e-9)"},
+      {"robot: {model: car, max_steering: 1e-300}\npath: {start: [0, 0, 0, 0], goal: [1, 0, 0, 0]}\n",
+       "robot.max_steering: must be at least 0.001 rad (got 1e-300)"},
+      {"robot: {model: trailer, max_hitch_angle: 1e-9}\npath: {start: [0, 0, 0, 0], goal: [1, 0, 0, 0]}\n",
+       "robot.max_hitch_angle: must be at least 0.001 rad"},
+      {"robot: {model: unicycle, bodies: [{polygon: [[0, 0], [1000, 0], [0, 1]]}]}\n" + kLine,
+       "robot.bodies[0].polygon[1][0]: must be in [-100, 100] m (got 1000)"},
+      // obstacles, world
+      {kUni + kLine + "obstacles: {points: [[1e300, 0]]}\n",
+       "obstacles.points[0][0]: must be in [-1e6, 1e6] m"},
+      {kUni + kLine + "obstacles: {polygons: [[[0, 5], [1, 5], [1, 1e7]]]}\n",
+       "obstacles.polygons[0][2][1]: must be in [-1e6, 1e6] m"},
+      {kUni + kLine + "obstacles: {spacing: 1e4}\n", "obstacles.spacing: must be in [1e-6, 1000] m"},
+      {kUni + kLine + "world: {obstacles: [[[0, 5], [-1e9, 5], [1, 6]]]}\n",
+       "world.obstacles[0][1][0]: must be in [-1e6, 1e6] m"},
+      // sensor, localisation
+      {kUni + kLine + "sensor: {pose: [1000, 0, 0]}\n", "sensor.pose[0]: must be in [-100, 100] m"},
+      {kUni + kLine + "sensor: {pose: [0, 0, 1e9]}\n", "sensor.pose[2]: must be in [-1000, 1000] rad"},
+      {kUni + kLine + "sensor: {range: 1e9}\n", "sensor.range: must be in [0.001, 1000] m"},
+      {kUni + kLine + "sensor: {noise: 100}\n", "sensor.noise: must be in [0, 10] m"},
+      {kUni + kLine + "sensor: {rate: 1e6}\n", "sensor.rate: must be in [0.001, 1000] Hz"},
+      {kUni + kLine + "localization_error: [1000, 0, 0]\n",
+       "localization_error[0]: must be in [-100, 100] m"},
+      {kUni + kLine + "localization_drift: [0, 0, 5]\n",
+       "localization_drift[2]: must be in [-1, 1] rad/m"},
+      // simulation
+      {kUni + kLine + "simulation: {dt: 5, timeout: 100}\n",
+       "simulation.dt: must be in [1e-4, 1] s (got 5)"},
+      {kUni + kLine + "simulation: {timeout: 1e7}\n", "simulation.timeout: must be in [1e-4, 1e6] s"},
+      {kUni + kLine + "simulation: {speed: 1e9}\n", "simulation.speed: must be in [0.001, 100] m/s"},
+      {kUni + kLine + "simulation: {goal_tolerance: 1e9}\n",
+       "simulation.goal_tolerance: must be in [1e-4, 100] m"},
+      {kUni + kLine + "simulation: {blocked_timeout: 1e9}\n",
+       "simulation.blocked_timeout: must be in [1e-4, 1e6] s"},
+      {kUni + kLine + "simulation: {stop_margin: 1e9}\n", "simulation.stop_margin: must be in [0, 10000]"},
+      {kUni + kLine + "simulation: {slow_down: 1e9}\n", "simulation.slow_down: must be in [1e-4, 10000]"},
+      {kUni + kLine + "simulation: {safety_distance: 100}\n",
+       "simulation.safety_distance: must be in [0, 10] m"},
+      {kUni + kLine + "simulation: {max_tracking_error: 1e9}\n",
+       "simulation.max_tracking_error: must be in [0, 1000] m"},
+      {kUni + kLine + "simulation: {max_wall_time: 1e9}\n",
+       "simulation.max_wall_time: must be in [1e-6, 1e6] s"},
+      {kUni + kLine + "simulation: {max_wall_time: 0}\n",
+       "simulation.max_wall_time: must be positive (got 0)"},
+      // reactive, follower
+      {kUni + kLine + "reactive: {half_width: 1e9}\n", "reactive.half_width: must be in [0.001, 10000]"},
+      {kUni + kLine + "reactive: {stop_distance: 1e9}\n", "reactive.stop_distance: must be in [0, 10000]"},
+      {kUni + kLine + "reactive: {min_length: 1e9}\n", "reactive.min_length: must be in [0.001, 10000]"},
+      {kUni + kLine + "reactive: {memory: 1e9}\n", "reactive.memory: must be in [0, 1e6] s"},
+      {kUni + kLine + "reactive: {point_spacing: 1e-9}\n",
+       "reactive.point_spacing: must be in [0.001, 10] m"},
+      {kUni + kLine + "follower: {horizon: 1e9}\n", "follower.horizon: must be in [0.001, 1000] s"},
+      {kUni + kLine + "follower: {lqr_step: 1e-9}\n", "follower.lqr_step: must be in [1e-4, 1000] s"},
+      {kUni + kLine + "follower: {horizon: 1000, lqr_step: 0.001}\n",
+       "follower.lqr_step: too many steps (horizon/lqr_step = 1e+06"},
+      {kUni + kLine + "follower: {position_weight: 1e9}\n",
+       "follower.position_weight: must be in [1e-6, 1e6]"},
+      {kUni + kLine + "follower: {angle_weight: 1e-9}\n", "follower.angle_weight: must be in [1e-6, 1e6]"},
+      {kUni + kLine + "follower: {input_weight: 1e9}\n", "follower.input_weight: must be in [1e-6, 1e6]"},
+      {kUni + kLine + "follower: {turn_rate: 1e9}\n", "follower.turn_rate: must be in [0.001, 1000] rad/s"},
+      {kUni + kLine + "follower: {max_rate: 1e9}\n", "follower.max_rate: must be in [0.001, 1000] rad/s"},
+      {kUni + kLine + "follower: {max_speed_factor: 1e9}\n",
+       "follower.max_speed_factor: must be in [1, 1000]"},
+      // planner, deformation
+      {kUni + "path: {start: [0, 0, 0], goal: [1, 0, 0], planner: {clearance: 100}}\n",
+       "path.planner.clearance: must be in [0, 10] m"},
+      {kUni + "path: {start: [0, 0, 0], goal: [1, 0, 0], planner: {step: 2000}}\n",
+       "path.planner.step: must be at most 1000"},
+      {kUni + "deformation: {admissibility_tolerance: 5}\n" + kLine,
+       "deformation.admissibility_tolerance: must be in"},
+      {kUni + "deformation: {admissibility_tolerance: -1}\n" + kLine,
+       "deformation.admissibility_tolerance: must be in"},
+      {kUni + "deformation: {time_budget: 1e9}\n" + kLine,
+       "deformation.time_budget: must be in [1e-6, 1e6] s"},
+      {kUni + "deformation: {stall_iterations: 1e7}\n" + kLine,
+       "deformation.stall_iterations: at most 1000000"},
+  };
+  for (const auto& [text, expect] : cases) expectError(text, expect);
+  // The bounds themselves are accepted.
+  EXPECT_EQ(errorOf(kUni + kLine +
+                    "simulation: {dt: 1, timeout: 1e6, speed: 100, max_wall_time: 1e6}\n"
+                    "sensor: {range: 1000, noise: 10, rate: 1000, pose: [100, -100, 1000]}\n"
+                    "reactive: {memory: 1e6, point_spacing: 0.001}\n"
+                    "localization_error: [-100, 100, 3.14159]\n"),
+            "");
+  EXPECT_EQ(errorOf(kUni + "deformation: {admissibility_tolerance: 0.5}\n" + kLine), "");
+}
+
+TEST(ScenarioRanges, AdmissibilityToleranceAndWallTimeAreRead) {
+  const Scenario s = parseScenario(kUni + "deformation: {admissibility_tolerance: 0.002}\n" +
+                                   kLine + "simulation: {max_wall_time: 30}\n");
+  EXPECT_DOUBLE_EQ(s.settings.admissibility_tolerance, 0.002);
+  EXPECT_DOUBLE_EQ(s.simulation.max_wall_time, 30.0);
+  const Scenario unlimited = parseScenario(kUni + kLine + "simulation: {max_wall_time: null}\n");
+  EXPECT_TRUE(std::isinf(unlimited.simulation.max_wall_time));
+  const Scenario defaults = parseScenario(kUni + kLine);
+  EXPECT_DOUBLE_EQ(defaults.settings.admissibility_tolerance, DeformationSettings{}.admissibility_tolerance);
+  EXPECT_DOUBLE_EQ(defaults.simulation.max_wall_time, sim::SimulationSettings{}.max_wall_time);
+}
+
+TEST(ScenarioCells, AMotionPerCellFarLargerThanTheRobotIsRefused) {
+  // The README tutorial's box with path.step 2: each cell jumps 2 m (the body is 0.6 m wide).
+  expectError(kUni + "path: {start: [0, 0, 0], segments: [{inputs: [1, 0], length: 8}], step: 2}\n",
+              "path.step: too coarse: a body moves up to 2 m in one cell of the path (step 2; "
+              "at most 0.15 m, a quarter of the narrowest body's width 0.6 m); use a step of "
+              "at most 0.15");
+  // Fast inputs over a tiny length: the step is not the problem, the inputs are.
+  expectError(kUni + "path: {start: [0, 0, 0], segments: [{inputs: [1, 0], length: 1}, "
+                     "{inputs: [1000, 0], length: 0.001}]}\n",
+              "path.segments[1].inputs: too fast for the step: a body moves up to 1.0375 m");
+  // Turning on the spot moves the corners: 0.4 rad per cell at 0.5 m is 0.2 m.
+  expectError(kUni + "path: {start: [0, 0, 0], segments: [{inputs: [0, 10], length: 0.3}]}\n",
+              "path.segments[0].inputs: too fast for the step");
+  // Two rows of samples 1 m apart.
+  expectError(kUni + "path: {samples: [[0, 0, 0], [1, 0, 0]]}\n",
+              "path.samples[1]: too far from the previous sample: a body moves up to 1 m");
+  // The car is narrower (0.31 m): 0.1 m per cell is too much, the default 0.04 is fine.
+  const std::string car = "robot: {model: car}\n";
+  expectError(car + "path: {start: [0, 0, 0, 0], segments: [{inputs: [1, 0], length: 2}], "
+                    "step: 0.1}\n",
+              "path.step: too coarse: a body moves up to 0.1 m");
+  EXPECT_EQ(errorOf(car + "path: {start: [0, 0, 0, 0], segments: [{inputs: [1, 0], length: 2}]}\n"),
+            "");
+  // A planned path: its step is the motion per cell.
+  expectError(kUni + "path: {start: [0, 0, 0], goal: [5, 0, 0], planner: {step: 0.5}}\n",
+              "path.planner.step: too coarse for a planned path of this robot (got 0.5; at most "
+              "0.15 m");
+  expectError(kUni + "path: {start: [0, 0, 0], goal: [5, 0, 0], step: 0.5}\n",
+              "path.step: too coarse for a planned path of this robot");
+  // Just below the bound is accepted, just above refused.
+  EXPECT_EQ(errorOf(kUni + "path: {start: [0, 0, 0], segments: [{inputs: [1, 0], length: 3}], "
+                           "step: 0.149}\n"),
+            "");
+  EXPECT_NE(errorOf(kUni + "path: {start: [0, 0, 0], segments: [{inputs: [1, 0], length: 3}], "
+                           "step: 0.1501}\n"),
+            "");
+}
+
+TEST(ScenarioCells, MotionBoundIsMeasuredOnEveryBodyIncludingTheTrailer) {
+  // The trailer's own body is the narrowest (0.7 m): a quarter is 0.175, but the robot's box
+  // (0.6 m) sets 0.15; a thin custom trailer body of 0.2 m sets 0.05.
+  const std::string trailer =
+      "robot: {model: trailer, bodies: [{frame: robot, polygon: [[-0.4, -0.3], [0.4, -0.3], "
+      "[0.4, 0.3], [-0.4, 0.3]]}, {frame: trailer, polygon: [[-1.3, -0.1], [-0.2, -0.1], "
+      "[-0.2, 0.1], [-1.3, 0.1]]}]}\n";
+  expectError(trailer + "path: {start: [0, 0, 0, 0], segments: [{inputs: [1, 0], length: 2}], "
+                        "step: 0.06}\n",
+              "path.step: too coarse: a body moves up to 0.0588235 m in one cell of the path "
+              "(step 0.0588235; at most 0.05 m, a quarter of the narrowest body's width 0.2 m)");
+}
+
+TEST(ScenarioSamples, SamplesThatSlideSidewaysAreRefused) {
+  // A unicycle moving along its own y axis: |u_perp| = 1 on every cell.
+  expectError(kUni + "path: {samples: [[0, 0, 0], [0, 0.05, 0], [0, 0.1, 0]]}\n",
+              "path.samples: not admissible: |u_perp| = 1 between samples 0 and 1");
+  // With the tolerance raised to its maximum, 1 is accepted.
+  EXPECT_EQ(errorOf(kUni + "deformation: {admissibility_tolerance: 1}\n" +
+                    "path: {samples: [[0, 0, 0], [0, 0.05, 0], [0, 0.1, 0]]}\n"),
+            "");
+  // Forward along the heading is admissible, whatever the heading.
+  EXPECT_EQ(errorOf(kUni + "path: {samples: [[0, 0, 0.5], [0.087758, 0.047943, 0.5], "
+                           "[0.175517, 0.095885, 0.5]]}\n"),
+            "");
+}
+
+TEST(ScenarioGoal, AGoalThatTheGivenPathDoesNotReachIsRefused) {
+  expectError(kUni + "path: {start: [0, 0, 0], goal: [19, 0, 0], "
+                     "segments: [{inputs: [1, 0], length: 4}]}\n",
+              "path.goal: not where path.segments end: they end at [4, 0, 0], 15 m and 0 rad "
+              "from the goal");
+  expectError(kUni + "path: {start: [0, 0, 0], goal: [4, 0, 1.5], "
+                     "segments: [{inputs: [1, 0], length: 4}]}\n",
+              "path.goal: not where path.segments end");
+  expectError(kUni + "path: {goal: [1, 0, 0], samples: [[0, 0, 0], [0.1, 0, 0]]}\n",
+              "path.goal: not where path.samples end");
+  // Within the tolerance (0.01 m, 0.01 rad; theta modulo 2 pi) it is accepted.
+  EXPECT_EQ(errorOf(kUni + "path: {start: [0, 0, 0], goal: [4.005, 0.005, -6.28], "
+                           "segments: [{inputs: [1, 0], length: 4}]}\n"),
+            "");
+  // The trailer's hitch angle at arrival is not imposed, as in planning.
+  EXPECT_EQ(errorOf("robot: {model: trailer}\npath: {start: [0, 0, 0, 0], goal: [4, 0, 0, 0.5], "
+                    "segments: [{inputs: [1, 0], length: 4}]}\n"),
+            "");
+}
+
+TEST(ScenarioPolygons, ARepeatedVertexIsNamedAndAClosingOneDropped) {
+  // The first vertex repeated at the end (GIS style) is dropped, everywhere.
+  const Scenario s = parseScenario(kUni + kLine +
+                                   "obstacles: {polygons: [[[0, 2], [1, 2], [1, 3], [0, 2]]]}\n"
+                                   "world: {obstacles: [[[0, 5], [1, 5], [1, 6], [0, 6], [0, 5]]]}\n");
+  ASSERT_EQ(s.polygons.size(), 1u);
+  EXPECT_EQ(s.polygons[0].size(), 3u);
+  ASSERT_EQ(s.world_obstacles.size(), 1u);
+  EXPECT_EQ(s.world_obstacles[0].size(), 4u);
+  const Scenario body = parseScenario(
+      "robot: {model: unicycle, bodies: [{polygon: [[-0.4, -0.3], [0.4, -0.3], [0.4, 0.3], "
+      "[-0.4, 0.3], [-0.4, -0.3]]}]}\n" +
+      kLine);
+  EXPECT_EQ(body.bodies[0].polygon.size(), 4u);
+  // Any other repeat is named as such, not as crossing edges.
+  expectError(kUni + kLine + "obstacles: {polygons: [[[0, 2], [1, 2], [1, 2], [1, 3]]]}\n",
+              "obstacles.polygons[0]: vertex 2 repeats vertex 1");
+  expectError(kUni + kLine + "world: {obstacles: [[[0, 5], [1, 5], [0, 5], [1, 6], [0, 6]]]}\n",
+              "world.obstacles[0]: vertex 2 repeats vertex 0");
+  // A closing repeat of a two-vertex "polygon" leaves too few vertices.
+  expectError(kUni + kLine + "obstacles: {polygons: [[[0, 2], [1, 2], [0, 2]]]}\n",
+              "obstacles.polygons[0]: needs at least 3 vertices (got 2)");
+}
+
+TEST(ScenarioText, Utf8IsValidatedStrictly) {
+  EXPECT_TRUE(isValidUtf8("plain"));
+  EXPECT_TRUE(isValidUtf8("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\xa4\x96"));  // é € 🤖
+  std::size_t at = 99;
+  EXPECT_FALSE(isValidUtf8("caf\xe9", &at));  // Latin-1
+  EXPECT_EQ(at, 3u);
+  EXPECT_FALSE(isValidUtf8("\xc0\xaf"));          // overlong '/'
+  EXPECT_FALSE(isValidUtf8("\xe0\x80\xaf"));      // overlong
+  EXPECT_FALSE(isValidUtf8("\xed\xa0\x80"));      // a surrogate
+  EXPECT_FALSE(isValidUtf8("\xf4\x90\x80\x80"));  // above U+10FFFF
+  EXPECT_FALSE(isValidUtf8("\xe2\x82"));          // truncated
+  EXPECT_FALSE(isValidUtf8("\x80"));              // a lone continuation byte
+}
+
+TEST(ScenarioText, InvalidUtf8AnywhereIsRefusedWithItsPlace) {
+  expectError("name: \"caf\xe9\"\n" + kUni + kLine, "scenario: not valid UTF-8 at line 1, column 11");
+  expectError(kUni + kLine + "# a comment in Latin-1: \xe9t\xe9\n",
+              "scenario: not valid UTF-8 at line 3, column 25");
+  EXPECT_EQ(parseScenario("name: \"caf\xc3\xa9\"\n" + kUni + kLine).name, "caf\xc3\xa9");
+}
+
+fs::path scratchDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("pathdeform_test_scenario_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST(ScenarioText, ALatin1FileNameIsRefused) {
+  const fs::path dir = scratchDir("latin1");
+  const fs::path file = dir / "caf\xe9.yaml";  // the stem would become the scenario's name
+  {
+    std::ofstream out(file);
+    out << kUni << kLine;
+  }
+  try {
+    loadScenario(file.string());
+    FAIL() << "no error";
+  } catch (const ScenarioError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("caf?.yaml: the file name is not valid UTF-8 (byte"), std::string::npos)
+        << message;
+    EXPECT_TRUE(isValidUtf8(message)) << message;
+  }
+  expectError(kUni + kLine, "");  // sanity: the text itself is fine
+  EXPECT_THROW(parseScenario(kUni + kLine, (dir / "caf\xe9.yaml").string()), ScenarioError);
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioFiles, AFifoADirectoryOrADeviceIsRefusedAtOnce) {
+  const fs::path dir = scratchDir("fifo");
+  const fs::path fifo = dir / "scenario.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // Without a writer a blocking open would never return: the test would hang here.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {fifo.string(), "cannot read file (a FIFO; a scenario is a regular file)"},
+      {dir.string(), "cannot read file (a directory; a scenario is a regular file)"},
+      {"/dev/null", "cannot read file (a character device; a scenario is a regular file)"},
+  };
+  for (const auto& [file, reason] : cases) {
+    try {
+      loadScenario(file);
+      ADD_FAILURE() << file << " was read";
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(std::string(e.what()), file + ": " + reason);
+    }
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace

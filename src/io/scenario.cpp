@@ -3,6 +3,9 @@
 
 #include "pathdeform/io/scenario.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
@@ -10,7 +13,10 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cerrno>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -43,6 +49,21 @@ constexpr double kMaxSimulationSteps = 1'000'000;  // timeout / dt: the trace ke
 // integer count of nanoseconds).
 constexpr double kMinPlannedStep = 1e-3;       // [m]
 constexpr double kMaxPlannerTimeLimit = 3600;  // [s]
+
+// Ranges of the geometry (docs/scenario.md): far beyond any robot or building, well inside
+// what the arithmetic survives (a footprint at 1e6 m still has millimetre resolution).
+constexpr double kMaxWorldCoordinate = 1e6;  // [m] start, goal, samples, obstacles, world
+constexpr double kMaxAngle = 1e3;            // [rad] angle (and steering) coordinates
+constexpr double kMaxBodyCoordinate = 100;   // [m] body vertices, the laser's mount
+constexpr double kMaxInput = 1e3;            // |u_i| of a segment
+constexpr double kMaxLength = 1e9;           // [units of s] path.length (10^6 cells of 1e3)
+// A path's cell may move no point of a body farther than this fraction of the narrowest
+// body's width: consecutive footprints then overlap by three quarters of that width, and a
+// point swept over between two samples lies within an eighth of it of one of them.
+constexpr double kCellMotionFraction = 0.25;
+// A goal given with a path must be where the path ends, to this [m, rad].
+constexpr double kGoalTolerance = 0.01;
+constexpr double kMaxStep = 1e3;  // [units of s] path.step, path.planner.step
 
 [[noreturn]] void fail(const std::string& field, const std::string& reason) {
   throw ScenarioError(field + ": " + reason);
@@ -184,6 +205,68 @@ double toNonNegative(const YAML::Node& node, const std::string& field) {
   return value;
 }
 
+/// A bound as written in messages and docs: 1e-4, 0.5, 1e6.
+std::string boundText(double value) {
+  char buffer[32];
+  if (value != 0.0 && (std::abs(value) < 1e-3 || std::abs(value) >= 1e5)) {
+    std::snprintf(buffer, sizeof buffer, "%.5e", value);
+    std::string text = buffer;  // 1.00000e-04 -> 1e-4, 1.00000e+06 -> 1e6
+    const auto e = text.find('e');
+    std::string mantissa = text.substr(0, e), exponent = text.substr(e + 1);
+    mantissa.erase(mantissa.find_last_not_of('0') + 1);
+    if (mantissa.back() == '.') mantissa.pop_back();
+    const bool negative = exponent.front() == '-';
+    exponent.erase(0, 1);
+    exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
+    return mantissa + "e" + (negative ? "-" : "") + exponent;
+  }
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
+/// A setting's range [lo, hi] (closed), with its unit for messages ("s", "m", "" for none).
+/// Every numeric setting has one: it keeps the arithmetic that uses it finite.
+struct Range {
+  double lo, hi;
+  const char* unit;
+};
+
+constexpr Range kPlannerClearance{0, 10, "m"};  // path.planner.clearance
+constexpr Range kWallTime{1e-6, 1e6, "s"};       // wall-clock budgets
+
+[[noreturn]] void failRange(const std::string& field, const Range& range, const std::string& got) {
+  fail(field, "must be in [" + boundText(range.lo) + ", " + boundText(range.hi) + "]" +
+                  (*range.unit ? std::string(" ") + range.unit : std::string()) + " (got " +
+                  got + ")");
+}
+
+double checkRange(double value, const YAML::Node& node, const std::string& field,
+                  const Range& range) {
+  if (!(value >= range.lo && value <= range.hi)) failRange(field, range, node.Scalar());
+  return value;
+}
+
+/// A positive number within range ("must be positive" for a value <= 0).
+double toPositiveIn(const YAML::Node& node, const std::string& field, const Range& range) {
+  return checkRange(toPositive(node, field), node, field, range);
+}
+
+/// A positive number at most hi ("must be positive" for a value <= 0): for the settings
+/// whose lower bound is another guard's (a step: the sample count; a planned step: its floor).
+double toPositiveAtMost(const YAML::Node& node, const std::string& field, double hi,
+                        const char* unit) {
+  const double value = toPositive(node, field);
+  if (!(value <= hi))
+    fail(field, "must be at most " + boundText(hi) + (*unit ? std::string(" ") + unit : "") +
+                    " (got " + node.Scalar() + ")");
+  return value;
+}
+
+/// A non-negative number within range ("must be non-negative" for a value < 0).
+double toNonNegativeIn(const YAML::Node& node, const std::string& field, const Range& range) {
+  return checkRange(toNonNegative(node, field), node, field, range);
+}
+
 /// An integer in [lo, hi].
 int toIntIn(const YAML::Node& node, const std::string& field, int lo, int hi) {
   const int value = toInt(node, field);
@@ -193,12 +276,17 @@ int toIntIn(const YAML::Node& node, const std::string& field, int lo, int hi) {
   return value;
 }
 
-/// A number in the open interval (0, upper).
+/// An angle bound in the open interval (0, upper), and at least 1e-3 rad: below that the
+/// turning radius it implies (wheelbase / tan) is no longer a number a planner can use.
 double toOpenInterval(const YAML::Node& node, const std::string& field, double upper,
                       const std::string& upper_text) {
+  constexpr double kMinAngleBound = 1e-3;  // [rad]
   const double value = toNumber(node, field);
   if (!(value > 0.0 && value < upper))
     fail(field, "must be in (0, " + upper_text + ") (got " + node.Scalar() + ")");
+  if (value < kMinAngleBound)
+    fail(field, "must be at least " + boundText(kMinAngleBound) + " rad (got " + node.Scalar() +
+                    ")");
   return value;
 }
 
@@ -236,9 +324,27 @@ Vec toVec(const YAML::Node& node, const std::string& field, int count, const std
   return Eigen::Map<const Vec>(values.data(), count);
 }
 
-Vec2 toPoint(const YAML::Node& node, const std::string& field) {
+/// A point [x, y] with |x|, |y| <= limit [m].
+Vec2 toPoint(const YAML::Node& node, const std::string& field, double limit) {
   const auto xy = toNumbers(node, field, 2, " [x, y]");
+  const Range range{-limit, limit, "m"};
+  for (std::size_t i = 0; i < 2; ++i)
+    if (!(std::abs(xy[i]) <= limit)) failRange(index(field, i), range, formatNumber(xy[i]));
   return {xy[0], xy[1]};
+}
+
+/// A configuration of n numbers: x, y within kMaxWorldCoordinate [m], the others (angles,
+/// steering) within kMaxAngle [rad].
+Vec toConfiguration(const YAML::Node& node, const std::string& field, int n,
+                    const std::string& note) {
+  Vec q = toVec(node, field, n, note);
+  for (int i = 0; i < n; ++i) {
+    const Range range = i < 2 ? Range{-kMaxWorldCoordinate, kMaxWorldCoordinate, "m"}
+                              : Range{-kMaxAngle, kMaxAngle, "rad"};
+    if (!(std::abs(q[i]) <= range.hi))
+      failRange(index(field, std::size_t(i)), range, formatNumber(q[i]));
+  }
+  return q;
 }
 
 template <class Fn>
@@ -251,14 +357,21 @@ void forEach(const YAML::Node& node, const std::string& field, Fn&& fn) {
   }
 }
 
-Polygon toPolygon(const YAML::Node& node, const std::string& field, std::size_t max_vertices) {
-  if (node.IsSequence() && node.size() > max_vertices)
+/// A polygon's vertices, |x|, |y| <= limit. A closing vertex (the first one repeated at the
+/// end, as GIS formats write it) is dropped.
+Polygon toPolygon(const YAML::Node& node, const std::string& field, std::size_t max_vertices,
+                  double limit) {
+  if (node.IsSequence() && node.size() > max_vertices + 1)
     fail(field, "too many vertices (got " + std::to_string(node.size()) + ", at most " +
                     std::to_string(max_vertices) + ")");
   Polygon polygon;
   forEach(node, field, [&](const YAML::Node& vertex, const std::string& vertex_field, std::size_t) {
-    polygon.push_back(toPoint(vertex, vertex_field));
+    polygon.push_back(toPoint(vertex, vertex_field, limit));
   });
+  if (polygon.size() > 1 && polygon.back() == polygon.front()) polygon.pop_back();
+  if (polygon.size() > max_vertices)
+    fail(field, "too many vertices (got " + std::to_string(polygon.size()) + ", at most " +
+                    std::to_string(max_vertices) + ")");
   if (polygon.size() < 3)
     fail(field, "needs at least 3 vertices (got " + std::to_string(polygon.size()) + ")");
   return polygon;
@@ -351,7 +464,7 @@ void checkSimple(const Polygon& polygon, const std::string& field) {
 
 /// A body polygon: convex, counter-clockwise after reversing a clockwise one.
 Polygon toBodyPolygon(const YAML::Node& node, const std::string& field) {
-  Polygon polygon = toPolygon(node, field, kMaxBodyVertices);
+  Polygon polygon = toPolygon(node, field, kMaxBodyVertices, kMaxBodyCoordinate);
   checkNoRepeatedVertex(polygon, field);
   checkNonzeroArea(polygon, field);
   if (signedArea(polygon) < 0) std::reverse(polygon.begin(), polygon.end());
@@ -388,6 +501,9 @@ std::string frameList(const KinematicModel& model) {
   return list;
 }
 
+/// l_r, l_t, wheelbase [m]: from a toy robot to a truck.
+constexpr Range kRobotLength{1e-3, 100, "m"};
+
 void readRobot(const YAML::Node& node, Scenario& scenario) {
   const std::string path = "robot";
   const Fields fields(
@@ -417,8 +533,8 @@ void readRobot(const YAML::Node& node, Scenario& scenario) {
     auto l_r = fields.get("l_r"), l_t = fields.get("l_t"),
          max_hitch = fields.get("max_hitch_angle");
     scenario.model = std::make_shared<Trailer>(
-        l_r ? toPositive(*l_r, fields.field("l_r")) : defaults.l_r(),
-        l_t ? toPositive(*l_t, fields.field("l_t")) : defaults.l_t(),
+        l_r ? toPositiveIn(*l_r, fields.field("l_r"), kRobotLength) : defaults.l_r(),
+        l_t ? toPositiveIn(*l_t, fields.field("l_t"), kRobotLength) : defaults.l_t(),
         max_hitch
             ? toOpenInterval(*max_hitch, fields.field("max_hitch_angle"), std::numbers::pi, "pi")
             : defaults.maxHitchAngle());
@@ -426,7 +542,8 @@ void readRobot(const YAML::Node& node, Scenario& scenario) {
     const Car defaults;
     auto wheelbase = fields.get("wheelbase"), max_steering = fields.get("max_steering");
     scenario.model = std::make_shared<Car>(
-        wheelbase ? toPositive(*wheelbase, fields.field("wheelbase")) : defaults.wheelbase(),
+        wheelbase ? toPositiveIn(*wheelbase, fields.field("wheelbase"), kRobotLength)
+                  : defaults.wheelbase(),
         max_steering ? toOpenInterval(*max_steering, fields.field("max_steering"),
                                       std::numbers::pi / 2, "pi/2")
                      : defaults.maxSteering());
@@ -461,6 +578,73 @@ void readRobot(const YAML::Node& node, Scenario& scenario) {
 
 // --- path ------------------------------------------------------------------------------------
 
+/// The width of a convex polygon: the smallest distance between two parallel lines that
+/// enclose it (the smallest, over its edges, of the farthest vertex from that edge's line) [m].
+double convexWidth(const Polygon& polygon) {
+  const std::size_t m = polygon.size();
+  double width = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < m; ++i) {
+    const Vec2 a = polygon[i], e = polygon[(i + 1) % m] - a;
+    const double length = e.norm();
+    if (!(length > 0.0)) continue;
+    double farthest = 0.0;
+    for (const Vec2& v : polygon) farthest = std::max(farthest, std::abs(cross(e, v - a)) / length);
+    width = std::min(width, farthest);
+  }
+  return width;
+}
+
+/// The motion per cell a path may have: kCellMotionFraction of the narrowest body's width.
+struct CellMotionBound {
+  double width = 0.0;  ///< the narrowest body's width [m]
+  double bound = 0.0;  ///< [m]
+  std::string why() const {
+    return "at most " + formatNumber(bound) + " m, a quarter of the narrowest body's width " +
+           formatNumber(width) + " m";
+  }
+};
+
+CellMotionBound cellMotionBound(const std::vector<Body>& bodies) {
+  CellMotionBound b;
+  b.width = std::numeric_limits<double>::infinity();
+  for (const Body& body : bodies) b.width = std::min(b.width, convexWidth(body.polygon));
+  b.bound = kCellMotionFraction * b.width;
+  return b;
+}
+
+/// An upper bound on how far any point of any body moves between samples j-1 and j (the
+/// chord): a point p of a body moves by (R_j - R_{j-1}) p + (t_j - t_{j-1}), at most the motion
+/// of the body's centre plus 2 |sin(dtheta / 2)| times its bounding radius. Returns the
+/// largest over the cells, and that cell's index (its end sample) in worst.
+double maxCellMotion(const KinematicModel& model, const std::vector<Body>& bodies, const Mat& q,
+                     Eigen::Index& worst) {
+  Mat3X J(3, model.n());
+  std::vector<Pose2> before(std::size_t(model.frameCount())), after(before.size());
+  auto poses = [&](Eigen::Index j, std::vector<Pose2>& out) {
+    for (int f = 0; f < model.frameCount(); ++f)
+      out[std::size_t(f)] = model.framePose(f, q.col(j), J);
+  };
+  double largest = 0.0;
+  worst = 0;
+  poses(0, before);
+  for (Eigen::Index j = 1; j < q.cols(); ++j) {
+    poses(j, after);
+    for (const Body& body : bodies) {
+      const Pose2 &x0 = before[std::size_t(body.frame)], &x1 = after[std::size_t(body.frame)];
+      const double turn = 2.0 * std::abs(std::sin(0.5 * (x1.heading - x0.heading)));
+      const double motion = (x1.apply(body.center) - x0.apply(body.center)).norm() +
+                            turn * body.radius;
+      if (!(motion <= largest)) {  // NaN too
+        largest = motion;
+        worst = j;
+        if (!std::isfinite(motion)) return motion;
+      }
+    }
+    std::swap(before, after);
+  }
+  return largest;
+}
+
 void readPlanner(const YAML::Node& node, const std::string& path, Scenario& scenario) {
   const Fields fields(node, path,
                       {"time_limit", "turning_radius", "reverse", "clearance", "step", "seed"});
@@ -475,14 +659,33 @@ void readPlanner(const YAML::Node& node, const std::string& path, Scenario& scen
     p.turning_radius = toPositive(*v, fields.field("turning_radius"));
   if (const auto v = fields.get("reverse")) p.reverse = toBool(*v, fields.field("reverse"));
   if (const auto v = fields.get("clearance"))
-    p.clearance = toNonNegative(*v, fields.field("clearance"));
-  if (const auto v = fields.get("step")) p.step = toPositive(*v, fields.field("step"));
+    p.clearance = toNonNegativeIn(*v, fields.field("clearance"), kPlannerClearance);
+  if (const auto v = fields.get("step"))
+    p.step = toPositiveAtMost(*v, fields.field("step"), kMaxStep, "");
   if (const auto v = fields.get("seed"))
     p.seed = static_cast<unsigned>(toIntIn(*v, fields.field("seed"), 0, kMaxSeed));
   if (p.step < kMinPlannedStep)
     fail(fields.has("step") ? fields.field("step") : "path.step",
          "at least " + formatNumber(kMinPlannedStep) + " for a planned path (got " +
              formatNumber(p.step) + ")");
+}
+
+/// The path's end against a goal given with it: x, y within kGoalTolerance [m] and theta
+/// within kGoalTolerance [rad] (modulo 2 pi). The other coordinates (the trailer's hitch
+/// angle, the car's steering angle at arrival) are not imposed, as in planning.
+void checkGoalReached(const KinematicModel& model, const Path& path, const Vec& goal,
+                      const std::string& field, const char* given) {
+  const Vec end = path.back();
+  const double position = (end.head<2>() - goal.head<2>()).norm();
+  const double heading = std::abs(std::remainder(end[2] - goal[2], 2.0 * std::numbers::pi));
+  if (position > kGoalTolerance || heading > kGoalTolerance) {
+    std::string at;
+    for (int i = 0; i < model.n(); ++i) at += (i ? ", " : "") + formatNumber(end[i]);
+    fail(field, std::string("not where ") + given + " end: they end at [" + at + "], " +
+                    formatNumber(position) + " m and " + formatNumber(heading) +
+                    " rad from the goal (at most " + formatNumber(kGoalTolerance) +
+                    " m and rad; the goal of a given path is only checked, plan plans to it)");
+  }
 }
 
 void readPath(const YAML::Node& node, Scenario& scenario) {
@@ -499,22 +702,47 @@ void readPath(const YAML::Node& node, Scenario& scenario) {
   if (!has_segments && !has_samples && !has_goal)
     fail(fields.field("segments"), "missing required key (or give path.samples or path.goal)");
 
-  double step = 0.04;
+  constexpr double kDefaultStep = 0.04;
+  double step = kDefaultStep;
   if (const auto step_node = fields.get("step"))
-    step = toPositive(*step_node, fields.field("step"));
+    step = toPositiveAtMost(*step_node, fields.field("step"), kMaxStep, "");
+  const CellMotionBound motion = cellMotionBound(scenario.bodies);
 
   // The planner's defaults follow the deformation's clearance and the path's step.
   scenario.planner.clearance = scenario.settings.clearance;
   scenario.planner.step = step;
-  if (has_goal) scenario.goal = toVec(fields.require("goal"), fields.field("goal"), n, n_note);
+  // The car's default turning radius is its own minimum, wheelbase / tan(max_steering).
+  scenario.planner.turning_radius = planning::defaultTurningRadius(model);
+  if (has_goal)
+    scenario.goal = toConfiguration(fields.require("goal"), fields.field("goal"), n, n_note);
   if (const auto planner = fields.get("planner")) {
     if (!has_goal) fail(fields.field("planner"), "only allowed with path.goal");
     readPlanner(*planner, fields.field("planner"), scenario);
   }
+  // The lower bounds of planning::turningRadiusLowerBound that need no world: 1 cm, and at
+  // most a full turn per planner.step (the world's own bound is checked by the planner).
+  if (has_goal && scenario.planner.turning_radius <
+                      planning::turningRadiusLowerBound(Eigen::Vector4d::Zero(), scenario.planner.step))
+    fail(fields.field("planner") + ".turning_radius",
+         "at least max(" + formatNumber(planning::kMinTurningRadius) +
+             " m, planner.step / 2 pi) = " +
+             formatNumber(planning::turningRadiusLowerBound(Eigen::Vector4d::Zero(),
+                                                            scenario.planner.step)) +
+             " m (got " + formatNumber(scenario.planner.turning_radius) +
+             "): below 1 cm only the motion checks multiply, and a path turning more than a "
+             "full turn per step is not followed by its samples");
   if (has_goal && !has_segments && !has_samples && scenario.planner.step < kMinPlannedStep)
     fail(fields.field("step"), "at least " + formatNumber(kMinPlannedStep) +
                                    " for a planned path (got " +
                                    formatNumber(scenario.planner.step) + ")");
+  // A planned path moves its reference point by about one step per cell.
+  if (has_goal && scenario.planner.step > motion.bound) {
+    const auto planner = fields.get("planner");
+    const bool own = planner && planner->IsMap() && static_cast<const YAML::Node&>(*planner)["step"];
+    fail(own ? fields.field("planner") + ".step" : fields.field("step"),
+         "too coarse for a planned path of this robot (got " +
+             formatNumber(scenario.planner.step) + "; " + motion.why() + ")");
+  }
   bool reversed = false;
   if (const auto reversed_node = fields.get("reversed")) {
     reversed = toBool(*reversed_node, fields.field("reversed"));
@@ -524,7 +752,7 @@ void readPath(const YAML::Node& node, Scenario& scenario) {
 
   if (!has_segments && !has_samples) {  // planned later: start and goal only
     if (fields.has("length")) fail(fields.field("length"), "only allowed with path.samples");
-    scenario.start = toVec(fields.require("start"), fields.field("start"), n, n_note);
+    scenario.start = toConfiguration(fields.require("start"), fields.field("start"), n, n_note);
     return;
   }
 
@@ -532,20 +760,26 @@ void readPath(const YAML::Node& node, Scenario& scenario) {
     if (fields.has("length"))
       fail(fields.field("length"),
            "only allowed with path.samples (segments give their own lengths)");
-    const Vec start = toVec(fields.require("start"), fields.field("start"), n, n_note);
+    const Vec start = toConfiguration(fields.require("start"), fields.field("start"), n, n_note);
     scenario.start = start;
     std::vector<InputSegment> segments;
+    std::vector<double> ends;  // s at the end of each segment
     double total_length = 0.0;
     const std::string segments_field = fields.field("segments");
     forEach(fields.require("segments"), segments_field,
             [&](const YAML::Node& segment, const std::string& segment_field, std::size_t) {
               const Fields segment_fields(segment, segment_field, {"inputs", "length"});
               InputSegment s;
-              s.inputs = toVec(segment_fields.require("inputs"), segment_fields.field("inputs"), k,
-                               n_note);
-              s.length =
-                  toPositive(segment_fields.require("length"), segment_fields.field("length"));
+              const std::string inputs_field = segment_fields.field("inputs");
+              s.inputs = toVec(segment_fields.require("inputs"), inputs_field, k, n_note);
+              for (int i = 0; i < k; ++i)
+                if (!(std::abs(s.inputs[i]) <= kMaxInput))
+                  failRange(index(inputs_field, std::size_t(i)), {-kMaxInput, kMaxInput, ""},
+                            formatNumber(s.inputs[i]));
+              // Its upper bound is the sample count's: S / step <= 10^6, step <= kMaxStep.
+              s.length = toPositive(segment_fields.require("length"), segment_fields.field("length"));
               total_length += s.length;
+              ends.push_back(total_length);
               segments.push_back(std::move(s));
             });
     if (segments.empty()) fail(segments_field, "needs at least one segment");
@@ -571,6 +805,34 @@ void readPath(const YAML::Node& node, Scenario& scenario) {
                    " turns by " + formatNumber(std::abs(q(a, j) - q(a, j - 1))) +
                    " rad in one step (less than pi needed; got step " +
                    formatNumber(scenario.initial_path.step()) + ")");
+    // The motion per cell: a step far larger than the bodies would let the path jump over
+    // what lies between its samples.
+    Eigen::Index worst = 0;
+    const double h = scenario.initial_path.step();
+    const double moved = maxCellMotion(model, scenario.bodies, q, worst);
+    if (!(moved <= motion.bound)) {
+      // The cell's fastest segment is the one to blame.
+      const double s0 = static_cast<double>(worst - 1) * h, s1 = static_cast<double>(worst) * h;
+      std::size_t i = 0;
+      double fastest = -1.0;
+      for (std::size_t j = 0; j < segments.size(); ++j) {
+        const double begin = j == 0 ? 0.0 : ends[j - 1];
+        if (begin > s1 || ends[j] < s0) continue;
+        const double speed = segments[j].inputs.cwiseAbs().maxCoeff();
+        if (speed > fastest) fastest = speed, i = j;
+      }
+      const double per_s = moved / h;  // [m per unit of s]
+      const std::string what = "a body moves up to " + formatNumber(moved) +
+                               " m in one cell of the path (step " + formatNumber(h) + "; " +
+                               motion.why() + ")";
+      if (per_s * std::min(h, kDefaultStep) <= motion.bound)
+        fail(fields.field("step"), "too coarse: " + what + "; use a step of at most " +
+                                       formatNumber(motion.bound / per_s));
+      fail(index(segments_field, i) + ".inputs",
+           "too fast for the step: " + what + "; lower these inputs or path.step");
+    }
+    if (scenario.goal) checkGoalReached(model, scenario.initial_path, *scenario.goal,
+                                        fields.field("goal"), "path.segments");
     // A reversing manoeuvre: integrated forward from `start` (integrating a trailer backward
     // is unstable), then driven from the far end back to `start`.
     if (reversed) scenario.initial_path = scenario.initial_path.reversed();
@@ -592,13 +854,13 @@ void readPath(const YAML::Node& node, Scenario& scenario) {
   Mat samples(n, static_cast<Eigen::Index>(count));
   forEach(samples_node, samples_field,
           [&](const YAML::Node& row, const std::string& row_field, std::size_t j) {
-            samples.col(static_cast<Eigen::Index>(j)) = toVec(row, row_field, n, n_note);
+            samples.col(static_cast<Eigen::Index>(j)) = toConfiguration(row, row_field, n, n_note);
           });
   unwrapAngles(model, samples);
 
   double length = 0.0;
   if (const auto length_node = fields.get("length")) {
-    length = toPositive(*length_node, fields.field("length"));
+    length = toPositiveAtMost(*length_node, fields.field("length"), kMaxLength, "");
   } else {
     for (Eigen::Index j = 1; j < samples.cols(); ++j)
       length += (samples.block<2, 1>(0, j) - samples.block<2, 1>(0, j - 1)).norm();
@@ -606,11 +868,33 @@ void readPath(const YAML::Node& node, Scenario& scenario) {
       fail(fields.field("length"),
            "missing, and the x-y polyline of path.samples has no length to default to");
   }
+  {
+    Eigen::Index worst = 0;
+    const double moved = maxCellMotion(model, scenario.bodies, samples, worst);
+    if (!(moved <= motion.bound))
+      fail(index(samples_field, std::size_t(worst)),
+           "too far from the previous sample: a body moves up to " + formatNumber(moved) + " m (" +
+               motion.why() + "); add samples in between");
+  }
   try {
     scenario.initial_path = Path(length, std::move(samples));
   } catch (const std::exception& e) {
     fail(samples_field, e.what());
   }
+  // Samples are used as given: they must be drivable (spec §2.2, u_perp = 0 up to the
+  // tolerance that a deformation's success also needs).
+  int cell = -1;
+  const double deviation = maxNonholonomicDeviation(model, scenario.initial_path, &cell);
+  const double tolerance = scenario.settings.admissibility_tolerance;
+  if (!(deviation <= tolerance))
+    fail(samples_field, "not admissible: |u_perp| = " + formatNumber(deviation) +
+                            " between samples " + std::to_string(cell) + " and " +
+                            std::to_string(cell + 1) +
+                            " (the robot would slide sideways; at most "
+                            "deformation.admissibility_tolerance = " +
+                            formatNumber(tolerance) + ")");
+  if (scenario.goal) checkGoalReached(model, scenario.initial_path, *scenario.goal,
+                                      fields.field("goal"), "path.samples");
 }
 
 // --- obstacles -------------------------------------------------------------------------------
@@ -620,16 +904,17 @@ void readObstacles(const YAML::Node& node, Scenario& scenario) {
   if (const auto points = fields.get("points"))
     forEach(*points, fields.field("points"),
             [&](const YAML::Node& point, const std::string& field, std::size_t) {
-              scenario.points.push_back(toPoint(point, field));
+              scenario.points.push_back(toPoint(point, field, kMaxWorldCoordinate));
             });
   if (const auto spacing = fields.get("spacing"))
-    scenario.polygon_spacing = toPositive(*spacing, fields.field("spacing"));
+    scenario.polygon_spacing = toPositiveIn(*spacing, fields.field("spacing"), {1e-6, 1e3, "m"});
   double boundary_samples = 0.0;
   std::size_t vertices = 0;
   if (const auto polygons = fields.get("polygons"))
     forEach(*polygons, fields.field("polygons"),
             [&](const YAML::Node& polygon_node, const std::string& field, std::size_t) {
-              Polygon polygon = toPolygon(polygon_node, field, kMaxPolygonVertices);
+              Polygon polygon =
+                  toPolygon(polygon_node, field, kMaxPolygonVertices, kMaxWorldCoordinate);
               vertices += polygon.size();
               if (vertices > kMaxObstacleVertices)
                 fail(fields.field("polygons"), "too many vertices in all (at most " +
@@ -641,6 +926,7 @@ void readObstacles(const YAML::Node& node, Scenario& scenario) {
                 fail(fields.field("spacing"), "too many boundary samples (about " +
                                                   formatNumber(boundary_samples) + ", at most " +
                                                   formatNumber(kMaxBoundarySamples) + ")");
+              checkNoRepeatedVertex(polygon, field);
               checkNonzeroArea(polygon, field);
               checkSimple(polygon, field);
               scenario.polygons.push_back(std::move(polygon));
@@ -654,7 +940,8 @@ void readDeformation(const YAML::Node& node, DeformationSettings& settings) {
       node, "deformation",
       {"fourier_order", "d0", "d1", "eta_max", "alpha", "clearance", "max_iterations",
        "time_budget", "stall_iterations", "direction", "inside", "decoupled_correction",
-       "tangential_gradient", "rank_tolerance", "bound_d0", "bound_d1"});
+       "tangential_gradient", "rank_tolerance", "bound_d0", "bound_d1",
+       "admissibility_tolerance"});
   auto number = [&](const char* key, double& target) {
     if (const auto value = fields.get(key)) target = toNumber(*value, fields.field(key));
   };
@@ -670,16 +957,22 @@ void readDeformation(const YAML::Node& node, DeformationSettings& settings) {
   number("eta_max", settings.eta_max);
   number("alpha", settings.alpha);
   number("clearance", settings.clearance);
+  number("admissibility_tolerance", settings.admissibility_tolerance);
   integer("max_iterations", settings.max_iterations);
   if (settings.max_iterations > kMaxIterations)
     fail(fields.field("max_iterations"), "at most " + std::to_string(kMaxIterations) + " (got " +
                                              std::to_string(settings.max_iterations) + ")");
   if (const auto value = fields.get("time_budget")) {
     // null means unlimited, as in result.json.
-    settings.time_budget = value->IsNull() ? std::numeric_limits<double>::infinity()
-                                           : toPositive(*value, fields.field("time_budget"));
+    settings.time_budget = value->IsNull()
+                               ? std::numeric_limits<double>::infinity()
+                               : toPositiveIn(*value, fields.field("time_budget"), kWallTime);
   }
   integer("stall_iterations", settings.stall_iterations);
+  if (settings.stall_iterations > kMaxIterations)
+    fail(fields.field("stall_iterations"), "at most " + std::to_string(kMaxIterations) +
+                                               " (got " + std::to_string(settings.stall_iterations) +
+                                               ")");
   if (const auto value = fields.get("direction")) {
     const std::string text = toString(*value, fields.field("direction"));
     if (text == "optimal")
@@ -753,11 +1046,13 @@ void readWorld(const YAML::Node& node, Scenario& scenario) {
   if (const auto obstacles = fields.get("obstacles"))
     forEach(*obstacles, fields.field("obstacles"),
             [&](const YAML::Node& polygon_node, const std::string& field, std::size_t) {
-              Polygon polygon = toPolygon(polygon_node, field, kMaxPolygonVertices);
+              Polygon polygon =
+                  toPolygon(polygon_node, field, kMaxPolygonVertices, kMaxWorldCoordinate);
               vertices += polygon.size();
               if (vertices > kMaxObstacleVertices)
                 fail(fields.field("obstacles"), "too many vertices in all (at most " +
                                                     std::to_string(kMaxObstacleVertices) + ")");
+              checkNoRepeatedVertex(polygon, field);
               checkNonzeroArea(polygon, field);
               checkSimple(polygon, field);
               scenario.world_obstacles.push_back(std::move(polygon));
@@ -777,6 +1072,12 @@ void readSensor(const YAML::Node& node, Scenario& scenario) {
   }
   if (const auto pose = fields.get("pose")) {
     const auto xyt = toNumbers(*pose, fields.field("pose"), 3, " [x, y, yaw]");
+    for (std::size_t i = 0; i < 3; ++i) {
+      const Range range = i < 2 ? Range{-kMaxBodyCoordinate, kMaxBodyCoordinate, "m"}
+                                : Range{-kMaxAngle, kMaxAngle, "rad"};
+      if (!(std::abs(xyt[i]) <= range.hi))
+        failRange(index(fields.field("pose"), i), range, formatNumber(xyt[i]));
+    }
     laser.mount = Pose2{Vec2(xyt[0], xyt[1]), xyt[2]};
   }
   if (const auto fov = fields.get("fov")) {
@@ -790,36 +1091,52 @@ void readSensor(const YAML::Node& node, Scenario& scenario) {
   if (const auto beams = fields.get("beams"))
     laser.beams = toIntIn(*beams, fields.field("beams"), 1, kMaxBeams);
   if (const auto range = fields.get("range"))
-    laser.range = toPositive(*range, fields.field("range"));
+    laser.range = toPositiveIn(*range, fields.field("range"), {1e-3, 1e3, "m"});
   if (const auto noise = fields.get("noise"))
-    laser.noise = toNonNegative(*noise, fields.field("noise"));
-  if (const auto rate = fields.get("rate")) laser.rate = toPositive(*rate, fields.field("rate"));
+    laser.noise = toNonNegativeIn(*noise, fields.field("noise"), {0, 10, "m"});
+  if (const auto rate = fields.get("rate"))
+    laser.rate = toPositiveIn(*rate, fields.field("rate"), {1e-3, 1e3, "Hz"});
 }
 
-Eigen::Vector3d toVector3(const YAML::Node& node, const std::string& field) {
+/// [dx, dy, dtheta] with |dx|, |dy| <= position and |dtheta| <= angle.
+Eigen::Vector3d toVector3(const YAML::Node& node, const std::string& field, double position,
+                          double angle, const char* position_unit, const char* angle_unit) {
   const auto v = toNumbers(node, field, 3, " [dx, dy, dtheta]");
+  for (std::size_t i = 0; i < 3; ++i) {
+    const Range range = i < 2 ? Range{-position, position, position_unit}
+                              : Range{-angle, angle, angle_unit};
+    if (!(std::abs(v[i]) <= range.hi)) failRange(index(field, i), range, formatNumber(v[i]));
+  }
   return {v[0], v[1], v[2]};
 }
 
 void readSimulation(const YAML::Node& node, sim::SimulationSettings& sim) {
   const Fields fields(node, "simulation",
                       {"dt", "timeout", "speed", "seed", "goal_tolerance", "blocked_timeout",
-                       "stop_margin", "slow_down", "safety_distance", "max_tracking_error"});
-  auto positive = [&](const char* key, double& target) {
-    if (const auto value = fields.get(key)) target = toPositive(*value, fields.field(key));
+                       "stop_margin", "slow_down", "safety_distance", "max_tracking_error",
+                       "max_wall_time"});
+  auto positive = [&](const char* key, double& target, const Range& range) {
+    if (const auto value = fields.get(key))
+      target = toPositiveIn(*value, fields.field(key), range);
   };
-  positive("dt", sim.dt);
-  positive("timeout", sim.timeout);
-  positive("speed", sim.speed);
-  positive("goal_tolerance", sim.goal_tolerance);
-  positive("blocked_timeout", sim.blocked_timeout);
-  positive("slow_down", sim.slow_down);
-  auto nonNegative = [&](const char* key, double& target) {
-    if (const auto value = fields.get(key)) target = toNonNegative(*value, fields.field(key));
+  positive("dt", sim.dt, {1e-4, 1, "s"});
+  positive("timeout", sim.timeout, {1e-4, 1e6, "s"});
+  positive("speed", sim.speed, {1e-3, 100, "m/s"});
+  positive("goal_tolerance", sim.goal_tolerance, {1e-4, 100, "m"});
+  positive("blocked_timeout", sim.blocked_timeout, {1e-4, 1e6, "s"});
+  positive("slow_down", sim.slow_down, {1e-4, 1e4, ""});
+  auto nonNegative = [&](const char* key, double& target, const Range& range) {
+    if (const auto value = fields.get(key))
+      target = toNonNegativeIn(*value, fields.field(key), range);
   };
-  nonNegative("stop_margin", sim.stop_margin);
-  nonNegative("safety_distance", sim.safety_distance);
-  nonNegative("max_tracking_error", sim.max_tracking_error);
+  nonNegative("stop_margin", sim.stop_margin, {0, 1e4, ""});
+  nonNegative("safety_distance", sim.safety_distance, {0, 10, "m"});
+  nonNegative("max_tracking_error", sim.max_tracking_error, {0, 1e3, "m"});
+  if (const auto v = fields.get("max_wall_time")) {
+    // null means unlimited, as deformation.time_budget.
+    sim.max_wall_time = v->IsNull() ? std::numeric_limits<double>::infinity()
+                                    : toPositiveIn(*v, fields.field("max_wall_time"), kWallTime);
+  }
   if (const auto v = fields.get("seed"))
     sim.seed = static_cast<unsigned>(toIntIn(*v, fields.field("seed"), 0, kMaxSeed));
   if (sim.dt > sim.timeout)
@@ -835,41 +1152,50 @@ void readReactive(const YAML::Node& node, sim::ReactiveSettings& r) {
                       {"half_width", "stop_distance", "min_length", "iterations_per_cycle",
                        "memory", "point_spacing"});
   if (const auto v = fields.get("half_width"))
-    r.half_width = toPositive(*v, fields.field("half_width"));
+    r.half_width = toPositiveIn(*v, fields.field("half_width"), {1e-3, 1e4, ""});
   if (const auto v = fields.get("stop_distance"))
-    r.stop_distance = toNonNegative(*v, fields.field("stop_distance"));
+    r.stop_distance = toNonNegativeIn(*v, fields.field("stop_distance"), {0, 1e4, ""});
   if (const auto v = fields.get("min_length"))
-    r.min_length = toPositive(*v, fields.field("min_length"));
+    r.min_length = toPositiveIn(*v, fields.field("min_length"), {1e-3, 1e4, ""});
   if (const auto v = fields.get("iterations_per_cycle"))
     r.iterations_per_cycle = toIntIn(*v, fields.field("iterations_per_cycle"), 1, kMaxIterations);
-  if (const auto v = fields.get("memory")) r.memory = toNonNegative(*v, fields.field("memory"));
+  if (const auto v = fields.get("memory"))
+    r.memory = toNonNegativeIn(*v, fields.field("memory"), {0, 1e6, "s"});
   if (const auto v = fields.get("point_spacing"))
-    r.point_spacing = toPositive(*v, fields.field("point_spacing"));
+    r.point_spacing = toPositiveIn(*v, fields.field("point_spacing"), {1e-3, 10, "m"});
 }
 
 void readFollower(const YAML::Node& node, sim::FollowerSettings& f) {
   const Fields fields(node, "follower",
                       {"horizon", "lqr_step", "position_weight", "angle_weight", "input_weight",
                        "turn_rate", "max_speed_factor", "max_rate"});
-  auto positive = [&](const char* key, double& target) {
-    if (const auto value = fields.get(key)) target = toPositive(*value, fields.field(key));
+  auto positive = [&](const char* key, double& target, const Range& range) {
+    if (const auto value = fields.get(key))
+      target = toPositiveIn(*value, fields.field(key), range);
   };
-  positive("horizon", f.horizon);
-  positive("lqr_step", f.lqr_step);
-  positive("position_weight", f.position_weight);
-  positive("angle_weight", f.angle_weight);
-  positive("input_weight", f.input_weight);
-  positive("turn_rate", f.turn_rate);
-  positive("max_rate", f.max_rate);
+  constexpr Range kWeight{1e-6, 1e6, ""};
+  positive("horizon", f.horizon, {1e-3, 1e3, "s"});
+  positive("lqr_step", f.lqr_step, {1e-4, 1e3, "s"});
+  positive("position_weight", f.position_weight, kWeight);
+  positive("angle_weight", f.angle_weight, kWeight);
+  positive("input_weight", f.input_weight, kWeight);
+  positive("turn_rate", f.turn_rate, {1e-3, 1e3, "rad/s"});
+  positive("max_rate", f.max_rate, {1e-3, 1e3, "rad/s"});
   if (const auto v = fields.get("max_speed_factor")) {
     f.max_speed_factor = toNumber(*v, fields.field("max_speed_factor"));
     if (!(f.max_speed_factor >= 1.0))
       fail(fields.field("max_speed_factor"), "must be at least 1 (got " + v->Scalar() + ")");
+    checkRange(f.max_speed_factor, *v, fields.field("max_speed_factor"), {1, 1e3, ""});
   }
   if (f.lqr_step > f.horizon)
     fail(fields.field("lqr_step"), "must not exceed follower.horizon (got " +
                                        formatNumber(f.lqr_step) + " > " + formatNumber(f.horizon) +
                                        ")");
+  constexpr double kMaxHorizonSteps = 1e5;  // the Riccati sweep keeps one gain per step
+  if (f.horizon / f.lqr_step > kMaxHorizonSteps)
+    fail(fields.field("lqr_step"), "too many steps (horizon/lqr_step = " +
+                                       formatNumber(f.horizon / f.lqr_step) + ", at most " +
+                                       formatNumber(kMaxHorizonSteps) + ")");
 }
 
 Scenario parseDocument(const YAML::Node& root, const std::string& source,
@@ -903,9 +1229,11 @@ Scenario parseDocument(const YAML::Node& root, const std::string& source,
   if (const auto world = fields.get("world")) readWorld(*world, scenario);
   if (const auto sensor = fields.get("sensor")) readSensor(*sensor, scenario);
   if (const auto offset = fields.get("localization_error"))
-    scenario.localization.offset = toVector3(*offset, "localization_error");
+    scenario.localization.offset =
+        toVector3(*offset, "localization_error", 100.0, std::numbers::pi, "m", "rad");
   if (const auto drift = fields.get("localization_drift"))
-    scenario.localization.drift = toVector3(*drift, "localization_drift");
+    scenario.localization.drift =
+        toVector3(*drift, "localization_drift", 1.0, 1.0, "m/m", "rad/m");
   if (const auto simulation = fields.get("simulation"))
     readSimulation(*simulation, scenario.simulation);
   if (const auto reactive = fields.get("reactive")) readReactive(*reactive, scenario.reactive);
@@ -949,8 +1277,43 @@ class DocumentCounter : public YAML::EventHandler {
   YAML::Mark last_start_;
 };
 
+/// The text with every byte of an invalid UTF-8 sequence replaced by '?', for messages.
+std::string printable(const std::string& text) {
+  std::string out;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t bad = 0;
+    if (isValidUtf8(std::string_view(text).substr(at), &bad)) {
+      out += text.substr(at);
+      break;
+    }
+    out += text.substr(at, bad) + "?";
+    at += bad + 1;
+  }
+  return out;
+}
+
+/// A file name that goes into results (the default `name`) and messages must be UTF-8.
+void checkFileName(const std::string& file) {
+  std::size_t bad = 0;
+  if (!isValidUtf8(file, &bad))
+    fail(printable(file), "the file name is not valid UTF-8 (byte " + std::to_string(bad) +
+                              "); rename the file");
+}
+
 Scenario parse(const std::string& text, const std::string& source,
                const std::string& default_name) {
+  checkFileName(source);
+  // YAML text is Unicode (YAML 1.2 §5.1): every string of the scenario (its name, file names,
+  // frame names) ends up in result files, which are UTF-8.
+  if (std::size_t bad = 0; !isValidUtf8(text, &bad)) {
+    const auto line_start = text.rfind('\n', bad == 0 ? 0 : bad - 1);
+    const std::size_t line = 1 + std::size_t(std::count(text.begin(), text.begin() + std::ptrdiff_t(bad), '\n'));
+    const std::size_t column = line_start == std::string::npos ? bad + 1 : bad - line_start;
+    fail(source, "not valid UTF-8 at line " + std::to_string(line) + ", column " +
+                     std::to_string(column) + " (byte " + std::to_string(bad) +
+                     "); a scenario is UTF-8 text");
+  }
   std::vector<YAML::Node> documents;
   try {
     std::istringstream stream(text);
@@ -991,6 +1354,43 @@ Scenario parse(const std::string& text, const std::string& source,
 
 }  // namespace
 
+bool isValidUtf8(std::string_view text, std::size_t* bad_offset) {
+  // RFC 3629: shortest forms only, no surrogates (U+D800..U+DFFF), at most U+10FFFF.
+  const auto* p = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t size = text.size();
+  std::size_t i = 0;
+  while (i < size) {
+    const unsigned char c = p[i];
+    std::size_t length = 0;
+    unsigned char lo = 0x80, hi = 0xbf;  // range of the second byte
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if (c >= 0xc2 && c <= 0xdf) {
+      length = 2;
+    } else if (c >= 0xe0 && c <= 0xef) {
+      length = 3;
+      if (c == 0xe0) lo = 0xa0;
+      if (c == 0xed) hi = 0x9f;
+    } else if (c >= 0xf0 && c <= 0xf4) {
+      length = 4;
+      if (c == 0xf0) lo = 0x90;
+      if (c == 0xf4) hi = 0x8f;
+    }
+    bool ok = length > 0 && i + length <= size;
+    for (std::size_t j = 1; ok && j < length; ++j) {
+      const unsigned char b = p[i + j];
+      ok = j == 1 ? b >= lo && b <= hi : b >= 0x80 && b <= 0xbf;
+    }
+    if (!ok) {
+      if (bad_offset) *bad_offset = i;
+      return false;
+    }
+    i += length;
+  }
+  return true;
+}
+
 std::vector<Body> defaultBodies(const KinematicModel& model) { return builtInBodies(model); }
 
 std::vector<Vec2> Scenario::obstaclePoints() const {
@@ -1011,18 +1411,43 @@ Scenario parseScenario(const std::string& text, const std::string& source) {
 }
 
 Scenario loadScenario(const std::string& file) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) fail(file, "cannot read file (a directory)");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) fail(file, "cannot read file");
+  checkFileName(file);
+  // O_NONBLOCK: opening a FIFO without a writer would block forever; it is refused below
+  // with everything else that is not a regular file (a directory, a device, a socket).
+  const int fd = ::open(file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) fail(file, std::string("cannot read file (") + std::strerror(errno) + ")");
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  struct stat info {};
+  if (::fstat(fd, &info) != 0)
+    fail(file, std::string("cannot read file (") + std::strerror(errno) + ")");
+  if (!S_ISREG(info.st_mode)) {
+    const char* kind = S_ISDIR(info.st_mode)    ? "a directory"
+                       : S_ISFIFO(info.st_mode) ? "a FIFO"
+                       : S_ISCHR(info.st_mode)  ? "a character device"
+                       : S_ISBLK(info.st_mode)  ? "a block device"
+                       : S_ISSOCK(info.st_mode) ? "a socket"
+                                                : "not a regular file";
+    fail(file, std::string("cannot read file (") + kind + "; a scenario is a regular file)");
+  }
+  if (static_cast<std::uintmax_t>(info.st_size) > kMaxFileBytes)
+    fail(file, "file too large (more than " + std::to_string(kMaxFileBytes >> 20) + " MiB)");
   std::string text;
+  text.reserve(static_cast<std::size_t>(info.st_size));
   char buffer[1 << 16];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+  for (;;) {
+    const ssize_t got = ::read(fd, buffer, sizeof buffer);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      fail(file, std::string("cannot read file (") + std::strerror(errno) + ")");
+    }
+    if (got == 0) break;
+    text.append(buffer, static_cast<std::size_t>(got));
     if (text.size() > kMaxFileBytes)
       fail(file, "file too large (more than " + std::to_string(kMaxFileBytes >> 20) + " MiB)");
   }
-  if (in.bad()) fail(file, "cannot read file");
   return parse(text, file, std::filesystem::path(file).stem().string());
 }
 

@@ -7,6 +7,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <system_error>
+
+#include <unistd.h>
 
 #include "pathdeform/io/scenario.hpp"
 
@@ -128,6 +131,7 @@ void writeDeformation(std::ostream& out, const DeformationSettings& s) {
       << "  eta_max: " << number(s.eta_max) << "\n"
       << "  alpha: " << number(s.alpha) << "\n"
       << "  clearance: " << number(s.clearance) << "\n"
+      << "  admissibility_tolerance: " << number(s.admissibility_tolerance) << "\n"
       << "  max_iterations: " << s.max_iterations << "\n"
       << "  time_budget: " << (std::isfinite(s.time_budget) ? number(s.time_budget) : "null")
       << "\n"
@@ -163,7 +167,8 @@ void writeSimulationParts(std::ostream& out, const Scenario& scenario) {
       << ", blocked_timeout: " << number(s.blocked_timeout)
       << ", stop_margin: " << number(s.stop_margin) << ", slow_down: " << number(s.slow_down)
       << ", safety_distance: " << number(s.safety_distance)
-      << ", max_tracking_error: " << number(s.max_tracking_error) << "}\n";
+      << ", max_tracking_error: " << number(s.max_tracking_error) << ", max_wall_time: "
+      << (std::isfinite(s.max_wall_time) ? number(s.max_wall_time) : "null") << "}\n";
 
   const sim::ReactiveSettings& r = scenario.reactive;
   out << "reactive: {half_width: " << number(r.half_width)
@@ -203,10 +208,31 @@ std::string scenarioYaml(const Scenario& scenario) {
 
 void saveScenario(const Scenario& scenario, const std::string& file) {
   const std::string text = scenarioYaml(scenario);
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw ScenarioError(file + ": cannot write file");
+  // Through a temporary name in the same directory, renamed: a reader never sees half a file.
+  namespace fs = std::filesystem;
+  const fs::path target(file);
+  std::string name = ".";  // appended piecewise: GCC 12 warns (-Wrestrict) on a + chain here
+  name += target.filename().string();
+  name += '.';
+  name += std::to_string(::getpid());
+  name += ".tmp";
+  const fs::path temporary = target.parent_path() / name;
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(temporary, ec);
+      throw ScenarioError(file + ": cannot write file");
+    }
+  }
+  std::error_code ec;
+  fs::rename(temporary, target, ec);
+  if (ec) {
+    fs::remove(temporary, ec);
+    throw ScenarioError(file + ": cannot write file (" + ec.message() + ")");
+  }
 }
 
 }  // namespace pathdeform::io

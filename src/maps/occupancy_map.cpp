@@ -30,6 +30,12 @@ namespace fs = std::filesystem;
 /// Resource guards: larger inputs are refused rather than allocated.
 constexpr int kMaxImageSide = 20000;                // [px] per side
 constexpr std::uintmax_t kMaxYamlBytes = 1u << 20;  // a map YAML is a dozen lines
+// Ranges of the YAML's numbers (docs/scenario.md): a 20,000-cell side at 100 m per cell is
+// 2,000 km, and 1e-4 m (0.1 mm) cells are finer than any sensor; the origin is where the
+// scenario's coordinates may be (|x|, |y| <= 1e6 m).
+constexpr double kMinResolution = 1e-4, kMaxResolution = 100.0;  // [m / cell]
+constexpr double kMaxOrigin = 1e6;                                // [m]
+constexpr double kMaxOriginYaw = 1e3;                             // [rad]
 
 enum class Mode { Trinary, Scale, Raw };
 
@@ -165,6 +171,9 @@ MapSpec readSpec(const std::string& yaml_file) {
     spec.resolution = yaml.number(yaml.require("resolution"), "resolution");
     if (spec.resolution <= 0.0)
       yaml.fail("resolution", "must be positive (got " + formatNumber(spec.resolution) + ")");
+    if (spec.resolution < kMinResolution || spec.resolution > kMaxResolution)
+      yaml.fail("resolution", "must be in [1e-4, 100] m per cell (got " +
+                                  formatNumber(spec.resolution) + ")");
 
     const YAML::Node origin = yaml.require("origin");
     if (!origin.IsSequence())
@@ -175,6 +184,13 @@ MapSpec readSpec(const std::string& yaml_file) {
     spec.origin.origin.x() = yaml.number(origin[0], "origin[0]");
     spec.origin.origin.y() = yaml.number(origin[1], "origin[1]");
     spec.origin.heading = origin.size() == 3 ? yaml.number(origin[2], "origin[2]") : 0.0;
+    for (int i = 0; i < 2; ++i)
+      if (std::abs(spec.origin.origin[i]) > kMaxOrigin)
+        yaml.fail("origin[" + std::to_string(i) + "]",
+                  "must be in [-1e6, 1e6] m (got " + formatNumber(spec.origin.origin[i]) + ")");
+    if (std::abs(spec.origin.heading) > kMaxOriginYaw)
+      yaml.fail("origin[2]",
+                "must be in [-1000, 1000] rad (got " + formatNumber(spec.origin.heading) + ")");
 
     Thresholds& t = spec.thresholds;
     t.negate = yaml.flag(yaml.require("negate"), "negate");

@@ -1,7 +1,9 @@
 #include "pathdeform/sim/simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <sstream>
 #include <unordered_set>
 
 namespace pathdeform::sim {
@@ -42,6 +44,7 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
   tr.planned = in.planned;
   ReactiveNavigator nav(model, in.bodies, in.deformation, in.reactive, in.planned,
                         in.static_points);
+  if (!in.static_solids.empty()) nav.setStaticSolids(in.static_solids);
   const Laser laser(model, in.laser);
   FollowerSettings follow = in.follower;
   follow.speed = cfg.speed;
@@ -112,7 +115,19 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
   tr.message = "the goal was not reached within the timeout";
   tr.min_clearance = clearanceNow();
   record(in.localization.estimate(q, 0.0), 0.0);
+  const auto started = std::chrono::steady_clock::now();
   for (int step = 0; step < steps; ++step) {
+    // The wall-clock budget, checked once per step: the run stops here, the robot holding
+    // still (no further input is applied).
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count() >
+        cfg.max_wall_time) {
+      tr.status = SimStatus::Timeout;
+      std::ostringstream why;
+      why << "wall-clock budget simulation.max_wall_time = " << cfg.max_wall_time
+          << " s exceeded at t = " << t << " s (sim); the robot holds still";
+      tr.message = why.str();
+      break;
+    }
     const Vec q_est = in.localization.estimate(q, travelled);
     // Perception and deformation at the scan rate.
     if (t >= next_scan - 1e-9) {

@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "pathdeform/deformer.hpp"
@@ -67,7 +68,9 @@ std::vector<Body> defaultBodies(const KinematicModel& model);
 /// Parses scenario text. source: a name for messages; a relative `map` path is resolved
 /// against its directory. Throws ScenarioError.
 Scenario parseScenario(const std::string& text, const std::string& source = "scenario");
-/// Reads and parses a scenario file. Throws ScenarioError (also for an unreadable file).
+/// Reads and parses a scenario file. Throws ScenarioError (also for an unreadable file, and at
+/// once, without blocking, for a FIFO, a directory or anything else that is not a regular
+/// file).
 Scenario loadScenario(const std::string& file);
 
 /// The scenario as YAML text that parseScenario reads back to the same scenario: the initial
@@ -77,6 +80,11 @@ Scenario loadScenario(const std::string& file);
 std::string scenarioYaml(const Scenario& scenario);
 /// Writes scenarioYaml(scenario) to file. Throws ScenarioError when it cannot be written.
 void saveScenario(const Scenario& scenario, const std::string& file);
+
+/// True when text is valid UTF-8 (RFC 3629: shortest forms, no surrogates, at most U+10FFFF);
+/// otherwise sets *bad_offset (when given) to the first byte of the first invalid sequence.
+/// Scenario text and file names must be UTF-8: they end up in result files.
+bool isValidUtf8(std::string_view text, std::size_t* bad_offset = nullptr);
 
 /// The embedded default scenario of `pathdeform demo` (YAML text).
 const std::string& demoScenarioText();

@@ -29,6 +29,10 @@ struct SimulationSettings {
   /// 0 turns the check off. (A step that would take the hitch angle past its bound is always
   /// refused.)
   double max_tracking_error = 0.5;
+  /// Wall-clock budget of the whole run [s]; infinity: none. When it is exceeded the run ends
+  /// as `timeout` with a message that names it, the robot stopped where it is: a library user
+  /// gets an answer even when a deformation cycle or the follower is far slower than usual.
+  double max_wall_time = 3600.0;
   unsigned seed = 1;             ///< sensor noise
   int snapshot_count = 6;        ///< paths kept at several moments for the figures
 };
@@ -50,6 +54,7 @@ struct SimulationInput {
   std::vector<Body> bodies;
   Path planned;                     ///< the initial path, planned on what was known
   std::vector<Vec2> static_points;  ///< the known obstacles, as points
+  std::vector<Polygon> static_solids;  ///< known polygons, solid (ObstaclePoints::setSolids)
   World world;                      ///< the true obstacles
   LaserSettings laser;
   Localization localization;
