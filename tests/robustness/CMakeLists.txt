@@ -67,8 +67,8 @@ endforeach()
 # committed corpus (the issue's classes and the reproducers found); `adversarial_generated`
 # runs PATHDEFORM_ADVERSARIAL_CASES seeded scenarios (the environment variable of the same
 # name overrides it at run time). Both are too slow under the sanitizers: no_sanitize.
-set(PATHDEFORM_ADVERSARIAL_CASES 45 CACHE STRING
-  "adversarial_generated: number of generated scenarios (about 2 s each in Release)")
+set(PATHDEFORM_ADVERSARIAL_CASES 200 CACHE STRING
+  "adversarial_generated: number of generated scenarios (about 0.4 s each in Release)")
 add_executable(pathdeform_adversarial_tests test_adversarial.cpp)
 target_link_libraries(pathdeform_adversarial_tests PRIVATE pathdeform_io pathdeform_check
   GTest::gtest_main)

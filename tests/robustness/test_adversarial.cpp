@@ -498,6 +498,17 @@ void checkPathResult(const std::string& command, const io::Scenario& sc, const j
   if (!inv.invariantsHold())
     for (const std::string& v : inv.violations)
       if (v.rfind("collision", 0) != 0) report.failures.push_back({"checker", v});
+  if (inv.finite && command == "deform" && !sc.points.empty()) {
+    // Success needs every sample `clearance` away from every obstacle point (docs/scenario.md);
+    // the points are exact (polygons are seen through boundary samples, so not tested here).
+    check::World points;
+    points.points = sc.points;
+    const double gap = check::pathClearance(robot, points, *path, 1, 2.0);
+    if (!(gap >= sc.settings.clearance - 1e-9))
+      report.failures.push_back({"clearance", "a sample is " + num(gap) +
+                                                  " m from an obstacle point, below clearance " +
+                                                  num(sc.settings.clearance)});
+  }
   if (inv.finite) {
     std::vector<double> s(static_cast<std::size_t>(path->sampleCount()));
     for (int j = 0; j < path->sampleCount(); ++j) s[std::size_t(j)] = path->s(j);
@@ -706,6 +717,10 @@ class Generator {
     s.model = model;
     const int n = model == "unicycle" ? 3 : 4;
     const double bound = model == "trailer" ? 1.2217 : model == "car" ? 0.4189 : 0.0;
+    // How often an extreme value is drawn: most scenarios get one or two, so that they run
+    // (a scenario with many extremes is refused at its first).
+    wild_ = pick({0.03, 0.08, 0.15, 0.4});
+    reach_ = model == "trailer" ? 2.4 : 0.6;
     s.set("robot.model", model, true);
     bodies(s);
 
@@ -713,7 +728,7 @@ class Generator {
     Vec start(n);
     start[0] = uniform(-5, 5);
     start[1] = uniform(-5, 5);
-    start[2] = chance(0.08) ? pick({1e10, -1e10, 1e6, 1e3, 100.0 * M_PI}) : uniform(-M_PI, M_PI);
+    start[2] = extreme() ? pick({1e10, -1e10, 1e3, 100.0 * M_PI, -300.0}) : uniform(-M_PI, M_PI);
     if (n == 4) start[3] = chance(0.5) ? 0.0 : uniform(-0.9, 0.9) * bound;
 
     // The path: segments, samples or a goal to plan to.
@@ -745,6 +760,7 @@ class Generator {
  private:
   double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
   bool chance(double p) { return uniform(0, 1) < p; }
+  bool extreme() { return chance(wild_); }
   double logUniform(double a, double b) {
     return std::exp(uniform(std::log(a), std::log(b)));
   }
@@ -756,8 +772,9 @@ class Generator {
   int integer(int a, int b) { return std::uniform_int_distribution<int>(a, b)(rng_); }
 
   void bodies(Spec& s) {
-    if (!chance(0.12)) return;
+    if (!extreme()) return;
     const double a = pick({0.02, 0.1, 2.0, 5.0});
+    reach_ = (s.model == "trailer" ? 2.0 * a + 1.0 : 1.2 * a) + 0.1;
     std::vector<std::string> items = {"{frame: robot, polygon: " +
                                       polygonText(box(-a, -0.6 * a, a, 0.6 * a)) + "}"};
     if (s.model == "trailer")
@@ -774,7 +791,7 @@ class Generator {
     Vec2 p(start[0], start[1]);
     for (int k = 0; k < count; ++k) {
       // Mostly drivable inputs; an extreme one in about a third of the segments.
-      const bool wild = chance(0.3);
+      const bool wild = extreme();
       const double u1 = wild ? pick({1e6, -1e6, 1e3, 1e-6, 0.0, 100.0})
                              : pick({1.0, 1.0, 1.0, -1.0, 0.5, 2.0});
       double u2 = wild ? pick({1e-9, 1e3, 5.0, 50.0}) : pick({0.0, 0.0, 0.3, -0.5, 1.0});
@@ -787,14 +804,14 @@ class Generator {
       } else {
         length = logUniform(1e-3, 5.0);
       }
-      if (chance(0.1)) length = pick({1e-6, 1e-9, 1e-3});
+      if (extreme()) length = pick({1e-6, 1e-9, 1e-3});
       items.push_back("{inputs: " + list({u1, u2}) + ", length: " + num(length) + "}");
       const double travel = u1 * length;
       p += travel * Vec2(std::cos(theta), std::sin(theta));
       if (s.model != "car") theta += u2 * length;
     }
     s.setList("path.segments", items, true, 1);
-    if (chance(0.35))
+    if (extreme())
       s.set("path.step", num(pick({2.0, 0.5, 1e-3, 0.1, 0.15, 5.0, logUniform(1e-3, 3.0)})));
     if (chance(0.08)) s.set("path.reversed", "true");
     Vec end = start;
@@ -806,7 +823,7 @@ class Generator {
 
   Vec samples(Spec& s, const Vec& start, int n) {
     std::vector<Vec> rows = {start};
-    const double mode = uniform(0, 1);
+    const double mode = extreme() ? uniform(0, 0.3) : uniform(0.3, 1);
     const double d = logUniform(0.01, 30.0);
     const double th = start[2];
     if (mode < 0.15) {  // two rows, straight ahead
@@ -824,10 +841,10 @@ class Generator {
       }
     } else {  // a random walk, slightly inadmissible (or more)
       const int count = integer(3, 300);
-      const double noise = pick({0.0, 1e-3, 1e-2, 0.3});
+      const double noise = extreme() ? pick({1e-2, 0.3}) : pick({0.0, 1e-4, 1e-3});
       Vec e = start;
       for (int k = 1; k < count; ++k) {
-        const double step = std::min(d / count, pick({0.02, 0.05, 0.1, 0.3}));
+        const double step = std::min(d / count, extreme() ? 0.3 : pick({0.02, 0.05, 0.1}));
         e[2] += uniform(-0.05, 0.05);
         e[0] += step * std::cos(e[2]) + uniform(-noise, noise) * step;
         e[1] += step * std::sin(e[2]) + uniform(-noise, noise) * step;
@@ -838,7 +855,7 @@ class Generator {
     std::vector<std::string> items;
     for (const Vec& r : rows) items.push_back(list(std::vector<double>(r.data(), r.data() + n)));
     s.setList("path.samples", items, true, 2);
-    if (chance(0.2)) s.set("path.length", num(pick({1e-6, 1e6, 1.0, 100.0})));
+    if (extreme()) s.set("path.length", num(pick({1e-6, 1e6, 1.0, 100.0})));
     return rows.back();
   }
 
@@ -853,14 +870,15 @@ class Generator {
     if (n == 4) g[3] = s.model == "car" ? uniform(-0.5, 0.5) * bound : 0.0;
     s.set("path.goal", list(std::vector<double>(g.data(), g.data() + n)), true);
     s.set("path.planner.time_limit", num(pick({0.2, 0.5, 1.0})));
-    if (chance(0.5))
-      s.set("path.planner.turning_radius",
-            num(pick({1e-9, 1e-7, 1e-4, 0.01, 0.5, 2.0, 20.0, 1e3, 1e6})));
+    if (extreme())
+      s.set("path.planner.turning_radius", num(pick({1e-9, 1e-7, 1e-4, 0.01, 0.1, 20.0, 1e3, 1e6})));
+    else if (chance(0.5))
+      s.set("path.planner.turning_radius", num(pick({0.5, 1.0, 2.0})));
     if (chance(0.5)) s.set("path.planner.reverse", chance(0.5) ? "true" : "false");
-    if (chance(0.3)) s.set("path.planner.step", num(pick({2.0, 0.5, 5.0, 0.001})));
+    if (extreme()) s.set("path.planner.step", num(pick({2.0, 0.5, 5.0, 0.001, 0.1})));
     if (chance(0.3)) s.set("path.planner.clearance", num(pick({0.0, 0.01, 0.3, 1.0})));
     if (chance(0.3)) s.set("path.planner.seed", std::to_string(integer(0, 1000)));
-    if (chance(0.3)) s.set("path.step", num(pick({2.0, 0.5, 0.01})));
+    if (extreme()) s.set("path.step", num(pick({2.0, 0.5, 0.01, 0.15})));
     return g;
   }
 
@@ -870,38 +888,50 @@ class Generator {
     auto along = [&](double f) { return Vec2(a + f * (b - a)); };
     const Vec2 dir = (b - a).norm() > 1e-9 ? Vec2((b - a).normalized()) : Vec2(1.0, 0.0);
     const Vec2 side(-dir.y(), dir.x());
+    // Obstacles keep off the endpoints, unless extreme (a start in collision is a status).
+    const bool near_ends = extreme();
+    auto clearOfEnds = [&](const Vec2& c, double size) {
+      return near_ends || ((c - a).norm() > size + reach_ && (c - b).norm() > size + reach_);
+    };
     if (chance(0.5)) {  // a box on the way
       const Vec2 c = along(uniform(0.2, 0.8)) + uniform(-0.6, 0.6) * side;
       const double h = logUniform(0.02, 1.0);
-      polygons.push_back(polygonText(box(c.x() - h, c.y() - h, c.x() + h, c.y() + h)));
+      if (clearOfEnds(c, 1.5 * h)) polygons.push_back(polygonText(box(c.x() - h, c.y() - h, c.x() + h, c.y() + h)));
     }
     if (chance(0.25)) {  // a thin wall (5 cm, or thinner) across the way
       const Vec2 c = along(uniform(0.3, 0.7));
       const double half = uniform(0.5, 4.0), w = pick({0.05, 0.05, 0.01, 0.001});
       const Vec2 p0 = c - half * side, p1 = c + half * side;
-      polygons.push_back(polygonText({p0 - 0.5 * w * dir, p1 - 0.5 * w * dir,
+      if (clearOfEnds(c, half)) polygons.push_back(polygonText({p0 - 0.5 * w * dir, p1 - 0.5 * w * dir,
                                       p1 + 0.5 * w * dir, p0 + 0.5 * w * dir}));
     }
-    if (chance(0.12)) {  // a large polygon with the robot (or the path) inside
+    if (extreme()) {  // a large polygon with the robot (or the path) inside
       const Vec2 c = chance(0.5) ? a : along(0.5);
       const double h = pick({10.0, 3.0, 50.0});
       polygons.push_back(polygonText(box(c.x() - h, c.y() - h, c.x() + h, c.y() + h)));
     }
     if (chance(0.12)) {  // a non-convex L beside the way
       const Vec2 c = along(uniform(0.2, 0.8)) + pick({-1.0, 1.0}) * uniform(0.5, 1.2) * side;
-      polygons.push_back(polygonText({c, c + Vec2(1.0, 0.0), c + Vec2(1.0, 0.2), c + Vec2(0.2, 0.2),
+      if (clearOfEnds(c, 1.5)) polygons.push_back(polygonText({c, c + Vec2(1.0, 0.0), c + Vec2(1.0, 0.2), c + Vec2(0.2, 0.2),
                                       c + Vec2(0.2, 1.0), c + Vec2(0.0, 1.0)}));
     }
     if (chance(0.3)) {  // scattered points near the way
       const int count = integer(1, 40);
       for (int k = 0; k < count; ++k) {
         const Vec2 p = along(uniform(-0.1, 1.1)) + uniform(-1.5, 1.5) * side;
-        points.push_back(list({p.x(), p.y()}));
+        if (clearOfEnds(p, 0.05)) points.push_back(list({p.x(), p.y()}));
       }
     }
-    if (chance(0.1)) {  // far away
-      const double far = pick({1e4, 1e6, 1e9});
+    if (extreme()) {  // far away
+      const double far = pick({1e4, 1e5, 1e6, 1e9});
       points.push_back(list({a.x() + far, a.y() - far}));
+    }
+    if (chance(0.4)) {  // a box the map does not show: only simulate's laser sees it
+      const Vec2 c = along(uniform(0.3, 0.7)) + uniform(-0.5, 0.5) * side;
+      const double h = extreme() ? pick({0.01, 3.0}) : logUniform(0.05, 0.5);
+      if (clearOfEnds(c, 1.5 * h))
+        s.setList("world.obstacles",
+                  {polygonText(box(c.x() - h, c.y() - h, c.x() + h, c.y() + h))});
     }
     if (!polygons.empty()) s.setList("obstacles.polygons", polygons);
     if (!points.empty()) s.setList("obstacles.points", points);
@@ -910,18 +940,18 @@ class Generator {
 
   void deformation(Spec& s) {
     if (chance(0.35)) {
-      const double eta =
-          chance(0.7) ? logUniform(1e-6, 1.0) : pick({1e-6, 0.3, 1.0, 1.0, 1e308});
+      const double eta = !extreme() ? logUniform(1e-4, 0.1) : pick({1e-6, 0.3, 1.0, 1.0, 1e308});
       s.set("deformation.eta_max", num(eta));
     }
     double d0 = 0.1;
-    if (chance(0.25)) {
-      d0 = pick({1e-160, 1e-4, 1e-4, 0.01, 0.5, 2.0, 100.0});
+    if (extreme()) {
+      d0 = pick({1e-160, 1e-4, 1e-4, 0.01, 0.5, 2.0, 99.0});
       s.set("deformation.d0", num(d0));
     }
     double d1 = 0.6;
-    if (chance(0.25) || d0 >= d1) {
-      d1 = std::min(100.0, d0 * pick({1.001, 2.0, 6.0, 100.0}));
+    if (extreme() || d0 >= d1) {
+      d1 = d0 * pick({1.001, 2.0, 6.0, 100.0});
+      if (d1 > 100.0) d1 = std::max(100.0, d0 * 1.001);
       s.set("deformation.d1", num(d1));
     }
     if (chance(0.25))
@@ -937,9 +967,9 @@ class Generator {
 
   void simulation(Spec& s, int n) {
     (void)n;
-    if (chance(0.3)) s.set("simulation.dt", num(pick({0.001, 0.005, 0.1, 0.5, 1.0})));
+    if (extreme()) s.set("simulation.dt", num(pick({0.001, 0.005, 0.1, 0.5, 1.0})));
     s.set("simulation.timeout", num(pick({1.0, 10.0, 30.0, 60.0})));
-    if (chance(0.3)) s.set("simulation.speed", num(pick({0.01, 0.05, 2.0, 10.0})));
+    if (extreme()) s.set("simulation.speed", num(pick({0.01, 0.05, 2.0, 10.0})));
     if (chance(0.2)) s.set("simulation.goal_tolerance", num(pick({1e-3, 0.05, 2.0})));
     if (chance(0.15)) s.set("simulation.safety_distance", num(pick({0.0, 0.2})));
     if (chance(0.15)) s.set("simulation.max_tracking_error", num(pick({0.0, 0.05})));
@@ -991,6 +1021,8 @@ class Generator {
   }
 
   std::mt19937_64 rng_;
+  double wild_ = 0.1;
+  double reach_ = 0.6;  ///< how far the bodies reach from (x, y) [m]
 };
 
 fs::path workRoot() {
@@ -1136,6 +1168,11 @@ TEST(Adversarial, Generated) {
   const Limits lim = limits();
   const fs::path root = workRoot() / "generated";
   const fs::path failures = failureDir();
+  // Failures of an earlier run with this seed are stale.
+  if (fs::exists(failures))
+    for (const auto& e : fs::directory_iterator(failures))
+      if (e.path().filename().string().rfind("s" + std::to_string(seed) + "_", 0) == 0)
+        fs::remove_all(e.path());
   Generator gen(static_cast<std::uint64_t>(seed));
   const char* models[] = {"unicycle", "trailer", "car"};
   std::map<std::string, int> classes;   // class key -> count
