@@ -753,16 +753,19 @@ bool crossesAWall(const Robot& robot, const std::vector<Polygon>& walls, const P
   return false;
 }
 
-// A 5 cm wall across the room and a step far larger than the robot: the samples could fall
-// on both sides of the wall; the final check follows the motion between them, so the wall
-// is never crossed by a `planned` path (here there is no way around: no_path).
+// A 5 cm wall across the room with a gap at its top and a step far larger than the robot:
+// the curve goes through the gap, but the chords between coarse samples may cut the wall's
+// tip (before this check followed the motion between samples, seed 4 with Reeds-Shepp gave
+// such a `planned`). The final check follows the motion the deformation and the checker
+// see, so a `planned` path never crosses the wall, checked 256x finer than its samples.
 TEST(Planner, ThinWallAndCoarseStepNeverGivePlannedThroughIt) {
-  const std::vector<Polygon> thin = {box(2.975, 0.2, 3.025, 3.8)};
+  const std::vector<Polygon> thin = {box(2.975, 0.2, 3.025, 3.0)};
   const auto world = walledWorld(6, 4, thin);
   const Robot small{
       Kind::Unicycle, std::make_unique<Unicycle>(), {Body(0, box(-0.05, -0.05, 0.05, 0.05))}};
+  int planned = 0;
   for (const bool reverse : {true, false})
-    for (const unsigned seed : {1u, 2u, 3u}) {
+    for (unsigned seed = 1; seed <= 10; ++seed) {
       auto settings = fastSettings();
       settings.time_limit = 1.0;
       settings.reverse = reverse;
@@ -772,9 +775,12 @@ TEST(Planner, ThinWallAndCoarseStepNeverGivePlannedThroughIt) {
       settings.clearance = 0.01;
       const PlanResult r = plan(*small.model, small.bodies, world->world, config({1.5, 2.0, 0}),
                                 config({4.5, 2.0, 0}), settings);
-      EXPECT_NE(r.status, PlanStatus::Planned) << r.message;
-      if (r.status == PlanStatus::Planned) EXPECT_FALSE(crossesAWall(small, thin, r.path, 256));
+      EXPECT_TRUE(r.status == PlanStatus::Planned || r.status == PlanStatus::NoPath) << r.message;
+      if (r.status != PlanStatus::Planned) continue;
+      ++planned;
+      EXPECT_FALSE(crossesAWall(small, thin, r.path, 256)) << "seed " << seed;
     }
+  EXPECT_GT(planned, 0);
 }
 
 // A known polygon counts as a whole: a robot in the middle of a 20 m square (its boundary
