@@ -68,7 +68,7 @@ endforeach()
 # runs PATHDEFORM_ADVERSARIAL_CASES seeded scenarios (the environment variable of the same
 # name overrides it at run time). Both are too slow under the sanitizers: no_sanitize.
 set(PATHDEFORM_ADVERSARIAL_CASES 200 CACHE STRING
-  "adversarial_generated: number of generated scenarios (about 0.4 s each in Release)")
+  "adversarial_generated: number of generated scenarios (about 0.55 s each in Release)")
 add_executable(pathdeform_adversarial_tests test_adversarial.cpp)
 target_link_libraries(pathdeform_adversarial_tests PRIVATE pathdeform_io pathdeform_check
   GTest::gtest_main)
