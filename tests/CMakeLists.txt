@@ -56,12 +56,16 @@ if(PATHDEFORM_BUILD_CLI)
     -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR} -DSANITIZED=${PATHDEFORM_SANITIZE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.cmake)
   # The README's and the docs' snippets that show what they print, run and compared.
-  find_program(PATHDEFORM_PYTHON3 NAMES python3 REQUIRED)
+  # With the Python module, the interpreter it is built for also runs the Python snippet.
   set(_docs_python "")
   if(TARGET _pathdeform)
+    set(_docs_python_exe ${PATHDEFORM_PYTHON})
     set(_docs_python --pythonpath ${CMAKE_BINARY_DIR}/python)
+  else()
+    find_program(PATHDEFORM_PYTHON3 NAMES python3 REQUIRED)
+    set(_docs_python_exe ${PATHDEFORM_PYTHON3})
   endif()
-  add_test(NAME docs_snippets COMMAND ${PATHDEFORM_PYTHON3}
+  add_test(NAME docs_snippets COMMAND ${_docs_python_exe}
     ${CMAKE_CURRENT_SOURCE_DIR}/docs_snippets.py --pathdeform $<TARGET_FILE:pathdeform_cli>
     --source ${CMAKE_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/docs_snippets ${_docs_python})
 endif()
