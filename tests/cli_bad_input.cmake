@@ -34,15 +34,21 @@ set(failures 0)
 # Runs `pathdeform <command> <scenario>`; checks the exit code, that stderr has an error line
 # (containing the fixture's "# expect: <text>" first line, when it has one: the field and the
 # reason) and that nothing (no result.json, no trace.json) was written.
+# An extra argument is the expected text itself (the scenario is then not read: a FIFO).
 function(expect_bad_input command name scenario)
   set(expected "")
-  if(EXISTS "${scenario}")
+  if(ARGC GREATER 3)
+    set(expected "${ARGV3}")
+  elseif(EXISTS "${scenario}" AND NOT IS_DIRECTORY "${scenario}")
     file(STRINGS "${scenario}" first_line LIMIT_COUNT 1)
     if(first_line MATCHES "^# expect: (.+)$")
       set(expected "${CMAKE_MATCH_1}")
     endif()
   endif()
   set(out "${WORK}/${command}_${name}")
+  if(DEFINED bad_out)  # a caller's --out
+    set(out "${bad_out}")
+  endif()
   execute_process(
     COMMAND "${PATHDEFORM}" ${command} "${scenario}" --out "${out}" --no-figures
     RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr TIMEOUT ${timeout_short})
@@ -237,6 +243,114 @@ string(TIMESTAMP t1 "%s")
 math(EXPR seconds "${t1} - ${t0}")
 message(STATUS "deform_million_points took ${seconds} s")
 expect_bad_input(simulate million_points "${million}")
+
+# --- issue 20: inputs that blocked, wrote before failing, or raced ---------------------------
+
+# Not a regular file: refused at once, no blocking open (the timeout would fail the check).
+set(fifo "${WORK}/fifo.yaml")
+execute_process(COMMAND mkfifo "${fifo}" RESULT_VARIABLE rc)
+if(NOT rc STREQUAL "0")
+  message(SEND_ERROR "mkfifo ${fifo} failed (${rc})")
+  math(EXPR failures "${failures} + 1")
+endif()
+foreach(command deform plan simulate)
+  expect_bad_input(${command} fifo "${fifo}" "fifo.yaml: cannot read file (a FIFO; a scenario is a regular file)")
+  expect_bad_input(${command} directory "${SOURCE}/data"
+    "data: cannot read file (a directory; a scenario is a regular file)")
+endforeach()
+
+# A Latin-1 file name (its stem would be the scenario's name): exit 2 before anything is
+# written, as an invalid UTF-8 `name` (tests/data/bad/invalid_utf8_name.yaml). The bytes are
+# made by printf: CMake strings cannot hold them.
+execute_process(
+  COMMAND sh -c "printf 'robot: {model: unicycle}\\npath: {start: [0, 0, 0], segments: [{inputs: [1, 0], length: 2}]}\\n' > \"$1/caf$(printf '\\351').yaml\"; printf '%s' \"$1/caf$(printf '\\351').yaml\"" sh "${WORK}"
+  OUTPUT_VARIABLE latin1 RESULT_VARIABLE rc)
+foreach(command deform plan simulate)
+  expect_bad_input(${command} latin1_file_name "${latin1}" "the file name is not valid UTF-8 (byte")
+endforeach()
+# An --out that is not UTF-8.
+execute_process(
+  COMMAND sh -c "printf '%s' \"$1/out$(printf '\\351')\"" sh "${WORK}" OUTPUT_VARIABLE latin1_out)
+set(bad_out "${latin1_out}")
+expect_bad_input(deform latin1_out "${SOURCE}/data/unicycle.yaml"
+  "--out: the folder name is not valid UTF-8 (byte")
+unset(bad_out)
+if(EXISTS "${latin1_out}")
+  message(SEND_ERROR "deform latin1_out: the folder was created")
+  math(EXPR failures "${failures} + 1")
+  string(APPEND failed_checks " latin1_out_created")
+endif()
+
+# A long closed loop (10^6 steps of 1 ms) for the lock and the wall-clock guard.
+set(long "${WORK}/long_simulation.yaml")
+file(WRITE "${long}" "robot: {model: unicycle}\npath: {start: [0, 0, 0], segments: [{inputs: \
+[1, 0], length: 10}]}\nsimulation: {dt: 0.001, timeout: 1000, speed: 0.01}\n")
+
+# The wall-clock guard: a tiny limit on the long run ends it with exit 1 and the message,
+# well before the test's own timeout.
+execute_process(
+  COMMAND "${PATHDEFORM}" simulate "${long}" --out "${WORK}/wall_clock" --quiet
+          --max-wall-time 0.5
+  RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr TIMEOUT ${timeout_short})
+if(NOT rc STREQUAL "1" OR NOT stderr MATCHES "the wall-clock limit --max-wall-time 0.5 s was reached")
+  message(SEND_ERROR "wall_clock: exit code ${rc} (expected 1), stderr: ${stderr}")
+  math(EXPR failures "${failures} + 1")
+  string(APPEND failed_checks " wall_clock")
+else()
+  message(STATUS "wall_clock: exit 1, ${stderr}")
+endif()
+# Every command has the option, before or after the subcommand; 0 and inf turn it off.
+foreach(value 0 inf 1e9)
+  execute_process(
+    COMMAND "${PATHDEFORM}" --max-wall-time ${value} demo --static --no-figures --quiet
+            --out "${WORK}/wall_clock_off"
+    RESULT_VARIABLE rc TIMEOUT ${timeout_long})
+  if(NOT rc STREQUAL "0")
+    message(SEND_ERROR "--max-wall-time ${value}: exit code ${rc} (expected 0)")
+    math(EXPR failures "${failures} + 1")
+    string(APPEND failed_checks " wall_clock_${value}")
+  endif()
+endforeach()
+foreach(value -1 abc nan)
+  execute_process(COMMAND "${PATHDEFORM}" demo --max-wall-time ${value} --out "${WORK}/wall_bad"
+    RESULT_VARIABLE rc ERROR_VARIABLE stderr TIMEOUT ${timeout_short})
+  if(NOT rc STREQUAL "2" OR EXISTS "${WORK}/wall_bad")
+    message(SEND_ERROR "--max-wall-time ${value}: exit code ${rc} (expected 2, nothing written)")
+    math(EXPR failures "${failures} + 1")
+    string(APPEND failed_checks " wall_clock_${value}")
+  endif()
+endforeach()
+
+# Two runs on one --out: the first holds the folder's lock (an flock), the second is refused
+# with exit 2 naming --out and writes nothing. The shell starts the first, waits until it
+# holds the lock (flock -n fails), then runs the second; the first is then ended by its pid.
+set(shared_out "${WORK}/shared_out")
+execute_process(
+  COMMAND sh -c "
+    \"$1\" simulate \"$2\" --out \"$3\" --quiet --no-figures --max-wall-time 60 &
+    first=$!
+    i=0
+    while flock -n \"$3/.pathdeform.lock\" true 2>/dev/null || [ ! -e \"$3/.pathdeform.lock\" ]; do
+      i=$((i + 1)); [ $i -gt 600 ] && break; sleep 0.1
+    done
+    \"$1\" deform \"$4\" --out \"$3\" --no-figures
+    echo \"second=$?\"
+    kill $first; wait $first
+    ls -A \"$3\"
+  " sh "${PATHDEFORM}" "${long}" "${shared_out}" "${SOURCE}/data/unicycle.yaml"
+  RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr TIMEOUT ${timeout_long})
+if(NOT stdout MATCHES "second=2"
+   OR NOT stderr MATCHES "--out [^\n]*shared_out: another pathdeform run is writing to this folder"
+   OR stdout MATCHES "result.json")
+  message(SEND_ERROR "shared --out: the second run was not refused\n  stdout: ${stdout}\n  stderr: ${stderr}")
+  math(EXPR failures "${failures} + 1")
+  string(APPEND failed_checks " shared_out")
+else()
+  message(STATUS "shared --out: the second run exit 2, nothing written")
+endif()
+# The lock dies with its process: the folder is usable again at once.
+expect_run(shared_out_after 0 "${shared_out}" result.json collision_free
+  deform "${SOURCE}/data/unicycle.yaml" --no-figures)
 
 if(failures GREATER 0)
   # Repeated last, in one line, so that a truncated log still says which checks failed.

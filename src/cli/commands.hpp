@@ -17,7 +17,14 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Creates `out` (and its parents); throws InputError when it cannot.
+/// The lock file of an output folder (docs/scenario.md, "Command line").
+inline constexpr const char* kLockFileName = ".pathdeform.lock";
+
+/// Throws InputError when `out` cannot name an output folder (empty, not valid UTF-8).
+void checkOutputName(const std::string& out);
+/// Checks the name, creates `out` (and its parents) and locks it for this process: an flock
+/// on `out/.pathdeform.lock`, held until the process ends. Throws InputError when it cannot,
+/// or when another run holds the lock.
 std::filesystem::path makeOutputDirectory(const std::string& out);
 /// Writes text to `file` through a temporary file in the same directory, so that a reader
 /// never sees a half-written file. Throws std::runtime_error when it cannot.

@@ -3,6 +3,8 @@
 // Exit codes: 0 success (planned, collision-free, goal reached), 1 the run ended otherwise
 // (the JSON file is written with that status), 2 bad input (nothing written), 3 internal error.
 
+#include <signal.h>
+#include <sys/time.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -51,6 +53,49 @@ constexpr const char* kFooter =
     "Scenario and output formats: docs/scenario.md.";
 
 using pathdeform::cli::InputError;
+
+// --- the wall-clock guard ------------------------------------------------------------------
+//
+// Every command runs under --max-wall-time: when it is reached, SIGALRM ends the process at
+// once with exit 1 and one line on stderr, whatever it is doing (a planner that ignores its
+// time limit, a deformation without a budget, a closed loop). Files are written through
+// temporary names, so what was written before stays whole; the output folder's lock is a
+// flock, released by the kernel with the process.
+
+constexpr double kDefaultMaxWallTime = 86400.0;  // [s] one day: generous, but finite
+
+char g_wall_message[200];
+std::size_t g_wall_message_length = 0;
+
+extern "C" void onWallClockLimit(int) {
+  // Only async-signal-safe calls here.
+  const ssize_t written = ::write(STDERR_FILENO, g_wall_message, g_wall_message_length);
+  (void)written;
+  ::_exit(kExitOtherStatus);
+}
+
+void armWallClockGuard(double seconds) {
+  if (!(seconds > 0.0) || !std::isfinite(seconds)) return;  // 0 or inf: no guard
+  const int length = std::snprintf(
+      g_wall_message, sizeof g_wall_message,
+      "pathdeform: stopped: the wall-clock limit --max-wall-time %g s was reached; files "
+      "written so far are whole, the run is incomplete (exit 1)\n",
+      seconds);
+  g_wall_message_length = length > 0 ? std::min<std::size_t>(std::size_t(length), sizeof g_wall_message - 1) : 0;
+  struct sigaction action {};
+  action.sa_handler = onWallClockLimit;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGALRM, &action, nullptr);
+  itimerval timer{};
+  const double whole = std::floor(seconds);
+  timer.it_value.tv_sec = static_cast<time_t>(whole);
+  timer.it_value.tv_usec = static_cast<suseconds_t>(std::ceil((seconds - whole) * 1e6));
+  if (timer.it_value.tv_usec >= 1000000) {
+    ++timer.it_value.tv_sec;
+    timer.it_value.tv_usec = 0;
+  }
+  ::setitimer(ITIMER_REAL, &timer, nullptr);
+}
 
 struct RunOptions {
   std::string out;
@@ -111,7 +156,8 @@ Scenario loadScenarioFile(const std::string& file) {
   } catch (const pathdeform::io::ScenarioError& e) {
     // Field errors ("path.step: ...") do not name the file; file errors already do.
     const std::string message = e.what();
-    if (message.rfind(file + ": ", 0) == 0) throw;
+    // A file name that is not UTF-8 is named by the message in printable form.
+    if (message.rfind(file + ": ", 0) == 0 || !pathdeform::io::isValidUtf8(file)) throw;
     throw pathdeform::io::ScenarioError(file + ": " + message);
   }
 }
@@ -328,6 +374,27 @@ int mainImpl(int argc, char** argv) {
   app.set_version_flag("--version", std::string("pathdeform ") + PATHDEFORM_VERSION);
   app.require_subcommand(1);
   app.footer(kFooter);
+  // Global options may also follow the subcommand: pathdeform simulate x.yaml --max-wall-time 60
+  app.fallthrough();
+  double max_wall_time = kDefaultMaxWallTime;
+  app.add_option("--max-wall-time", max_wall_time,
+                 "Wall-clock limit of the whole command [s]: when reached, the run stops with "
+                 "exit 1 and a message on stderr; 0 or inf: no limit")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double value = 0.0;
+            try {
+              std::size_t used = 0;
+              value = std::stod(text, &used);
+              if (used != text.size()) return "expected a number of seconds (got " + text + ")";
+            } catch (const std::exception&) {
+              return "expected a number of seconds (got " + text + ")";
+            }
+            if (!(value >= 0.0)) return "must be 0, positive or inf (got " + text + ")";
+            return {};
+          },
+          "SECONDS", "seconds"))
+      ->capture_default_str();
   std::string scenario_file;
 
   RunOptions deform_options;
@@ -380,6 +447,7 @@ int mainImpl(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return error(std::string(e.what()) + " (run with --help for usage)", kExitBadInput);
   }
+  armWallClockGuard(max_wall_time);
 
   if (deform->parsed()) {
     Scenario scenario = loadScenarioFile(scenario_file);

@@ -1,0 +1,7 @@
+# A map placed where no coordinate keeps its precision (tests/data/bad/map_absurd_origin.yaml).
+image: ../../maps/tiny.pgm
+resolution: 0.5
+origin: [1e300, 2.0, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
