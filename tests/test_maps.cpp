@@ -472,6 +472,37 @@ TEST(BadInput, EveryRejectionIsOneLineNamingTheFileAndField) {
   }
 }
 
+TEST(BadInput, AbsurdResolutionOriginAndYawAreRefusedNamingTheField) {
+  const std::string tail = "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  const std::string image = "image: " + (kFixtures / "tiny.pgm").string() + "\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"resolution: 1e-30\norigin: [0, 0, 0]\n", "resolution: must be in [1e-4, 100] m per cell (got 1e-30)"},
+      {"resolution: 1e6\norigin: [0, 0, 0]\n", "resolution: must be in [1e-4, 100] m per cell (got 1e+06)"},
+      {"resolution: 0.5\norigin: [1e300, 0, 0]\n", "origin[0]: must be in [-1e6, 1e6] m (got 1e+300)"},
+      {"resolution: 0.5\norigin: [0, -2e6]\n", "origin[1]: must be in [-1e6, 1e6] m (got -2e+06)"},
+      {"resolution: 0.5\norigin: [0, 0, 1e10]\n", "origin[2]: must be in [-1000, 1000] rad (got 1e+10)"},
+  };
+  int i = 0;
+  for (const auto& [lines, expect] : cases) {
+    const fs::path yaml = writeYaml("absurd" + std::to_string(i++) + ".yaml", image + lines + tail);
+    const std::string message = errorOf(yaml);
+    EXPECT_EQ(message, yaml.string() + ": " + expect);
+  }
+  // The bounds themselves load.
+  const fs::path ok = writeYaml("bounds.yaml", image + "resolution: 100\norigin: [-1e6, 1e6, 1000]\n" + tail);
+  EXPECT_EQ(errorOf(ok), "");
+  const fs::path fine = writeYaml("fine.yaml", image + "resolution: 1e-4\norigin: [0, 0, 0]\n" + tail);
+  EXPECT_EQ(errorOf(fine), "");
+}
+
+TEST(BadInput, ANonRegularMapFileIsRefusedAtOnce) {
+  // A directory and a character device (the FIFO case is in tests/robustness).
+  for (const std::string file : {scratch("a_directory").string(), std::string("/dev/null")}) {
+    const std::string message = errorOf(file);
+    EXPECT_NE(message.find("cannot read"), std::string::npos) << message;
+  }
+}
+
 TEST(BadInput, UnreadableOrEmptyYaml) {
   const std::string missing = (kFixtures / "bad" / "no_such.yaml").string();
   EXPECT_EQ(errorOf(missing).rfind(missing + ": file: cannot read", 0), 0u) << errorOf(missing);

@@ -45,6 +45,8 @@ void expectSameScenario(const Scenario& a, const Scenario& b, const std::string&
   EXPECT_EQ(a.settings.fourier_order, b.settings.fourier_order);
   EXPECT_EQ(a.settings.d1, b.settings.d1);
   EXPECT_EQ(a.settings.max_iterations, b.settings.max_iterations);
+  EXPECT_EQ(a.settings.admissibility_tolerance, b.settings.admissibility_tolerance);
+  EXPECT_EQ(a.simulation.max_wall_time, b.simulation.max_wall_time);
   EXPECT_EQ(a.planner.seed, b.planner.seed);
   EXPECT_EQ(a.planner.turning_radius, b.planner.turning_radius);
   EXPECT_EQ(a.sensor.beams, b.sensor.beams);
@@ -109,6 +111,34 @@ TEST(ScenarioWriter, AFieldModelHasNoNameInTheFormat) {
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("robot.model"), std::string::npos) << e.what();
   }
+}
+
+TEST(ScenarioWriter, NewSettingsRoundTrip) {
+  const std::string text =
+      "robot: {model: unicycle}\npath: {start: [0, 0, 0], segments: [{inputs: [1, 0], "
+      "length: 2}]}\ndeformation: {admissibility_tolerance: 0.0025}\n";
+  for (const std::string wall : {"simulation: {max_wall_time: 12.5}\n",
+                                 "simulation: {max_wall_time: null}\n"}) {
+    const Scenario a = parseScenario(text + wall);
+    const Scenario b = parseScenario(scenarioYaml(a));
+    EXPECT_EQ(b.settings.admissibility_tolerance, 0.0025);
+    EXPECT_EQ(b.simulation.max_wall_time, a.simulation.max_wall_time) << wall;
+  }
+}
+
+TEST(ScenarioWriter, SaveGoesThroughATemporaryFile) {
+  const fs::path dir = fs::temp_directory_path() / "pathdeform_writer_atomic";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const Scenario s = parseScenario(demoScenarioText(), "demo");
+  const fs::path file = dir / "saved.yaml";
+  saveScenario(s, file.string());
+  saveScenario(s, file.string());  // replaced whole
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename());
+  EXPECT_EQ(names, std::vector<std::string>{"saved.yaml"});  // no temporary left behind
+  EXPECT_EQ(scenarioYaml(loadScenario(file.string())), scenarioYaml(parseScenario(scenarioYaml(s), file.string())));
+  fs::remove_all(dir);
 }
 
 TEST(ScenarioWriter, AnUnwritableFileIsAScenarioError) {

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "pathdeform/sim/simulation.hpp"
 #include "test_support.hpp"
 
@@ -55,6 +58,26 @@ TEST(Simulation, CorridorWithUnmappedFurnitureReachesTheGoal) {
   expectSafeArrival(tr, in);
   // The executed trajectory really went around the furniture.
   EXPECT_GT(tr.q.row(1).cwiseAbs().maxCoeff(), 0.3);
+}
+
+TEST(Simulation, AWallClockBudgetEndsTheRunWithTheRobotStill) {
+  // A budget far below one step's compute time: the loop stops at its first checks, as
+  // timeout, naming the budget; every recorded configuration is the start (the robot held).
+  SimulationInput in = corridor();
+  in.simulation.max_wall_time = 1e-12;
+  const Trace tr = simulate(in);
+  EXPECT_EQ(tr.status, SimStatus::Timeout);
+  EXPECT_NE(tr.message.find("wall-clock budget simulation.max_wall_time"), std::string::npos)
+      << tr.message;
+  EXPECT_NE(tr.message.find("the robot holds still"), std::string::npos) << tr.message;
+  const auto steps = static_cast<std::size_t>(std::ceil(in.simulation.timeout / in.simulation.dt));
+  EXPECT_LT(tr.t.size(), steps / 100);  // stopped long before the simulated timeout
+  // The default is finite, and an infinite budget is allowed (no check).
+  EXPECT_TRUE(std::isfinite(SimulationSettings{}.max_wall_time));
+  in.simulation.max_wall_time = std::numeric_limits<double>::infinity();
+  in.simulation.timeout = 0.2;
+  const Trace unlimited = simulate(in);
+  EXPECT_EQ(unlimited.message.find("wall-clock"), std::string::npos) << unlimited.message;
 }
 
 TEST(Simulation, LocalisationErrorStillSucceeds) {
