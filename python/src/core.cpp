@@ -666,6 +666,8 @@ void bindCore(py::module_& m) {
                      "nonholonomic correction gain in [0, 1] (1.0)")
       .def_readwrite("clearance", &DeformationSettings::clearance,
                      "stop-test margin [m] (0.05)")
+      .def_readwrite("admissibility_tolerance", &DeformationSettings::admissibility_tolerance,
+                     "success needs max |u_perp| at most this [per unit of s] (0.01)")
       .def_readwrite("max_iterations", &DeformationSettings::max_iterations, "(500)")
       .def_readwrite("time_budget", &DeformationSettings::time_budget,
                      "wall-clock budget [s] (inf)")
@@ -685,7 +687,8 @@ void bindCore(py::module_& m) {
       .def("validate", &DeformationSettings::validate,
            "Empty when valid, otherwise 'field: reason'.");
   addStructProtocol<DeformationSettings>(
-      settings, {"fourier_order", "d0", "d1", "eta_max", "alpha", "clearance", "max_iterations",
+      settings, {"fourier_order", "d0", "d1", "eta_max", "alpha", "clearance",
+                 "admissibility_tolerance", "max_iterations",
                  "time_budget", "stall_iterations", "direction", "inside", "decoupled_correction",
                  "tangential_gradient", "rank_tolerance", "bound_d0", "bound_d1"});
 
