@@ -207,11 +207,14 @@ void bindMapsPlanningSim(py::module_& root) {
       .def_readwrite("max_tracking_error", &sim::SimulationSettings::max_tracking_error,
                      "the robot is held when it is farther than this from its reference [m]; "
                      "0: off")
+      .def_readwrite("max_wall_time", &sim::SimulationSettings::max_wall_time,
+                     "wall-clock budget of the run [s] (3600; inf: none)")
       .def_readwrite("seed", &sim::SimulationSettings::seed, "sensor noise seed")
       .def_readwrite("snapshot_count", &sim::SimulationSettings::snapshot_count);
   addStructProtocol<sim::SimulationSettings>(
       ss, {"dt", "timeout", "speed", "goal_tolerance", "blocked_timeout", "stop_margin",
-           "slow_down", "safety_distance", "max_tracking_error", "seed", "snapshot_count"});
+           "slow_down", "safety_distance", "max_tracking_error", "max_wall_time", "seed",
+           "snapshot_count"});
 
   py::class_<sim::ReactiveSettings> rs(sim_m, "ReactiveSettings");
   rs.def_readwrite("half_width", &sim::ReactiveSettings::half_width, "W [units of s]")
