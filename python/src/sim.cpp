@@ -131,7 +131,11 @@ void bindMapsPlanningSim(py::module_& root) {
       py::dynamic_attr())
       .def(py::init([](const ObstaclePoints* obstacles, std::function<bool(const Vec2&)> is_free,
                        const Eigen::Vector4d& bounds) {
-             return planning::PlanningWorld{obstacles, std::move(is_free), bounds};
+             planning::PlanningWorld world;
+             world.obstacles = obstacles;
+             world.is_free = std::move(is_free);
+             world.bounds = bounds;
+             return world;
            }),
            "obstacles"_a = nullptr, "is_free"_a = nullptr,
            "bounds"_a = Eigen::Vector4d::Zero().eval(), py::keep_alive<1, 2>())

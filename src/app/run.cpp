@@ -3,6 +3,7 @@
 #include "pathdeform/app/run.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -33,10 +34,17 @@ Vec startOf(const io::Scenario& scenario) {
 
 }  // namespace
 
+ObstaclePoints knownObstacles(const io::Scenario& scenario) {
+  ObstaclePoints known(scenario.obstaclePoints());
+  if (!scenario.polygons.empty()) known.setSolids(scenario.polygons);
+  return known;
+}
+
 planning::PlanningWorld planningWorld(const io::Scenario& scenario,
                                       const ObstaclePoints& obstacles) {
   planning::PlanningWorld world;
   world.obstacles = &obstacles;
+  world.polygons = scenario.polygons;
   if (scenario.map) {
     std::shared_ptr<const maps::OccupancyMap> map = scenario.map;
     const bool unknown_blocks = scenario.unknown_is_occupied;
@@ -45,6 +53,7 @@ planning::PlanningWorld planningWorld(const io::Scenario& scenario,
       return c == maps::Cell::Free || (!unknown_blocks && c == maps::Cell::Unknown);
     };
     world.bounds = map->bounds();
+    world.point_extent = map->resolution() * std::sqrt(0.5);  // a wall cell seen by its centre
     return world;
   }
   constexpr double inf = std::numeric_limits<double>::infinity();
@@ -72,6 +81,7 @@ planning::PlanResult planScenario(const io::Scenario& scenario) {
     result.message = !scenario.model ? "the scenario has no model" : "path.goal: needed to plan";
     return result;
   }
+  // The planner tests the known polygons exactly itself (PlanningWorld::polygons).
   const ObstaclePoints obstacles(scenario.obstaclePoints());
   return planning::plan(*scenario.model, scenario.bodies, planningWorld(scenario, obstacles),
                         startOf(scenario), *scenario.goal, scenario.planner);
@@ -85,7 +95,7 @@ DeformOutcome deformScenario(io::Scenario& scenario, int snapshot_count) {
     scenario.initial_path = outcome.plan->path;
   }
   Deformer deformer(*scenario.model, scenario.bodies, scenario.settings);
-  const ObstaclePoints obstacles(scenario.obstaclePoints());
+  const ObstaclePoints obstacles = knownObstacles(scenario);
   outcome.record = recordDeformation(deformer, scenario.initial_path, obstacles, snapshot_count);
   return outcome;
 }
@@ -97,6 +107,7 @@ sim::SimulationInput simulationInput(const io::Scenario& scenario) {
   in.bodies = scenario.bodies;
   in.planned = scenario.initial_path;
   in.static_points = scenario.obstaclePoints();
+  in.static_solids = scenario.polygons;
 
   std::vector<Polygon> truth = scenario.polygons;
   const double a = kPointSquareHalf;

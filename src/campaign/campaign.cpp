@@ -47,7 +47,7 @@ RunOutput runScenario(const io::Scenario& scenario, CaseKind kind) {
   const auto t0 = Clock::now();
   if (kind == CaseKind::Deform) {
     Deformer deformer(*scenario.model, scenario.bodies, scenario.settings);
-    const ObstaclePoints obstacles(scenario.obstaclePoints());
+    const ObstaclePoints obstacles = app::knownObstacles(scenario);
     out.path = scenario.initial_path;
     const DeformationResult r = deformer.deform(out.path, obstacles);
     out.status = to_string(r.status);

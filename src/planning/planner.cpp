@@ -183,9 +183,10 @@ class Validity {
       }
     const double need = clearance_ + margin;
     if (hasObstacles()) {
+      const double need_points = need + world_.point_extent;
       for (const auto& c : checks_) {
         if (robot_only && c.body.frame != 0) continue;
-        if (c.potential.clearance(*world_.obstacles, q, need) < need) return false;
+        if (c.potential.clearance(*world_.obstacles, q, need_points) < need_points) return false;
       }
     }
     if (!world_.polygons.empty())
@@ -258,10 +259,13 @@ class Validity {
         return why.str();
       }
       if (hasObstacles()) {
-        const double d = c.potential.clearance(*world_.obstacles, q, clearance_);
-        if (d < clearance_) {
-          why << bodyName(i) << " collides: clearance " << d << " m < required " << clearance_
-              << " m";
+        const double need = clearance_ + world_.point_extent;
+        const double d = c.potential.clearance(*world_.obstacles, q, need);
+        if (d < need) {
+          why << bodyName(i) << " collides: clearance " << d << " m < required " << need << " m";
+          if (world_.point_extent > 0.0)
+            why << " (planner.clearance + half the diagonal of a map cell, " << world_.point_extent
+                << " m)";
           return why.str();
         }
       }

@@ -29,6 +29,11 @@ ReactiveNavigator::ReactiveNavigator(const KinematicModel& model, std::vector<Bo
   index_ = std::make_unique<ObstaclePoints>(*static_index_, std::vector<Vec2>{});
 }
 
+void ReactiveNavigator::setStaticSolids(std::vector<Polygon> solids) {
+  static_index_->setSolids(std::move(solids));
+  index_ = std::make_unique<ObstaclePoints>(*static_index_, std::vector<Vec2>{});
+}
+
 long long ReactiveNavigator::cellKey(const Vec2& p) const {
   const double c = reactive_.point_spacing;
   return (static_cast<long long>(std::floor(p.x() / c)) << 32) ^
@@ -78,7 +83,11 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
 
   const double h = path_.step();
   const int N = path_.cells();
-  const int j_robot = std::clamp(static_cast<int>(std::ceil(sigma_robot / h)), 0, N);
+  // Cells covering a length, at most the whole path (a tiny step would overflow an int).
+  const auto cellsFor = [h, N](double length) {
+    return static_cast<int>(std::clamp(std::ceil(length / h), 0.0, double(N)));
+  };
+  const int j_robot = cellsFor(sigma_robot);
   const int j_min = std::min(N, j_robot + 1);  // the interval never contains the robot
   const int jc = firstCollision(j_min);
   if (jc < 0) {
@@ -88,9 +97,8 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
   // A new first collision (none active, or outside the active interval) sets the interval
   // [sigma_c - W, sigma_c + W] with sigma_a >= sigma_robot + delta_stop (spec §13).
   if (!active_ || jc < ja_ || jc > jb_) {
-    const int w = static_cast<int>(std::ceil(reactive_.half_width / h));
-    const int j_stop =
-        std::min(N, j_robot + static_cast<int>(std::ceil(reactive_.stop_distance / h)));
+    const int w = cellsFor(reactive_.half_width);
+    const int j_stop = std::min(N, j_robot + cellsFor(reactive_.stop_distance));
     int ja = std::max(jc - w, j_stop);
     if (ja >= jc) ja = std::max(j_min, jc - 1);  // too close to centre: start just ahead
     // [I] The interval also covers the whole run of colliding samples after sigma_c (a long
@@ -98,7 +106,7 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
     int j_end = jc;
     while (j_end < N && collides(j_end + 1)) ++j_end;
     int jb = std::min(N, j_end + w);
-    const int min_cells = static_cast<int>(std::ceil(reactive_.min_length / h));
+    const int min_cells = cellsFor(reactive_.min_length);
     if (jb - ja < min_cells) ja = std::max(j_min, jb - min_cells);
     // The interval's ends cannot move: slide them onto free samples.
     while (ja > j_min && collides(ja)) --ja;
@@ -122,6 +130,11 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
   }
   rep.sigma_a = ja_ * h;
   rep.sigma_b = jb_ * h;
+  if (jb_ - ja_ < 2) {  // an interval kept from a blocked cycle: nothing to deform
+    rep.blocked = true;
+    rep.status = Status::EndpointInCollision;
+    return rep;
+  }
 
   // Deform the interval within the cycle's budget, then splice it back: its first and last
   // samples are unchanged, so the global path stays continuous.
@@ -154,7 +167,7 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
                         res.status == Status::NumericalFailure;
   if (stall_cycles_ >= reactive_.stall_cycles && !hopeless) {
     // [I] No progress: give the deformation more room before calling the interval blocked.
-    const int w = static_cast<int>(std::ceil(reactive_.half_width / h));
+    const int w = cellsFor(reactive_.half_width);
     int ja = std::max(j_min, ja_ - w / 2), jb = std::min(N, jb_ + w);
     while (ja > j_min && collides(ja)) --ja;
     while (jb < N && collides(jb)) ++jb;

@@ -499,15 +499,24 @@ void checkPathResult(const std::string& command, const io::Scenario& sc, const j
     for (const std::string& v : inv.violations)
       if (v.rfind("collision", 0) != 0) report.failures.push_back({"checker", v});
   if (inv.finite && command == "deform" && !sc.points.empty()) {
-    // Success needs every sample `clearance` away from every obstacle point (docs/scenario.md);
-    // the points are exact (polygons are seen through boundary samples, so not tested here).
+    // Success needs every sample `clearance` away from every obstacle point (docs/scenario.md),
+    // or as far as the nearer endpoint when an endpoint is closer (it cannot move: the margin
+    // is reduced to its clearance, include/pathdeform/deformer.hpp). The points are exact
+    // (polygons are seen through boundary samples, so not tested here).
     check::World points;
     points.points = sc.points;
     const double gap = check::pathClearance(robot, points, *path, 1, 2.0);
-    if (!(gap >= sc.settings.clearance - 1e-9))
+    double margin = sc.settings.clearance;
+    for (const Vec& end : {path->front(), path->back()}) {
+      Mat twice(end.size(), 2);
+      twice << end, end;
+      margin = std::min(margin, check::pathClearance(robot, world, Path(1.0, twice), 1, 2.0));
+    }
+    if (!(gap >= margin - 1e-9))
       report.failures.push_back({"clearance", "a sample is " + num(gap) +
-                                                  " m from an obstacle point, below clearance " +
-                                                  num(sc.settings.clearance)});
+                                                  " m from an obstacle point, below the margin " +
+                                                  num(margin) + " (clearance " +
+                                                  num(sc.settings.clearance) + ")"});
   }
   if (inv.finite) {
     std::vector<double> s(static_cast<std::size_t>(path->sampleCount()));

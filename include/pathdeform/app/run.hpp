@@ -11,6 +11,11 @@
 
 namespace pathdeform::app {
 
+/// What the robot knows of a scenario's obstacles: obstaclePoints() (points, the polygons'
+/// sampled boundaries, the map's blocking-cell boundary) with obstacles.polygons as solids, so
+/// that a configuration inside a known polygon is a collision whatever the polygon's size.
+ObstaclePoints knownObstacles(const io::Scenario& scenario);
+
 /// The planner's view of a scenario: its obstacle points, the map's free cells (unknown
 /// counts as blocked when unknown_is_occupied), the map's bounds or else the obstacles' and
 /// endpoints' bounding box with a margin.
@@ -29,7 +34,8 @@ struct DeformOutcome {
 /// deforms the initial path against obstaclePoints().
 DeformOutcome deformScenario(io::Scenario& scenario, int snapshot_count = 6);
 
-/// The simulation's input from a scenario: the known obstacles are obstaclePoints(), the true
+/// The simulation's input from a scenario: the known obstacles are obstaclePoints() with the
+/// known polygons as solids, the true
 /// world is the map (when given) plus obstacles.polygons, obstacles.points (as tiny squares)
 /// and world.obstacles. Throws io::ScenarioError when the scenario has more obstacle points
 /// than the simulated laser can ray-cast in reasonable time (20,000).

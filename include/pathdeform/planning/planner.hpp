@@ -98,6 +98,10 @@ struct PlanningWorld {
   std::vector<Polygon> polygons;             ///< simple polygons, world frame [m]
   std::function<bool(const Vec2&)> is_free;  ///< empty: everywhere free
   Eigen::Vector4d bounds = Eigen::Vector4d::Zero();
+  /// What one obstacle point stands for: a map cell seen by its centre is a square of this
+  /// half-diagonal (resolution / sqrt 2), so the clearance asked of the points is raised by
+  /// it and no body overlaps a wall cell [m]; 0 for exact points.
+  double point_extent = 0.0;
 };
 
 struct PlanResult {
