@@ -168,6 +168,13 @@ void reportPlanFailure(const pathdeform::planning::PlanResult& plan, const RunOp
             << plan.message << std::endl;
 }
 
+// A plan the planner refused as invalid input (a turning radius too small for the world, a
+// dimension it cannot plan) is bad input: exit 2, nothing written.
+void refuseInvalidPlan(const Scenario& scenario, const pathdeform::planning::PlanResult& plan) {
+  if (plan.status == pathdeform::planning::PlanStatus::InvalidInput)
+    throw pathdeform::io::ScenarioError(scenario.source + ": " + plan.message);
+}
+
 // --- deform --------------------------------------------------------------------------------
 
 int runDeform(Scenario& scenario, const RunOptions& options) {
@@ -177,6 +184,7 @@ int runDeform(Scenario& scenario, const RunOptions& options) {
       pathdeform::app::deformScenario(scenario, options.snapshots);
 
   if (!outcome.planned_ok()) {  // nothing to deform: result.json is the plan's
+    refuseInvalidPlan(scenario, *outcome.plan);
     json document = pathdeform::io::planJson(scenario, *outcome.plan);
     document["planning"] = pathdeform::io::planningJson(scenario, *outcome.plan);
     writeAtomically(result_file, dumpJson(document));
@@ -223,6 +231,7 @@ int runPlan(Scenario& scenario, const RunOptions& options) {
   const fs::path dir = makeOutputDirectory(options.out);
   const fs::path result_file = dir / "result.json";
   const pathdeform::planning::PlanResult plan = pathdeform::app::planScenario(scenario);
+  refuseInvalidPlan(scenario, plan);
   writeAtomically(result_file, dumpJson(pathdeform::io::planJson(scenario, plan)));
 
   const bool planned = plan.status == pathdeform::planning::PlanStatus::Planned;
@@ -307,6 +316,7 @@ int runSimulate(Scenario& scenario, const RunOptions& options) {
   progress.finish();
 
   if (!outcome.planned_ok()) {  // nothing was driven: trace.json says why
+    refuseInvalidPlan(scenario, *outcome.plan);
     json document = {
         {"status", pathdeform::planning::to_string(outcome.plan->status)},
         {"message", outcome.plan->message},

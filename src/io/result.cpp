@@ -22,6 +22,7 @@ nlohmann::json settingsJson(const DeformationSettings& s) {
       {"eta_max", number(s.eta_max)},
       {"alpha", number(s.alpha)},
       {"clearance", number(s.clearance)},
+      {"admissibility_tolerance", number(s.admissibility_tolerance)},
       {"max_iterations", s.max_iterations},
       {"time_budget", number(s.time_budget)},  // null: unlimited
       {"stall_iterations", s.stall_iterations},

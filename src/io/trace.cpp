@@ -86,7 +86,8 @@ json simulationSettingsJson(const Scenario& s) {
         {"stop_margin", number(sim.stop_margin)},
         {"slow_down", number(sim.slow_down)},
         {"safety_distance", number(sim.safety_distance)},
-        {"max_tracking_error", number(sim.max_tracking_error)}}},
+        {"max_tracking_error", number(sim.max_tracking_error)},
+        {"max_wall_time", number(sim.max_wall_time)}}},  // null: none
       {"sensor",
        {{"body", s.model ? s.model->frameName(laser.frame) : std::string()},
         {"pose",

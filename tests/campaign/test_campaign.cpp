@@ -106,9 +106,10 @@ TEST(Runner, CatchesAFalseSuccess) {
   sc.model = std::make_shared<Unicycle>();
   sc.bodies = {Body(0, {{-0.4, -0.3}, {0.4, -0.3}, {0.4, 0.3}, {-0.4, 0.3}})};
   sc.initial_path = integrateInputs(*sc.model, Vec::Zero(3), {{Vec2(1.0, 0.0), 6.0}}, 0.04);
-  sc.polygons = {{{3.0, -5.0}, {3.05, -5.0}, {3.02, 5.0}}};
-  sc.polygon_spacing = 20.0;
-  g.truth.polygons = sc.polygons;
+  // A wall across the path that the deformer does not know (the truth has it, the scenario
+  // not): it reports collision_free, the checker against the truth finds the collision.
+  const Polygon wall = {{3.0, -5.0}, {3.05, -5.0}, {3.02, 5.0}};
+  g.truth.polygons = {wall};
   const CaseResult r = runCase(g);
   EXPECT_EQ(r.status, "collision_free");
   EXPECT_TRUE(r.success);
@@ -116,9 +117,11 @@ TEST(Runner, CatchesAFalseSuccess) {
   EXPECT_FALSE(r.invariant_violation);
   EXPECT_TRUE(r.failing());
 
-  // With the boundary sampled finely the deformer sees it: an honest failure, not a false
-  // success (a wall across the path cannot be passed).
-  g.scenario.polygon_spacing = 0.05;
+  // Known, even sampled far too coarsely to be seen as points (every 20 m), the polygon is
+  // solid to the deformer: an honest failure, not a false success (a wall across the path
+  // cannot be passed).
+  g.scenario.polygons = {wall};
+  g.scenario.polygon_spacing = 20.0;
   g.scenario.settings.max_iterations = 30;
   const CaseResult honest = runCase(g);
   EXPECT_FALSE(honest.success);
