@@ -9,33 +9,17 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "pathdeform/io/files.hpp"
 #include "pathdeform/io/scenario.hpp"
 
 namespace pathdeform::cli {
 
 namespace fs = std::filesystem;
 
-/// Writes text to `file` through a temporary file in the same directory, so that a reader
-/// never sees a half-written file.
+/// Writes text to `file` through a temporary file in the same directory, renamed (a reader
+/// never sees a half-written file): io::writeFileAtomically.
 void writeAtomically(const fs::path& file, const std::string& text) {
-  const fs::path temporary = file.parent_path() / ("." + file.filename().string() + "." +
-                                                   std::to_string(::getpid()) + ".tmp");
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(temporary, ec);
-      throw std::runtime_error(temporary.string() + ": cannot write file");
-    }
-  }
-  std::error_code ec;
-  fs::rename(temporary, file, ec);
-  if (ec) {
-    fs::remove(temporary, ec);
-    throw std::runtime_error(file.string() + ": cannot write file");
-  }
+  io::writeFileAtomically(file.string(), text);
 }
 
 namespace {

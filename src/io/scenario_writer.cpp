@@ -13,6 +13,8 @@
 
 #include "pathdeform/io/scenario.hpp"
 
+#include "pathdeform/io/files.hpp"
+
 namespace pathdeform::io {
 
 namespace {
@@ -208,30 +210,10 @@ std::string scenarioYaml(const Scenario& scenario) {
 
 void saveScenario(const Scenario& scenario, const std::string& file) {
   const std::string text = scenarioYaml(scenario);
-  // Through a temporary name in the same directory, renamed: a reader never sees half a file.
-  namespace fs = std::filesystem;
-  const fs::path target(file);
-  std::string name = ".";  // appended piecewise: GCC 12 warns (-Wrestrict) on a + chain here
-  name += target.filename().string();
-  name += '.';
-  name += std::to_string(::getpid());
-  name += ".tmp";
-  const fs::path temporary = target.parent_path() / name;
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(temporary, ec);
-      throw ScenarioError(file + ": cannot write file");
-    }
-  }
-  std::error_code ec;
-  fs::rename(temporary, target, ec);
-  if (ec) {
-    fs::remove(temporary, ec);
-    throw ScenarioError(file + ": cannot write file (" + ec.message() + ")");
+  try {
+    writeFileAtomically(file, text);
+  } catch (const std::runtime_error& e) {
+    throw ScenarioError(e.what());
   }
 }
 

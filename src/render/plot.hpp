@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "pathdeform/io/files.hpp"
+
 namespace pathdeform::render::plot {
 
 /// RGBA, each in [0, 1].
@@ -163,11 +165,8 @@ class Figure {
   std::vector<Panel> panels_;
 };
 
-/// Writes `bytes` to `file` through a temporary file in the same folder (a hidden name unique
-/// to the process and the call), flushed to disk, then renamed over `file`: a reader, a second
-/// run writing the same folder, or a crash sees the old file or the new one, never a part.
-/// Throws std::runtime_error "cannot write 'FILE': REASON" and removes the temporary file.
-void writeFileAtomically(const std::string& file, const std::string& bytes);
+/// io::writeFileAtomically: every figure goes through a temporary file and a rename.
+using io::writeFileAtomically;
 
 /// "Nice" tick positions (1, 2, 5 x 10^k) covering [lo, hi], about `target` of them.
 std::vector<double> niceTicks(double lo, double hi, int target);
