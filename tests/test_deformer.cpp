@@ -383,5 +383,48 @@ TEST(SuccessTest, SettingsRangesKeepTheArithmeticFinite) {
   EXPECT_NE(s.validate().find("admissibility_tolerance"), std::string::npos);
 }
 
+// A map cell seen by its centre: with the map's point extent (half a 5 cm cell's diagonal) a
+// start 3 cm from a cell centre overlaps the cell, an endpoint collision; samples keep the
+// extent even when `clearance` asks for less.
+TEST(SuccessTest, APointExtentCoversTheMapCell) {
+  const Unicycle model;
+  const std::vector<Body> bodies = {Body(0, test::box(-0.3, -0.2, 0.3, 0.2))};
+  DeformationSettings settings;
+  settings.clearance = 0.0;
+  Deformer d(model, bodies, settings);
+  Path path = integrateInputs(model, Vec::Zero(3), {{Vec2(1.0, 0.0), 3.0}}, 0.05);
+  ObstaclePoints cell({Vec2(0.0, 0.23)});  // 3 cm beside the body's side at the start
+  Path free_path = path;
+  EXPECT_EQ(d.deform(free_path, cell).status, Status::CollisionFree);
+  cell.setPointExtent(0.05 * std::sqrt(0.5));
+  EXPECT_EQ(d.deform(path, cell).status, Status::EndpointInCollision);
+  // Farther than the extent at the ends, nearer in the middle: not a success as given.
+  ObstaclePoints middle({Vec2(1.5, 0.23)});
+  middle.setPointExtent(0.05 * std::sqrt(0.5));
+  Path p2 = integrateInputs(model, Vec::Zero(3), {{Vec2(1.0, 0.0), 3.0}}, 0.05);
+  const auto r = d.deform(p2, middle);
+  if (r.status == Status::CollisionFree)
+    for (int j = 0; j < p2.sampleCount(); ++j)
+      EXPECT_GT(d.clearance(p2.sample(j), middle), 0.05 * std::sqrt(0.5)) << "sample " << j;
+  // A layered set (a scan on the map) keeps the extent.
+  EXPECT_DOUBLE_EQ(ObstaclePoints(middle, {Vec2(9.0, 9.0)}).pointExtent(), 0.05 * std::sqrt(0.5));
+}
+
+// The admissibility measure does not depend on the scale of s: a unicycle sliding 0.5 m along
+// its own y axis is not admissible however long the path says it is.
+TEST(SuccessTest, AdmissibilityDoesNotDependOnTheScaleOfS) {
+  const Unicycle model;
+  Mat q = Mat::Zero(3, 6);
+  for (int j = 0; j < 6; ++j) q(1, j) = 0.1 * j;
+  EXPECT_GT(maxNonholonomicDeviation(model, Path(0.5, q)), 0.9);
+  EXPECT_GT(maxNonholonomicDeviation(model, Path(1e6, q)), 0.9);
+  // Driving forward with a little slip: the same relative measure at any scale of s.
+  Mat f = Mat::Zero(3, 6);
+  for (int j = 0; j < 6; ++j) f(0, j) = 0.1 * j, f(1, j) = 0.001 * j;
+  const double a = maxNonholonomicDeviation(model, Path(0.5, f));
+  EXPECT_NEAR(maxNonholonomicDeviation(model, Path(5e5, f)), a, 1e-9);
+  EXPECT_NEAR(a, 0.01, 1e-3);
+}
+
 }  // namespace
 }  // namespace pathdeform

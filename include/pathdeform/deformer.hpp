@@ -90,7 +90,7 @@ struct IterationReport {
   /// Cells whose motion between their two samples is not proven collision-free (after the
   /// update; tested only when no sample collides, 0 otherwise). See Deformer::sweptClear.
   int unproven_cells = 0;
-  /// max over cells of |u_perp| after the update, tested only when the path is clear
+  /// maxNonholonomicDeviation (path.hpp) after the update, tested only when the path is clear
   /// (every sample and every cell); -1 when not tested.
   double end_u_perp = -1.0;
   double predicted_decrease = 0.0;  ///< mu^T lambda_obstacle (<= 0)

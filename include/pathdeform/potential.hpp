@@ -50,6 +50,15 @@ class ObstaclePoints {
   const std::vector<Polygon>& solids() const;
   bool hasSolids() const { return solids_ && !solids_->polygons.empty(); }
 
+  /// What one point stands for, for the success tests [m]: a map cell seen by its centre is
+  /// covered by a disc of half its diagonal. The deformation then counts an endpoint within
+  /// this of a point as a collision, keeps every sample at least this far, and proves each
+  /// cell's motion keeps more than this (Deformer). The potential and the clearance values
+  /// are unchanged (distances to the points). 0 (exact points) unless set; a layered set
+  /// keeps its base's.
+  void setPointExtent(double extent) { point_extent_ = extent; }
+  double pointExtent() const { return point_extent_; }
+
  private:
   friend class ObstaclePotential;  // reads the index in place, without a callback per point
   struct Index;
@@ -61,6 +70,7 @@ class ObstaclePoints {
   };
   std::shared_ptr<const Solids> solids_;  // shared with the layers built on this set
   std::uint64_t version_ = 0;
+  double point_extent_ = 0.0;
   void radiusQuery(const Vec2& centre, double radius, void (*cb)(void*, std::size_t),
                    void* ctx) const;
 };

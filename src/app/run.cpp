@@ -32,11 +32,17 @@ Vec startOf(const io::Scenario& scenario) {
   return {};
 }
 
+// A wall cell of the map is seen by its centre: half its diagonal covers it.
+double mapPointExtent(const io::Scenario& scenario) {
+  return scenario.map ? scenario.map->resolution() * std::sqrt(0.5) : 0.0;
+}
+
 }  // namespace
 
 ObstaclePoints knownObstacles(const io::Scenario& scenario) {
   ObstaclePoints known(scenario.obstaclePoints());
   if (!scenario.polygons.empty()) known.setSolids(scenario.polygons);
+  known.setPointExtent(mapPointExtent(scenario));
   return known;
 }
 
@@ -53,7 +59,7 @@ planning::PlanningWorld planningWorld(const io::Scenario& scenario,
       return c == maps::Cell::Free || (!unknown_blocks && c == maps::Cell::Unknown);
     };
     world.bounds = map->bounds();
-    world.point_extent = map->resolution() * std::sqrt(0.5);  // a wall cell seen by its centre
+    world.point_extent = mapPointExtent(scenario);
     return world;
   }
   constexpr double inf = std::numeric_limits<double>::infinity();
@@ -108,6 +114,7 @@ sim::SimulationInput simulationInput(const io::Scenario& scenario) {
   in.planned = scenario.initial_path;
   in.static_points = scenario.obstaclePoints();
   in.static_solids = scenario.polygons;
+  in.static_point_extent = mapPointExtent(scenario);
 
   std::vector<Polygon> truth = scenario.polygons;
   const double a = kPointSquareHalf;

@@ -336,7 +336,14 @@ CheckReport checkPath(const Robot& robot, const World& world, const Path& result
   }
 
   report.deviation.bound = settings.deviation_bound;
+  // Per unit of s, or per metre driven when s runs faster than the robot drives (mean speed
+  // below 1): a path that slides sideways cannot pass by being given a huge length.
+  double driven = 0.0;
+  for (Eigen::Index j = 0; j + 1 < q.cols(); ++j)
+    driven += std::hypot(q(0, j + 1) - q(0, j), q(1, j + 1) - q(1, j));
+  const double mean_speed = result.length() > 0.0 ? driven / result.length() : 1.0;
   report.deviation.value = maxAxleSlip(robot, q, result.step());
+  if (report.deviation.value > 0.0) report.deviation.value /= std::min(1.0, mean_speed);
   report.deviation.passed = report.deviation.value <= settings.deviation_bound;
   if (!report.deviation.passed)
     report.violations.push_back("deviation: axle slip " + format(report.deviation.value) +

@@ -484,13 +484,15 @@ int Deformer::unprovenCells(const Path& path, const ObstaclePoints& obstacles,
   struct Piece {
     double ta, tb, ca, cb;
   };
+  // A point stands for a disc of this radius (a map cell seen by its centre).
+  const double extent = obstacles.pointExtent();
   int count = 0;
   if (first_cell) *first_cell = -1;
   for (int j = 0; j + 1 < path.sampleCount(); ++j) {
     qa = q.col(j);
     qb = q.col(j + 1);
     const double c0 = std::min(clear[j], clear[j + 1]);
-    if (c0 > 0.0 && c0 - 0.5 * motion(qa, qb) > 0.0) continue;  // nearly every cell
+    if (c0 > extent && c0 - 0.5 * motion(qa, qb) > extent) continue;  // nearly every cell
     // Halve until every piece is proven clear, or one touches or is too fine to tell.
     std::array<Piece, kStack> stack;
     int top = 0;
@@ -499,14 +501,14 @@ int Deformer::unprovenCells(const Path& path, const ObstaclePoints& obstacles,
     while (top > 0 && proven) {
       const Piece piece = stack[--top];
       const double c = std::min(piece.ca, piece.cb);
-      if (!(c > 0.0)) {
+      if (!(c > extent)) {
         proven = false;
         break;
       }
       qa = q.col(j) + piece.ta * (q.col(j + 1) - q.col(j));
       qb = q.col(j) + piece.tb * (q.col(j + 1) - q.col(j));
       const double delta = motion(qa, qb);
-      if (c - 0.5 * delta > 0.0) continue;
+      if (c - 0.5 * delta > extent) continue;
       if (delta < kFinest || top + 2 > kStack) {
         proven = false;
         break;
@@ -534,7 +536,9 @@ void Deformer::successTest(const Path& path, const ObstaclePoints& obstacles,
   const Mat& q = path.samples();
   const double h = path.step();
   const int n = ws.n, k = ws.k;
-  double worst = 0.0;
+  // maxNonholonomicDeviation (path.hpp) on the workspace: max |u_perp| over the cells, divided
+  // by min(1, mean |u_k|) so that the scale of s cannot hide a sideways slide.
+  double worst = 0.0, speed = 0.0;
   for (int j = 0; j + 1 < path.sampleCount(); ++j) {
     ws.m = 0.5 * (q.col(j) + q.col(j + 1));
     model_.fields(ws.m, ws.B);
@@ -542,12 +546,15 @@ void Deformer::successTest(const Path& path, const ObstaclePoints& obstacles,
     ws.w = (q.col(j + 1) - q.col(j)) / h;
     ws.tmp_n = ws.lu.solve(ws.w);
     const double d = ws.tmp_n.tail(n - k).norm();
-    if (!std::isfinite(d)) {
+    if (!std::isfinite(d) || !ws.tmp_n.allFinite()) {
       worst = std::numeric_limits<double>::infinity();
       break;
     }
     worst = std::max(worst, d);
+    speed += ws.tmp_n.head(k).norm();
   }
+  if (worst > 0.0 && std::isfinite(worst))
+    worst /= std::min(1.0, speed / std::max(1, path.cells()));
   rep.end_u_perp = worst;
 }
 
@@ -603,10 +610,11 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
 
   // Endpoints: they cannot move, so they must be free; a margin they cannot meet is reduced.
   ws_->margin = settings_.clearance;
+  const double extent = obstacles.pointExtent();
   for (int j : {0, path.cells()}) {
     const double c = potential_.clearance(obstacles, path.sample(j), settings_.d1);
     const bool bounds_ok = bound_potential_.satisfied(path.sample(j));
-    if (c <= 0.0 || !bounds_ok) {
+    if (c <= extent || !bounds_ok) {
       result.status = Status::EndpointInCollision;
       result.message = std::string(j == 0 ? "the first" : "the last") + " configuration " +
                        (bounds_ok ? "is in collision" : "violates a coordinate bound");
@@ -614,6 +622,9 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
     }
     ws_->margin = std::min(ws_->margin, c);
   }
+  // Never below what a point stands for: a sample nearer than that may touch a map cell (the
+  // endpoints are farther, tested above).
+  if (extent > 0.0) ws_->margin = std::max(ws_->margin, extent);
 
   // The success test on the path as given: it may already be a proof.
   IterationReport initial;

@@ -111,21 +111,23 @@ double maxNonholonomicDeviation(const KinematicModel& model, const Path& path, i
   Mat u;
   recoverInputs(model, path, u);
   const int k = model.k(), n = model.n();
-  double worst = 0.0;
+  double worst = 0.0, speed = 0.0;
   int at = -1;
   for (int j = 0; j < u.cols(); ++j) {
     const double d = u.col(j).tail(n - k).norm();
-    if (!std::isfinite(d)) {
+    if (!std::isfinite(d) || !u.col(j).allFinite()) {
       if (worst_cell) *worst_cell = j;
       return std::numeric_limits<double>::quiet_NaN();
     }
+    speed += u.col(j).head(k).norm();
     if (d > worst) {
       worst = d;
       at = j;
     }
   }
   if (worst_cell) *worst_cell = at;
-  return worst;
+  if (worst == 0.0) return 0.0;
+  return worst / std::min(1.0, speed / static_cast<double>(u.cols()));
 }
 
 void unwrapAngles(const KinematicModel& model, Mat& samples) {

@@ -192,6 +192,7 @@ ObstaclePoints::ObstaclePoints(const ObstaclePoints& base, std::vector<Vec2> ext
   points_.insert(points_.end(), extra.begin(), extra.end());
   index_ = std::make_shared<Index>(points_, base.points_.size(), base.index_);
   solids_ = base.solids_;
+  point_extent_ = base.point_extent_;
   version_ = index_->version;
 }
 

@@ -183,7 +183,7 @@ class Validity {
       }
     const double need = clearance_ + margin;
     if (hasObstacles()) {
-      const double need_points = need + world_.point_extent;
+      const double need_points = std::max(clearance_, world_.point_extent) + margin;
       for (const auto& c : checks_) {
         if (robot_only && c.body.frame != 0) continue;
         if (c.potential.clearance(*world_.obstacles, q, need_points) < need_points) return false;
@@ -259,13 +259,13 @@ class Validity {
         return why.str();
       }
       if (hasObstacles()) {
-        const double need = clearance_ + world_.point_extent;
+        const double need = std::max(clearance_, world_.point_extent);
         const double d = c.potential.clearance(*world_.obstacles, q, need);
         if (d < need) {
           why << bodyName(i) << " collides: clearance " << d << " m < required " << need << " m";
           if (world_.point_extent > 0.0)
-            why << " (planner.clearance + half the diagonal of a map cell, " << world_.point_extent
-                << " m)";
+            why << " (at least half the diagonal of a map cell, " << world_.point_extent
+                << " m, as the wall cells are seen by their centres)";
           return why.str();
         }
       }

@@ -29,8 +29,9 @@ ReactiveNavigator::ReactiveNavigator(const KinematicModel& model, std::vector<Bo
   index_ = std::make_unique<ObstaclePoints>(*static_index_, std::vector<Vec2>{});
 }
 
-void ReactiveNavigator::setStaticSolids(std::vector<Polygon> solids) {
-  static_index_->setSolids(std::move(solids));
+void ReactiveNavigator::setKnownShapes(std::vector<Polygon> solids, double point_extent) {
+  if (!solids.empty()) static_index_->setSolids(std::move(solids));
+  static_index_->setPointExtent(point_extent);
   index_ = std::make_unique<ObstaclePoints>(*static_index_, std::vector<Vec2>{});
 }
 

@@ -44,7 +44,7 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
   tr.planned = in.planned;
   ReactiveNavigator nav(model, in.bodies, in.deformation, in.reactive, in.planned,
                         in.static_points);
-  if (!in.static_solids.empty()) nav.setStaticSolids(in.static_solids);
+  nav.setKnownShapes(in.static_solids, in.static_point_extent);
   const Laser laser(model, in.laser);
   FollowerSettings follow = in.follower;
   follow.speed = cfg.speed;

@@ -13,7 +13,9 @@ namespace pathdeform::app {
 
 /// What the robot knows of a scenario's obstacles: obstaclePoints() (points, the polygons'
 /// sampled boundaries, the map's blocking-cell boundary) with obstacles.polygons as solids, so
-/// that a configuration inside a known polygon is a collision whatever the polygon's size.
+/// that a configuration inside a known polygon is a collision whatever the polygon's size,
+/// and, with a map, a point extent of half a cell's diagonal (a wall cell is seen by its
+/// centre; ObstaclePoints::setPointExtent).
 ObstaclePoints knownObstacles(const io::Scenario& scenario);
 
 /// The planner's view of a scenario: its obstacle points, the map's free cells (unknown

@@ -74,8 +74,9 @@ struct CheckSettings {
   int max_checks_per_cell = 200000;
   double endpoint_tolerance = 1e-9;  ///< |q_end - q_end,initial|_inf [m, rad]
   /// Largest lateral slip of a wheel axle per unit of path parameter (robot axle; trailer
-  /// axle; car rear and front axles) [m per unit of s]. For a trajectory in time the slip
-  /// speed is divided by the nominal speed instead.
+  /// axle; car rear and front axles) [m per unit of s], divided by min(1, the reference
+  /// point's mean speed in m per unit of s), so that no scale of s hides a sideways slide.
+  /// For a trajectory in time the slip speed is divided by the nominal speed instead.
   double deviation_bound = 0.05;
   double bound_tolerance = 1e-9;  ///< slack on |phi| <= bound [rad]
   double clearance_cap = 2.0;     ///< distances are computed up to this value [m]

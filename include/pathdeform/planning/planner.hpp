@@ -99,8 +99,9 @@ struct PlanningWorld {
   std::function<bool(const Vec2&)> is_free;  ///< empty: everywhere free
   Eigen::Vector4d bounds = Eigen::Vector4d::Zero();
   /// What one obstacle point stands for: a map cell seen by its centre is a square of this
-  /// half-diagonal (resolution / sqrt 2), so the clearance asked of the points is raised by
-  /// it and no body overlaps a wall cell [m]; 0 for exact points.
+  /// half-diagonal (resolution / sqrt 2), so the clearance asked of the points is at least
+  /// this and no body overlaps a wall cell, whatever planner.clearance says [m]; 0 for exact
+  /// points.
   double point_extent = 0.0;
 };
 

@@ -44,9 +44,11 @@ class ReactiveNavigator {
                     DeformationSettings deformation, ReactiveSettings reactive, Path global,
                     std::vector<Vec2> static_points);
 
-  /// Known polygons whose interior is an obstacle too (ObstaclePoints::setSolids): a path
-  /// through one is in collision however large it is. Call before the first cycle.
-  void setStaticSolids(std::vector<Polygon> solids);
+  /// What the known obstacles are beyond their points: polygons whose interior is an obstacle
+  /// too (ObstaclePoints::setSolids: a path through one is in collision however large it is)
+  /// and the extent of a point (ObstaclePoints::setPointExtent: half a map cell's diagonal).
+  /// Call before the first cycle.
+  void setKnownShapes(std::vector<Polygon> solids, double point_extent);
 
   /// One perception cycle at time t with the robot at sigma_robot and a fresh scan.
   CycleReport cycle(double t, double sigma_robot, const std::vector<Vec2>& scan_points);

@@ -55,6 +55,7 @@ struct SimulationInput {
   Path planned;                     ///< the initial path, planned on what was known
   std::vector<Vec2> static_points;  ///< the known obstacles, as points
   std::vector<Polygon> static_solids;  ///< known polygons, solid (ObstaclePoints::setSolids)
+  double static_point_extent = 0.0;    ///< what a known point stands for [m] (setPointExtent)
   World world;                      ///< the true obstacles
   LaserSettings laser;
   Localization localization;
