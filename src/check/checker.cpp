@@ -157,16 +157,19 @@ std::string format(double v) {
 }
 
 // Largest displacement of a footprint point between configurations a and b of the linear
-// interpolation: each frame's origin displacement plus its heading change times the
-// footprint's radius about that origin (a bound on the arc each point travels, up to the
-// curvature of the origin's own path within the step, which is second order).
+// interpolation: each frame origin's path (two chords through the midpoint) plus its heading
+// change times the footprint's radius about that origin (a bound on the arc each point
+// travels, up to the curvature of the origin's path within each half, which is second order).
 double footprintMotion(const Robot& robot, ConstVecRef a, ConstVecRef b) {
   double worst = 0.0;
   for (const Footprint& fp : robot.footprints) {
     double radius = 0.0;
     for (const Vec2& v : fp.polygon) radius = std::max(radius, v.norm());
-    const Pose A = framePose(robot, fp.frame, a), B = framePose(robot, fp.frame, b);
-    worst = std::max(worst, std::hypot(B.x - A.x, B.y - A.y) + radius * std::abs(B.heading - A.heading));
+    const Vec mid = 0.5 * (a + b);  // two chords through the midpoint approach a hitch's arc
+    const Pose A = framePose(robot, fp.frame, a), M = framePose(robot, fp.frame, mid),
+               B = framePose(robot, fp.frame, b);
+    worst = std::max(worst, std::hypot(M.x - A.x, M.y - A.y) + std::hypot(B.x - M.x, B.y - M.y) +
+                                radius * std::abs(B.heading - A.heading));
   }
   return worst;
 }

@@ -10,7 +10,9 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -76,6 +78,8 @@ extern "C" void onWallClockLimit(int) {
 
 void armWallClockGuard(double seconds) {
   if (!(seconds > 0.0) || !std::isfinite(seconds)) return;  // 0 or inf: no guard
+  // Beyond 100 years the timer's seconds would overflow: such a limit is no limit.
+  if (seconds > 3.2e9) return;
   const int length = std::snprintf(
       g_wall_message, sizeof g_wall_message,
       "pathdeform: stopped: the wall-clock limit --max-wall-time %g s was reached; files "
@@ -94,7 +98,9 @@ void armWallClockGuard(double seconds) {
     ++timer.it_value.tv_sec;
     timer.it_value.tv_usec = 0;
   }
-  ::setitimer(ITIMER_REAL, &timer, nullptr);
+  if (::setitimer(ITIMER_REAL, &timer, nullptr) != 0)
+    throw std::runtime_error("--max-wall-time: cannot arm the timer (" +
+                             std::string(std::strerror(errno)) + ")");
 }
 
 struct RunOptions {

@@ -468,13 +468,18 @@ int Deformer::unprovenCells(const Path& path, const ObstaclePoints& obstacles,
   const int n = path.n();
   FrameJacobian J(3, n);
   Small qa(n), qb(n), x(n);
-  // Largest motion of a body point between configurations a and b of the interpolation.
+  // Largest motion of a body point between configurations a and b of the interpolation: the
+  // frame origins' path measured through the midpoint (two chords, which approach the arc a
+  // hitch describes), plus the heading change times the body's radius, with 10 % slack.
+  Small mid(n);
   auto motion = [&](const Small& a, const Small& b) {
+    mid = 0.5 * (a + b);
     double delta = 0.0;
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
       const Pose2 Xa = model_.framePose(bodies_[i].frame, a, J);
+      const Pose2 Xm = model_.framePose(bodies_[i].frame, mid, J);
       const Pose2 Xb = model_.framePose(bodies_[i].frame, b, J);
-      delta = std::max(delta, (Xb.origin - Xa.origin).norm() +
+      delta = std::max(delta, (Xm.origin - Xa.origin).norm() + (Xb.origin - Xm.origin).norm() +
                                   body_radius_[i] * std::abs(Xb.heading - Xa.heading));
     }
     return 1.1 * delta;
@@ -492,11 +497,18 @@ int Deformer::unprovenCells(const Path& path, const ObstaclePoints& obstacles,
     qa = q.col(j);
     qb = q.col(j + 1);
     const double c0 = std::min(clear[j], clear[j + 1]);
-    if (c0 > extent && c0 - 0.5 * motion(qa, qb) > extent) continue;  // nearly every cell
+    const double cell_motion = motion(qa, qb);
+    if (c0 > extent && c0 - 0.5 * cell_motion > extent) continue;  // nearly every cell
+    // The samples' clearances are capped at d1: a long cell far from everything needs them
+    // measured up to its motion before it is halved.
+    const double cap = std::max(settings_.d1, cell_motion + extent);
+    double ca = clear[j], cb = clear[j + 1];
+    if (ca >= settings_.d1) ca = potential_.clearance(obstacles, qa, cap);
+    if (cb >= settings_.d1) cb = potential_.clearance(obstacles, qb, cap);
     // Halve until every piece is proven clear, or one touches or is too fine to tell.
     std::array<Piece, kStack> stack;
     int top = 0;
-    stack[top++] = {0.0, 1.0, clear[j], clear[j + 1]};
+    stack[top++] = {0.0, 1.0, ca, cb};
     bool proven = true;
     while (top > 0 && proven) {
       const Piece piece = stack[--top];
@@ -515,7 +527,7 @@ int Deformer::unprovenCells(const Path& path, const ObstaclePoints& obstacles,
       }
       const double tm = 0.5 * (piece.ta + piece.tb);
       x = q.col(j) + tm * (q.col(j + 1) - q.col(j));
-      const double cm = potential_.clearance(obstacles, x, settings_.d1);
+      const double cm = potential_.clearance(obstacles, x, cap);
       stack[top++] = {piece.ta, tm, piece.ca, cm};
       stack[top++] = {tm, piece.tb, cm, piece.cb};
     }
