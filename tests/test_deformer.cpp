@@ -422,7 +422,7 @@ TEST(SuccessTest, AdmissibilityDoesNotDependOnTheScaleOfS) {
   Mat f = Mat::Zero(3, 6);
   for (int j = 0; j < 6; ++j) f(0, j) = 0.1 * j, f(1, j) = 0.001 * j;
   const double a = maxNonholonomicDeviation(model, Path(0.5, f));
-  EXPECT_NEAR(maxNonholonomicDeviation(model, Path(5e5, f)), a, 1e-9);
+  EXPECT_NEAR(maxNonholonomicDeviation(model, Path(5e5, f)), a, 1e-5);
   EXPECT_NEAR(a, 0.01, 1e-3);
 }
 

@@ -59,7 +59,7 @@ void recoverInputs(const KinematicModel& model, const Path& path, Mat& u);
 
 /// The path's nonholonomic deviation, the measure the success tests bound: max over cells of
 /// |u_perp| (the Euclidean norm of the recovered inputs u_{k+1} .. u_n, spec §2.2) divided by
-/// min(1, mean over cells of |u_k|). For a path parameterised as usual (|u_k| about 1 or
+/// min(1, mean over cells of |u|). For a path parameterised as usual (|u| about 1 or
 /// more) that is |u_perp| per unit of s; otherwise it does not depend on the scale of s, so a
 /// path that slides sideways cannot pass by being given a huge length. 0 for an admissible
 /// path (and for one that does not move); NaN when a recovered input is not finite. Sets

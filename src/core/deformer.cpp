@@ -549,7 +549,7 @@ void Deformer::successTest(const Path& path, const ObstaclePoints& obstacles,
   const double h = path.step();
   const int n = ws.n, k = ws.k;
   // maxNonholonomicDeviation (path.hpp) on the workspace: max |u_perp| over the cells, divided
-  // by min(1, mean |u_k|) so that the scale of s cannot hide a sideways slide.
+  // by min(1, mean |u|) so that the scale of s cannot hide a sideways slide.
   double worst = 0.0, speed = 0.0;
   for (int j = 0; j + 1 < path.sampleCount(); ++j) {
     ws.m = 0.5 * (q.col(j) + q.col(j + 1));
@@ -563,7 +563,7 @@ void Deformer::successTest(const Path& path, const ObstaclePoints& obstacles,
       break;
     }
     worst = std::max(worst, d);
-    speed += ws.tmp_n.head(k).norm();
+    speed += ws.tmp_n.norm();
   }
   if (worst > 0.0 && std::isfinite(worst))
     worst /= std::min(1.0, speed / std::max(1, path.cells()));

@@ -119,7 +119,7 @@ double maxNonholonomicDeviation(const KinematicModel& model, const Path& path, i
       if (worst_cell) *worst_cell = j;
       return std::numeric_limits<double>::quiet_NaN();
     }
-    speed += u.col(j).head(k).norm();
+    speed += u.col(j).norm();
     if (d > worst) {
       worst = d;
       at = j;
