@@ -68,6 +68,9 @@ if(PATHDEFORM_BUILD_CLI)
   add_test(NAME docs_snippets COMMAND ${_docs_python_exe}
     ${CMAKE_CURRENT_SOURCE_DIR}/docs_snippets.py --pathdeform $<TARGET_FILE:pathdeform_cli>
     --source ${CMAKE_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/docs_snippets ${_docs_python})
+  # The docs print what the release build (gcc) prints; the sanitized sub-build (clang, no
+  # Python module) plans the depot along another path, so it skips this test.
+  set_tests_properties(docs_snippets PROPERTIES LABELS no_sanitize)
 endif()
 
 if(PATHDEFORM_BUILD_CLI)
