@@ -90,26 +90,6 @@ class ScopedOmplLogLevel {
 // ---------------------------------------------------------------------------------------
 // Exact polygon distances, for the known polygons.
 
-double pointSegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const Vec2 d = b - a;
-  const double len2 = d.squaredNorm();
-  const double t = len2 > 0.0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + t * d)).norm();
-}
-
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-/// Segments ab and cd share a point (touching counts).
-bool segmentsMeet(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
-  const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
-    return true;
-  // Collinear or touching: an endpoint on the other segment.
-  return pointSegmentDistance(c, a, b) == 0.0 || pointSegmentDistance(d, a, b) == 0.0 ||
-         pointSegmentDistance(a, c, d) == 0.0 || pointSegmentDistance(b, c, d) == 0.0;
-}
-
 /// Axis-aligned box (min x, min y, max x, max y) of a polygon.
 Eigen::Vector4d boxOf(const Polygon& polygon) {
   constexpr double inf = std::numeric_limits<double>::infinity();
@@ -123,28 +103,16 @@ Eigen::Vector4d boxOf(const Polygon& polygon) {
   return box;
 }
 
-/// Distance between two polygons [m], 0 when they overlap (either inside the other
-/// included); any value >= cap when their boxes are at least cap apart.
+/// Distance between a convex polygon and a simple one [m], 0 when they overlap (either inside
+/// the other included); any value >= cap when their boxes are at least cap apart.
 double polygonDistance(const Polygon& a, const Eigen::Vector4d& box_a, const Polygon& b,
                        const Eigen::Vector4d& box_b, double cap) {
   const double gap_x = std::max({box_a[0] - box_b[2], box_b[0] - box_a[2], 0.0});
   const double gap_y = std::max({box_a[1] - box_b[3], box_b[1] - box_a[3], 0.0});
   const double gap = std::hypot(gap_x, gap_y);
   if (gap > 0.0 && gap >= cap) return gap;
-  if (a.empty() || b.empty()) return std::numeric_limits<double>::infinity();
-  if (pointInPolygon(b, a.front()) || pointInPolygon(a, b.front())) return 0.0;
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const Vec2& a0 = a[i];
-    const Vec2& a1 = a[(i + 1) % a.size()];
-    for (std::size_t j = 0; j < b.size(); ++j) {
-      const Vec2& b0 = b[j];
-      const Vec2& b1 = b[(j + 1) % b.size()];
-      if (segmentsMeet(a0, a1, b0, b1)) return 0.0;
-      best = std::min({best, pointSegmentDistance(a0, b0, b1), pointSegmentDistance(b0, a0, a1)});
-    }
-  }
-  return best;
+  // The core's exact distance (a body is convex); overlap and containment read as 0.
+  return std::max(0.0, signedPolygonDistance(a, b));
 }
 
 // ---------------------------------------------------------------------------------------
