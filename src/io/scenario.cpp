@@ -299,6 +299,20 @@ bool toBool(const YAML::Node& node, const std::string& field) {
 
 std::string toString(const YAML::Node& node, const std::string& field) {
   if (!node.IsScalar()) fail(field, "expected a string (got " + describe(node) + ")");
+  // Names end up in result files, figure titles and file names: no control characters
+  // (U+0000..U+001F, U+007F), which the YAML writer cannot carry through (a NUL) or which
+  // break a line of text.
+  for (const char c : node.Scalar())
+    if ((unsigned char)c < 0x20 || c == 0x7f) {
+      char code[8];
+      std::snprintf(code, sizeof code, "U+%04X", unsigned((unsigned char)c));
+      fail(field, std::string("contains the control character ") + code +
+                      "; a string here is printable text");
+    }
+  // The text was checked, but yaml-cpp decodes some byte sequences around a NUL into bytes
+  // that are not UTF-8 (found by fuzz_scenario): check what it returns too.
+  if (!isValidUtf8(node.Scalar(), nullptr))
+    fail(field, "is not valid UTF-8 after decoding; a string here is printable text");
   return node.Scalar();
 }
 
