@@ -54,6 +54,14 @@ target_link_libraries(pathdeform PUBLIC Eigen3::Eigen)
 target_compile_options(pathdeform PRIVATE ${PATHDEFORM_WARNINGS})
 set_target_properties(pathdeform PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# --- reactive: the controller a robot calls every cycle (spec §13; Eigen only) ------------
+add_library(pathdeform_reactive src/reactive/navigator.cpp src/reactive/follower.cpp
+  src/reactive/controller.cpp)
+add_library(pathdeform::reactive ALIAS pathdeform_reactive)
+target_link_libraries(pathdeform_reactive PUBLIC pathdeform)
+target_compile_options(pathdeform_reactive PRIVATE ${PATHDEFORM_WARNINGS})
+set_target_properties(pathdeform_reactive PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 if(PATHDEFORM_BUILD_CLI)
   find_package(yaml-cpp REQUIRED)
   find_package(nlohmann_json 3 REQUIRED)
@@ -78,11 +86,10 @@ if(PATHDEFORM_BUILD_CLI)
   target_compile_options(pathdeform_planning PRIVATE ${PATHDEFORM_WARNINGS})
   set_target_properties(pathdeform_planning PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-  # --- sim: world, laser, path follower, the reactive loop ---------------------------------
-  add_library(pathdeform_sim src/sim/world.cpp src/sim/sensor.cpp src/sim/follower.cpp
-    src/sim/navigator.cpp src/sim/simulation.cpp)
+  # --- sim: true world, laser, localisation error, the closed loop around the controller ---
+  add_library(pathdeform_sim src/sim/world.cpp src/sim/sensor.cpp src/sim/simulation.cpp)
   add_library(pathdeform::sim ALIAS pathdeform_sim)
-  target_link_libraries(pathdeform_sim PUBLIC pathdeform)
+  target_link_libraries(pathdeform_sim PUBLIC pathdeform_reactive)
   target_compile_options(pathdeform_sim PRIVATE ${PATHDEFORM_WARNINGS})
   set_target_properties(pathdeform_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

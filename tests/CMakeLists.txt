@@ -41,6 +41,15 @@ if(PATHDEFORM_BUILD_CLI)
   target_include_directories(pathdeform_sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(pathdeform_sim_tests DISCOVERY_TIMEOUT 60)
 
+  # The controller; its allocation test replaces malloc, which the sanitizers replace too.
+  add_executable(pathdeform_controller_tests test_controller.cpp)
+  target_link_libraries(pathdeform_controller_tests PRIVATE pathdeform_sim GTest::gtest_main)
+  target_include_directories(pathdeform_controller_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(NOT PATHDEFORM_SANITIZE)
+    target_compile_definitions(pathdeform_controller_tests PRIVATE PATHDEFORM_COUNT_MALLOC)
+  endif()
+  gtest_discover_tests(pathdeform_controller_tests DISCOVERY_TIMEOUT 60)
+
   add_executable(pathdeform_app_tests test_app.cpp)
   target_link_libraries(pathdeform_app_tests PRIVATE pathdeform_app GTest::gtest_main)
   target_compile_definitions(pathdeform_app_tests PRIVATE

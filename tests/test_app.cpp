@@ -160,7 +160,6 @@ deformation: {fourier_order: 5}
   EXPECT_EQ(in.reactive.iterations_per_cycle, 25);
   EXPECT_DOUBLE_EQ(in.follower.horizon, 3);
   EXPECT_DOUBLE_EQ(in.follower.position_weight, 7);
-  EXPECT_DOUBLE_EQ(in.follower.speed, 0.3);  // the simulation's nominal speed
   EXPECT_DOUBLE_EQ(in.simulation.dt, 0.05);
   EXPECT_EQ(in.simulation.seed, 5u);
 }

@@ -662,8 +662,8 @@ TEST(Scenario, SimulationKeysDefaultToTheSettingsDefaults) {
   const Scenario s = parseScenario(kMinimalTrailer);
   const sim::LaserSettings laser;
   const sim::SimulationSettings sim;
-  const sim::ReactiveSettings reactive;
-  const sim::FollowerSettings follower;
+  const reactive::ReactiveSettings reactive;
+  const reactive::FollowerSettings follower;
   EXPECT_EQ(s.sensor.frame, laser.frame);
   EXPECT_EQ(s.sensor.beams, laser.beams);
   EXPECT_DOUBLE_EQ(s.sensor.range, laser.range);

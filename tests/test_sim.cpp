@@ -162,9 +162,7 @@ TEST(Follower, AdvanceCrossesEachCellAtItsOwnRate) {
       0.04);
   Mat inputs;
   recoverInputs(model, path, inputs);
-  FollowerSettings settings;
-  settings.speed = 0.5;
-  const PathFollower follower(model, settings);
+  const reactive::PathFollower follower(model, reactive::FollowerSettings{}, 0.5);
   // 2 s for the first unit, 0.2 / 50 = 0.004 s for the slow piece, then 0.5 units per second.
   EXPECT_NEAR(follower.advance(path, inputs, 0.0, 2.0), 1.0, 1e-6);
   EXPECT_NEAR(follower.advance(path, inputs, 0.0, 2.104), 1.25, 1e-6);

@@ -7,8 +7,8 @@
 
 #include "pathdeform/maps/occupancy_map.hpp"
 #include "pathdeform/planning/planner.hpp"
-#include "pathdeform/sim/follower.hpp"
-#include "pathdeform/sim/navigator.hpp"
+#include "pathdeform/reactive/follower.hpp"
+#include "pathdeform/reactive/navigator.hpp"
 #include "pathdeform/sim/sensor.hpp"
 #include "pathdeform/sim/simulation.hpp"
 #include "pathdeform/sim/world.hpp"
@@ -220,31 +220,33 @@ void bindMapsPlanningSim(py::module_& root) {
            "slow_down", "safety_distance", "max_tracking_error", "max_wall_time", "seed",
            "snapshot_count"});
 
-  py::class_<sim::ReactiveSettings> rs(sim_m, "ReactiveSettings");
-  rs.def_readwrite("half_width", &sim::ReactiveSettings::half_width, "W [units of s]")
-      .def_readwrite("stop_distance", &sim::ReactiveSettings::stop_distance, "[units of s]")
-      .def_readwrite("min_length", &sim::ReactiveSettings::min_length, "[units of s]")
-      .def_readwrite("iterations_per_cycle", &sim::ReactiveSettings::iterations_per_cycle)
-      .def_readwrite("memory", &sim::ReactiveSettings::memory, "scan point lifetime [s]")
-      .def_readwrite("point_spacing", &sim::ReactiveSettings::point_spacing, "[m]")
-      .def_readwrite("headroom", &sim::ReactiveSettings::headroom, "[m]")
-      .def_readwrite("stall_cycles", &sim::ReactiveSettings::stall_cycles);
-  addStructProtocol<sim::ReactiveSettings>(
+  // --- reactive: the controller's parts (C++ pathdeform::reactive) --------------------------
+  py::module_ reactive_m =
+      root.def_submodule("reactive", "The reactive controller's parts (spec §13).");
+  py::class_<reactive::ReactiveSettings> rs(reactive_m, "ReactiveSettings");
+  rs.def_readwrite("half_width", &reactive::ReactiveSettings::half_width, "W [units of s]")
+      .def_readwrite("stop_distance", &reactive::ReactiveSettings::stop_distance, "[units of s]")
+      .def_readwrite("min_length", &reactive::ReactiveSettings::min_length, "[units of s]")
+      .def_readwrite("iterations_per_cycle", &reactive::ReactiveSettings::iterations_per_cycle)
+      .def_readwrite("memory", &reactive::ReactiveSettings::memory, "scan point lifetime [s]")
+      .def_readwrite("point_spacing", &reactive::ReactiveSettings::point_spacing, "[m]")
+      .def_readwrite("headroom", &reactive::ReactiveSettings::headroom, "[m]")
+      .def_readwrite("stall_cycles", &reactive::ReactiveSettings::stall_cycles);
+  addStructProtocol<reactive::ReactiveSettings>(
       rs, {"half_width", "stop_distance", "min_length", "iterations_per_cycle", "memory",
            "point_spacing", "headroom", "stall_cycles"});
 
-  py::class_<sim::FollowerSettings> fs(sim_m, "FollowerSettings");
-  fs.def_readwrite("speed", &sim::FollowerSettings::speed, "[m/s]")
-      .def_readwrite("turn_rate", &sim::FollowerSettings::turn_rate, "[rad/s]")
-      .def_readwrite("horizon", &sim::FollowerSettings::horizon, "LQR horizon [s]")
-      .def_readwrite("lqr_step", &sim::FollowerSettings::lqr_step, "[s]")
-      .def_readwrite("position_weight", &sim::FollowerSettings::position_weight, "[1/m^2]")
-      .def_readwrite("angle_weight", &sim::FollowerSettings::angle_weight, "[1/rad^2]")
-      .def_readwrite("input_weight", &sim::FollowerSettings::input_weight)
-      .def_readwrite("max_speed_factor", &sim::FollowerSettings::max_speed_factor)
-      .def_readwrite("max_rate", &sim::FollowerSettings::max_rate, "[rad/s]");
-  addStructProtocol<sim::FollowerSettings>(
-      fs, {"speed", "turn_rate", "horizon", "lqr_step", "position_weight", "angle_weight",
+  py::class_<reactive::FollowerSettings> fs(reactive_m, "FollowerSettings");
+  fs.def_readwrite("turn_rate", &reactive::FollowerSettings::turn_rate, "[rad/s]")
+      .def_readwrite("horizon", &reactive::FollowerSettings::horizon, "LQR horizon [s]")
+      .def_readwrite("lqr_step", &reactive::FollowerSettings::lqr_step, "[s]")
+      .def_readwrite("position_weight", &reactive::FollowerSettings::position_weight, "[1/m^2]")
+      .def_readwrite("angle_weight", &reactive::FollowerSettings::angle_weight, "[1/rad^2]")
+      .def_readwrite("input_weight", &reactive::FollowerSettings::input_weight)
+      .def_readwrite("max_speed_factor", &reactive::FollowerSettings::max_speed_factor)
+      .def_readwrite("max_rate", &reactive::FollowerSettings::max_rate, "[rad/s]");
+  addStructProtocol<reactive::FollowerSettings>(
+      fs, {"turn_rate", "horizon", "lqr_step", "position_weight", "angle_weight",
            "input_weight", "max_speed_factor", "max_rate"});
 
   py::enum_<sim::SimStatus> sstatus(sim_m, "SimStatus");
@@ -265,16 +267,16 @@ void bindMapsPlanningSim(py::module_& root) {
   addStructProtocol<sim::DeformationEvent>(
       de, {"t", "sigma_a", "sigma_b", "iterations", "status", "compute_time"});
 
-  py::class_<sim::CycleReport> cr(sim_m, "CycleReport", "What one perception cycle did.");
-  cr.def_readwrite("deformed", &sim::CycleReport::deformed)
-      .def_readwrite("sigma_a", &sim::CycleReport::sigma_a, "[units of s]")
-      .def_readwrite("sigma_b", &sim::CycleReport::sigma_b, "[units of s]")
-      .def_readwrite("iterations", &sim::CycleReport::iterations)
-      .def_readwrite("status", &sim::CycleReport::status)
-      .def_readwrite("compute_time", &sim::CycleReport::compute_time, "[s]")
-      .def_readwrite("new_interval", &sim::CycleReport::new_interval)
-      .def_readwrite("blocked", &sim::CycleReport::blocked);
-  addStructProtocol<sim::CycleReport>(
+  py::class_<reactive::CycleReport> cr(reactive_m, "CycleReport", "What one perception cycle did.");
+  cr.def_readwrite("deformed", &reactive::CycleReport::deformed)
+      .def_readwrite("sigma_a", &reactive::CycleReport::sigma_a, "[units of s]")
+      .def_readwrite("sigma_b", &reactive::CycleReport::sigma_b, "[units of s]")
+      .def_readwrite("iterations", &reactive::CycleReport::iterations)
+      .def_readwrite("status", &reactive::CycleReport::status)
+      .def_readwrite("compute_time", &reactive::CycleReport::compute_time, "[s]")
+      .def_readwrite("new_interval", &reactive::CycleReport::new_interval)
+      .def_readwrite("blocked", &reactive::CycleReport::blocked);
+  addStructProtocol<reactive::CycleReport>(
       cr, {"deformed", "sigma_a", "sigma_b", "iterations", "status", "compute_time",
            "new_interval", "blocked"});
 
@@ -335,32 +337,48 @@ void bindMapsPlanningSim(py::module_& root) {
           },
           "ranges"_a, "q_est"_a, "(M, 2) end points [m] of the beams that hit something.");
 
-  sim_m.def("inputsAt", &sim::inputsAt, "path"_a, "inputs"_a, "s"_a);
-  sim_m.def("configurationError", &sim::configurationError, "model"_a, "q"_a, "q_ref"_a,
-            "q - q_ref with angles wrapped to (-pi, pi].");
-  py::class_<sim::PathFollower>(sim_m, "PathFollower", "TV-LQR path following. Keeps its model alive.")
-      .def(py::init<const KinematicModel&, sim::FollowerSettings>(), "model"_a, "settings"_a,
-           py::keep_alive<1, 2>())
-      .def("progressRate", &sim::PathFollower::progressRate, "path"_a, "inputs"_a, "s"_a,
+  reactive_m.def(
+      "inputsAt",
+      [](const Path& path, const Mat& inputs, double s) { return Vec(reactive::inputsAt(path, inputs, s)); },
+      "path"_a, "inputs"_a, "s"_a);
+  reactive_m.def("configurationError", &reactive::configurationError, "model"_a, "q"_a, "q_ref"_a,
+                 "q - q_ref with angles wrapped to (-pi, pi].");
+  py::class_<reactive::PathFollower>(reactive_m, "PathFollower",
+                                     "TV-LQR path following. Keeps its model alive.")
+      .def(py::init<const KinematicModel&, reactive::FollowerSettings, double>(), "model"_a,
+           "settings"_a, "speed"_a, py::keep_alive<1, 2>(), "speed: nominal speed [m/s]")
+      .def("progressRate", &reactive::PathFollower::progressRate, "path"_a, "inputs"_a, "s"_a,
            "ds/dt at s for full speed [units of s / s].")
-      .def("control", &sim::PathFollower::control, "path"_a, "inputs"_a, "s"_a, "sdot"_a,
-           "q_est"_a, "Inputs u (k) toward the reference at s.")
-      .def("settings", &sim::PathFollower::settings, py::return_value_policy::reference_internal);
+      .def(
+          "control",
+          [](reactive::PathFollower& self, const Path& path, const Mat& inputs, double s,
+             double sdot, ConstVecRef q_est) { return self.control(path, inputs, s, sdot, q_est); },
+          "path"_a, "inputs"_a, "s"_a, "sdot"_a, "q_est"_a, "Inputs u (k) toward the reference at s.")
+      .def("settings", &reactive::PathFollower::settings, py::return_value_policy::reference_internal);
 
-  py::class_<sim::ReactiveNavigator>(sim_m, "ReactiveNavigator",
+  py::class_<reactive::ReactiveNavigator>(reactive_m, "ReactiveNavigator",
                                      "The reactive loop of spec §13. Keeps its model alive.")
       .def(py::init<const KinematicModel&, std::vector<Body>, DeformationSettings,
-                    sim::ReactiveSettings, Path, std::vector<Vec2>>(),
+                    reactive::ReactiveSettings, Path, std::vector<Vec2>>(),
            "model"_a, "bodies"_a, "deformation"_a, "reactive"_a, "global_path"_a,
            "static_points"_a, py::keep_alive<1, 2>())
-      .def("cycle", &sim::ReactiveNavigator::cycle, "t"_a, "sigma_robot"_a, "scan_points"_a,
+      .def(
+          "cycle",
+          [](reactive::ReactiveNavigator& self, double t, double sigma_robot,
+             const std::vector<Vec2>& scan_points) { return self.cycle(t, sigma_robot, scan_points); },
+          "t"_a, "sigma_robot"_a, "scan_points"_a,
            py::call_guard<py::gil_scoped_release>(),
            "One perception cycle at time t [s] with the robot at sigma_robot [units of s] and a "
            "fresh scan ((M, 2) points [m]).")
-      .def("path", &sim::ReactiveNavigator::path, py::return_value_policy::reference_internal)
-      .def("intervalActive", &sim::ReactiveNavigator::intervalActive)
-      .def("intervalStart", &sim::ReactiveNavigator::intervalStart)
-      .def("points", &sim::ReactiveNavigator::points);
+      .def("path", &reactive::ReactiveNavigator::path, py::return_value_policy::reference_internal)
+      .def("intervalActive", &reactive::ReactiveNavigator::intervalActive)
+      .def("intervalStart", &reactive::ReactiveNavigator::intervalStart)
+      .def("points", &reactive::ReactiveNavigator::points);
+
+  // The names these had in pathdeform.sim before the controller moved to its own layer.
+  for (const char* name : {"ReactiveSettings", "FollowerSettings", "CycleReport", "PathFollower",
+                           "ReactiveNavigator", "inputsAt", "configurationError"})
+    sim_m.attr(name) = reactive_m.attr(name);
 
   py::class_<sim::SimulationInput>(sim_m, "SimulationInput",
                                    "Everything a closed-loop run needs (app.simulationInput "

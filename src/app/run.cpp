@@ -138,7 +138,6 @@ sim::SimulationInput simulationInput(const io::Scenario& scenario) {
   in.deformation = scenario.settings;
   in.reactive = scenario.reactive;
   in.follower = scenario.follower;
-  in.follower.speed = scenario.simulation.speed;
   in.simulation = scenario.simulation;
   return in;
 }

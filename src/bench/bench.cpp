@@ -21,7 +21,7 @@
 #include "pathdeform/deformer.hpp"
 #include "pathdeform/io/scenario.hpp"
 #include "pathdeform/render/bench_figures.hpp"
-#include "pathdeform/sim/navigator.hpp"
+#include "pathdeform/reactive/navigator.hpp"
 #include "pathdeform/sim/simulation.hpp"
 
 #ifndef PATHDEFORM_SOURCE_DIR
@@ -283,12 +283,12 @@ DeformRun deformReactive(const Reference& ref, const std::vector<Vec2>& known) {
   const io::Scenario& sc = ref.scenario;
   DeformRun run;
   const auto t0 = Clock::now();
-  sim::ReactiveNavigator nav(*sc.model, sc.bodies, sc.settings, sc.reactive, ref.initial, known);
+  reactive::ReactiveNavigator nav(*sc.model, sc.bodies, sc.settings, sc.reactive, ref.initial, known);
   std::vector<Vec2> scan = ref.unmapped;
   constexpr int kMaxCycles = 200;
   run.status = "max_cycles";
   for (int c = 0; c < kMaxCycles; ++c) {
-    const sim::CycleReport rep = nav.cycle(0.0, 0.0, scan);
+    const reactive::CycleReport rep = nav.cycle(0.0, 0.0, scan);
     scan.clear();
     ++run.cycles;
     run.iterations += rep.iterations;

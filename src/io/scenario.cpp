@@ -1161,7 +1161,7 @@ void readSimulation(const YAML::Node& node, sim::SimulationSettings& sim) {
                                  ", at most " + formatNumber(kMaxSimulationSteps) + ")");
 }
 
-void readReactive(const YAML::Node& node, sim::ReactiveSettings& r) {
+void readReactive(const YAML::Node& node, reactive::ReactiveSettings& r) {
   const Fields fields(node, "reactive",
                       {"half_width", "stop_distance", "min_length", "iterations_per_cycle",
                        "memory", "point_spacing"});
@@ -1179,7 +1179,7 @@ void readReactive(const YAML::Node& node, sim::ReactiveSettings& r) {
     r.point_spacing = toPositiveIn(*v, fields.field("point_spacing"), {1e-3, 10, "m"});
 }
 
-void readFollower(const YAML::Node& node, sim::FollowerSettings& f) {
+void readFollower(const YAML::Node& node, reactive::FollowerSettings& f) {
   const Fields fields(node, "follower",
                       {"horizon", "lqr_step", "position_weight", "angle_weight", "input_weight",
                        "turn_rate", "max_speed_factor", "max_rate"});

@@ -172,13 +172,13 @@ void writeSimulationParts(std::ostream& out, const Scenario& scenario) {
       << ", max_tracking_error: " << number(s.max_tracking_error) << ", max_wall_time: "
       << (std::isfinite(s.max_wall_time) ? number(s.max_wall_time) : "null") << "}\n";
 
-  const sim::ReactiveSettings& r = scenario.reactive;
+  const reactive::ReactiveSettings& r = scenario.reactive;
   out << "reactive: {half_width: " << number(r.half_width)
       << ", stop_distance: " << number(r.stop_distance) << ", min_length: " << number(r.min_length)
       << ", iterations_per_cycle: " << r.iterations_per_cycle << ", memory: " << number(r.memory)
       << ", point_spacing: " << number(r.point_spacing) << "}\n";
 
-  const sim::FollowerSettings& f = scenario.follower;
+  const reactive::FollowerSettings& f = scenario.follower;
   out << "follower: {horizon: " << number(f.horizon) << ", lqr_step: " << number(f.lqr_step)
       << ", position_weight: " << number(f.position_weight)
       << ", angle_weight: " << number(f.angle_weight)

@@ -73,8 +73,8 @@ std::vector<std::string> coordinates(const Scenario& scenario) {
 json simulationSettingsJson(const Scenario& s) {
   const sim::SimulationSettings& sim = s.simulation;
   const sim::LaserSettings& laser = s.sensor;
-  const sim::ReactiveSettings& r = s.reactive;
-  const sim::FollowerSettings& f = s.follower;
+  const reactive::ReactiveSettings& r = s.reactive;
+  const reactive::FollowerSettings& f = s.follower;
   return {
       {"simulation",
        {{"dt", number(sim.dt)},

@@ -52,8 +52,8 @@ struct Scenario {
   sim::LaserSettings sensor;             ///< `sensor`
   sim::Localization localization;        ///< `localization_error`, `localization_drift`
   sim::SimulationSettings simulation;    ///< `simulation`
-  sim::ReactiveSettings reactive;        ///< `reactive`
-  sim::FollowerSettings follower;        ///< `follower`
+  reactive::ReactiveSettings reactive;        ///< `reactive`
+  reactive::FollowerSettings follower;        ///< `follower`
 
   /// What the planner and the deformation know: points, the polygons' boundaries sampled
   /// every polygon_spacing, and the map's blocking-cell boundary (unknown_is_occupied).

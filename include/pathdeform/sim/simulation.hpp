@@ -6,29 +6,17 @@
 #include <string>
 #include <vector>
 
-#include "pathdeform/sim/follower.hpp"
-#include "pathdeform/sim/navigator.hpp"
+#include "pathdeform/reactive/controller.hpp"
 #include "pathdeform/sim/sensor.hpp"
 #include "pathdeform/sim/world.hpp"
 
 namespace pathdeform::sim {
 
-struct SimulationSettings {
-  double dt = 0.02;              ///< simulation step [s]
-  double timeout = 120.0;        ///< [s]
-  double speed = 0.5;            ///< nominal speed [m/s]
-  double goal_tolerance = 0.15;  ///< position error at the goal [m]
-  double blocked_timeout = 6.0;  ///< stopped this long in front of a blocked interval [s]
-  double stop_margin = 0.2;      ///< the robot stops this far before the interval [units of s]
-  double slow_down = 0.6;        ///< the reference slows over this distance before a stop [s]
-  /// [I] Collision monitor: the robot is held still when its next step, from its estimate at
-  /// the commanded inputs, would bring its footprint closer than this to a point it knows (map
-  /// or remembered scans) and closer than it is now [m]; 0 turns the monitor off.
-  double safety_distance = 0.02;
-  /// [I] Held still when the estimated position is farther than this from the reference [m];
-  /// 0 turns the check off. (A step that would take the hitch angle past its bound is always
-  /// refused.)
-  double max_tracking_error = 0.5;
+/// The controller's settings (the nominal speed, the protective stops: they are read from the
+/// scenario's `simulation` block) and the simulator's own.
+struct SimulationSettings : reactive::ControllerSettings {
+  double dt = 0.02;        ///< simulation step, and the controller's period [s]
+  double timeout = 120.0;  ///< [s]
   /// Wall-clock budget of the whole run [s]; infinity: none. When it is exceeded the run ends
   /// as `timeout` with a message that names it, the robot stopped where it is: a library user
   /// gets an answer even when a deformation cycle or the follower is far slower than usual.
@@ -60,8 +48,8 @@ struct SimulationInput {
   LaserSettings laser;
   Localization localization;
   DeformationSettings deformation;
-  ReactiveSettings reactive;
-  FollowerSettings follower;
+  reactive::ReactiveSettings reactive;
+  reactive::FollowerSettings follower;
   SimulationSettings simulation;
 };
 
@@ -85,7 +73,9 @@ struct Trace {
   double compute_time = 0.0;         ///< deformation time in total [s]
 };
 
-/// Runs the simulation. progress(fraction of the path done, time) is called now and then.
+/// Runs the simulation: a reactive::Controller is called every dt with the localisation's
+/// estimate and, at the laser's rate, a scan of the true world; its inputs drive the true robot
+/// (RK4). progress(fraction of the path done, time) is called now and then.
 Trace simulate(const SimulationInput& input,
                const std::function<void(double, double)>& progress = {});
 

@@ -5,12 +5,14 @@
 
 #include <deque>
 #include <memory>
+#include <span>
 #include <unordered_set>
 #include <vector>
 
 #include "pathdeform/deformer.hpp"
+#include "pathdeform/potential.hpp"
 
-namespace pathdeform::sim {
+namespace pathdeform::reactive {
 
 struct ReactiveSettings {
   double half_width = 2.5;        ///< W: half the interval length [units of s]
@@ -28,6 +30,7 @@ struct ReactiveSettings {
 
 /// What one perception cycle did.
 struct CycleReport {
+  bool ran = false;                     ///< a perception cycle ran (a scan was given)
   bool deformed = false;                ///< an interval was deformed this cycle
   double sigma_a = 0.0, sigma_b = 0.0;  ///< the interval [units of s along the global path]
   int iterations = 0;
@@ -51,7 +54,7 @@ class ReactiveNavigator {
   void setKnownShapes(std::vector<Polygon> solids, double point_extent);
 
   /// One perception cycle at time t with the robot at sigma_robot and a fresh scan.
-  CycleReport cycle(double t, double sigma_robot, const std::vector<Vec2>& scan_points);
+  CycleReport cycle(double t, double sigma_robot, std::span<const Vec2> scan_points);
 
   const Path& path() const { return path_; }
   /// True while an interval in collision lies ahead: the robot must not pass sigma_a.
@@ -61,7 +64,7 @@ class ReactiveNavigator {
   const std::vector<Vec2>& points() const { return index_->points(); }
   /// Signed clearance of configuration q to those points, capped at `cap` [m].
   double clearance(ConstVecRef q, double cap) const {
-    return checker_->clearance(q, *index_, cap);
+    return potential_.clearance(*index_, q, cap);
   }
 
  private:
@@ -82,7 +85,7 @@ class ReactiveNavigator {
   std::unique_ptr<ObstaclePoints> static_index_;
   std::unordered_set<long long> static_cells_;
   std::unique_ptr<ObstaclePoints> index_;
-  std::unique_ptr<Deformer> checker_;   // clearance tests on the whole path
+  ObstaclePotential potential_;          // clearance tests on the whole path
   std::unique_ptr<Deformer> deformer_;  // the interval deformation
   double detection_clearance_ = 0.0;
   bool active_ = false;
@@ -92,4 +95,4 @@ class ReactiveNavigator {
   int best_colliding_ = 0;
 };
 
-}  // namespace pathdeform::sim
+}  // namespace pathdeform::reactive

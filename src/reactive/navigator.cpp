@@ -1,11 +1,11 @@
-#include "pathdeform/sim/navigator.hpp"
+#include "pathdeform/reactive/navigator.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <unordered_set>
 
-namespace pathdeform::sim {
+namespace pathdeform::reactive {
 
 ReactiveNavigator::ReactiveNavigator(const KinematicModel& model, std::vector<Body> bodies,
                                      DeformationSettings deformation, ReactiveSettings reactive,
@@ -15,14 +15,17 @@ ReactiveNavigator::ReactiveNavigator(const KinematicModel& model, std::vector<Bo
       deformation_(deformation),
       reactive_(reactive),
       path_(std::move(global)),
-      static_points_(std::move(static_points)) {
+      static_points_(std::move(static_points)),
+      potential_(model_, bodies_, PotentialShape{deformation_.d0, deformation_.d1},
+                 deformation_.inside) {
   detection_clearance_ = deformation_.clearance;
   deformation_.clearance =
       std::min(deformation_.clearance + reactive_.headroom, 0.9 * deformation_.d1);
   deformation_.max_iterations = std::max(1, reactive_.iterations_per_cycle);
   deformation_.stall_iterations =
       std::max(deformation_.stall_iterations, deformation_.max_iterations + 1);
-  checker_ = std::make_unique<Deformer>(model_, bodies_, deformation_);
+  if (const std::string why = deformation_.validate(); !why.empty())
+    throw std::invalid_argument("deformation settings: " + why);
   static_index_ = std::make_unique<ObstaclePoints>(static_points_);
   // Known points occupy their cells: a scan point of a mapped wall adds nothing.
   for (const Vec2& p : static_points_) static_cells_.insert(cellKey(p));
@@ -64,7 +67,7 @@ void ReactiveNavigator::rebuildPoints(double t, bool scanned) {
 // interval is not picked again at once and tracking errors stay above the margin.
 bool ReactiveNavigator::collides(int j) const {
   const auto q = path_.sample(j);
-  if (checker_->clearance(q, *index_, deformation_.d1) < detection_clearance_) return true;
+  if (potential_.clearance(*index_, q, deformation_.d1) < detection_clearance_) return true;
   for (const auto& b : model_.bounds())
     if (!(std::abs(q[b.index]) <= b.max_abs)) return true;
   return false;
@@ -77,8 +80,9 @@ int ReactiveNavigator::firstCollision(int from) const {
 }
 
 CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
-                                     const std::vector<Vec2>& scan_points) {
+                                     std::span<const Vec2> scan_points) {
   CycleReport rep;
+  rep.ran = true;
   for (const Vec2& p : scan_points) remembered_.emplace_back(t, p);
   rebuildPoints(t, !scan_points.empty());
 
@@ -184,4 +188,4 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
   return rep;
 }
 
-}  // namespace pathdeform::sim
+}  // namespace pathdeform::reactive

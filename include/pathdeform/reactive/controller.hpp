@@ -1,0 +1,147 @@
+#pragma once
+/// The reactive controller (spec §13) with one call per control cycle: follow the global path,
+/// deform an interval ahead of the robot away from the obstacles its sensors find, stop before
+/// the interval while it is still in collision, and hold the robot still when a protective
+/// check fails. Shaped like Ruckig: construct once, then `update(input, output)` every
+/// `period` seconds; the status says what happened.
+///
+///   reactive::Controller controller(model, bodies, settings, path, known, 0.05);
+///   reactive::ControllerInput in;  reactive::ControllerOutput out;
+///   every 50 ms:  in.t = now; in.q = pose estimate; in.scan = points, in.has_scan = fresh;
+///                 if (controller.update(in, out) == ...)  send out.u to the wheels
+///
+/// After warm-up, update allocates nothing for a scan of a given size (tests/test_controller).
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "pathdeform/reactive/follower.hpp"
+#include "pathdeform/reactive/navigator.hpp"
+
+namespace pathdeform::reactive {
+
+/// The controller's own settings: the nominal speed and the protective stops. Every other
+/// setting is the deformation's, the navigator's or the follower's.
+struct ControllerSettings {
+  double speed = 0.5;            ///< nominal speed of the reference [m/s]
+  double goal_tolerance = 0.15;  ///< position error at the goal [m]
+  double blocked_timeout = 6.0;  ///< held or stopped before a blocked interval this long [s]
+  double stop_margin = 0.2;      ///< the robot stops this far before the interval [units of s]
+  double slow_down = 0.6;        ///< the reference slows over this distance before a stop [s]
+  /// [I] Collision monitor: the robot is held still when its next step, from its estimate at
+  /// the commanded inputs, would bring its footprint closer than this to a point it knows (map
+  /// or remembered scans) and closer than it is now [m]; 0 turns the monitor off.
+  double safety_distance = 0.02;
+  /// [I] Held still when the estimated position is farther than this from the reference [m];
+  /// 0 turns the check off. (A step that would take the hitch angle past its bound is always
+  /// refused.)
+  double max_tracking_error = 0.5;
+};
+
+/// Every setting of a controller.
+struct ControllerConfig {
+  DeformationSettings deformation;
+  ReactiveSettings reactive;
+  FollowerSettings follower;
+  ControllerSettings controller;
+};
+
+/// What the robot knows before it moves (the map its path was planned on).
+struct KnownObstacles {
+  std::vector<Vec2> points;     ///< obstacle points [m], world frame
+  std::vector<Polygon> solids;  ///< polygons whose interior is an obstacle (ObstaclePoints::setSolids)
+  double point_extent = 0.0;    ///< what one point stands for, e.g. half a map cell's diagonal [m]
+};
+
+enum class ControllerStatus {
+  Working,      ///< following the path (perhaps slowing before an interval)
+  GoalReached,  ///< at the end of the path within goal_tolerance: inputs zero
+  Held,         ///< held still this cycle: see `hold`
+  Blocked,      ///< held longer than blocked_timeout: inputs zero from then on; the path
+                ///< needs replanning (a new Controller)
+  InvalidInput  ///< the input was refused (see `message`): inputs zero
+};
+/// "working", "goal_reached", "held", "blocked", "invalid_input".
+std::string to_string(ControllerStatus status);
+
+/// Why the robot is held still (or waits).
+enum class Hold {
+  None,
+  IntervalAhead,     ///< waiting before an interval that is still in collision
+  TrackingError,     ///< the estimate is farther than max_tracking_error from the reference
+  CollisionMonitor,  ///< the next step would come within safety_distance of a known point
+  CoordinateBound,   ///< the next step would take an unactuated coordinate past its bound
+  AtGoal
+};
+/// A short sentence naming the setting concerned.
+const char* describe(Hold hold);
+
+struct ControllerInput {
+  double t = 0.0;               ///< time [s], non-decreasing from one call to the next
+  Vec q;                        ///< estimated configuration (n)
+  bool has_scan = false;        ///< `scan` is a new scan: run a perception cycle
+  std::span<const Vec2> scan;   ///< its points in the world frame [m] (finite)
+};
+
+struct ControllerOutput {
+  ControllerStatus status = ControllerStatus::InvalidInput;
+  Vec u;                    ///< commanded inputs (k); zero unless Working
+  double speed_scale = 0.0; ///< the reference's rate as a fraction of full speed (0: waiting)
+  double progress = 0.0;    ///< where the reference is on the path, sigma [units of s]
+  Vec reference;            ///< the reference configuration the inputs steer to (n)
+  Hold hold = Hold::None;
+  int hold_coordinate = -1;   ///< for CoordinateBound: the coordinate's index
+  double held_since = -1.0;   ///< [s] while held, else -1
+  CycleReport cycle;          ///< this call's perception cycle (`ran` false without a scan)
+  const char* message = "";   ///< for InvalidInput: the field and the reason
+};
+
+class Controller {
+ public:
+  /// period: how often update is called [s] (the reference advances by it, the collision
+  /// monitor looks this far ahead). Throws std::invalid_argument on bad settings or sizes.
+  Controller(const KinematicModel& model, std::vector<Body> bodies, const ControllerConfig& config,
+             Path global, KnownObstacles known, double period);
+
+  /// One control cycle. Returns output.status.
+  ControllerStatus update(const ControllerInput& input, ControllerOutput& output);
+
+  /// The current path (the global path with its deformed intervals).
+  const Path& path() const { return nav_.path(); }
+  /// The reference's abscissa after the last update (where the next one starts) [units of s].
+  double progress() const { return sigma_; }
+  /// Whether the reference is at the end of the path and q_est within goal_tolerance of it.
+  bool atGoal(ConstVecRef q_est) const;
+  /// Times the robot was brought to a stop (waiting or held).
+  int stops() const { return stops_; }
+  const ReactiveNavigator& navigator() const { return nav_; }
+  const KinematicModel& model() const { return model_; }
+  double period() const { return period_; }
+
+ private:
+  bool approaches(ConstVecRef q_est, ConstVecRef ahead) const;
+  int pastABound(ConstVecRef q_est, ConstVecRef ahead) const;
+  void step(ConstVecRef q, const Vec& u, double dt, Vec& out);
+
+  const KinematicModel& model_;
+  ControllerSettings settings_;
+  double period_;
+  ReactiveNavigator nav_;
+  PathFollower follower_;
+  Mat inputs_;  // recoverInputs of the current path
+  std::vector<bool> actuated_;
+  std::vector<CoordinateBound> bounds_;
+  double sigma_ = 0.0;
+  double last_t_ = -std::numeric_limits<double>::infinity();
+  bool blocked_ = false, stopped_ = false;
+  double stopped_since_ = -1.0, held_since_ = -1.0;
+  Hold last_hold_ = Hold::None;
+  int last_hold_coordinate_ = -1;
+  int stops_ = 0;
+  // Workspace, sized once.
+  Vec ahead_, k1_, k2_, k3_, k4_, x_;
+  Mat B_;
+};
+
+}  // namespace pathdeform::reactive

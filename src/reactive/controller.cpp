@@ -1,0 +1,260 @@
+#include "pathdeform/reactive/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace pathdeform::reactive {
+
+std::string to_string(ControllerStatus status) {
+  switch (status) {
+    case ControllerStatus::Working:
+      return "working";
+    case ControllerStatus::GoalReached:
+      return "goal_reached";
+    case ControllerStatus::Held:
+      return "held";
+    case ControllerStatus::Blocked:
+      return "blocked";
+    case ControllerStatus::InvalidInput:
+      return "invalid_input";
+  }
+  return "unknown";
+}
+
+const char* describe(Hold hold) {
+  switch (hold) {
+    case Hold::None:
+      return "";
+    case Hold::IntervalAhead:
+      return "stopped in front of an interval that stays in collision";
+    case Hold::TrackingError:
+      return "the robot left its path (tracking error above simulation.max_tracking_error)";
+    case Hold::CollisionMonitor:
+      return "collision monitor: the next step comes within simulation.safety_distance of an "
+             "obstacle point the robot knows";
+    case Hold::CoordinateBound:
+      return "the next step takes a coordinate past its bound (held at its stop, the wheels "
+             "would slip)";
+    case Hold::AtGoal:
+      return "at the goal";
+  }
+  return "";
+}
+
+namespace {
+
+void checkSettings(const ControllerSettings& s, double period) {
+  const auto positive = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string("controller: ") + name + " must be positive and finite");
+  };
+  const auto nonNegative = [](double v, const char* name) {
+    if (!(v >= 0.0) || !std::isfinite(v))
+      throw std::invalid_argument(std::string("controller: ") + name +
+                                  " must be non-negative and finite");
+  };
+  positive(period, "period");
+  positive(s.speed, "speed");
+  positive(s.goal_tolerance, "goal_tolerance");
+  positive(s.slow_down, "slow_down");
+  nonNegative(s.blocked_timeout, "blocked_timeout");
+  nonNegative(s.stop_margin, "stop_margin");
+  nonNegative(s.safety_distance, "safety_distance");
+  nonNegative(s.max_tracking_error, "max_tracking_error");
+}
+
+}  // namespace
+
+Controller::Controller(const KinematicModel& model, std::vector<Body> bodies,
+                       const ControllerConfig& config, Path global, KnownObstacles known,
+                       double period)
+    : model_(model),
+      settings_(config.controller),
+      period_(period),
+      nav_((checkSettings(config.controller, period), model), std::move(bodies),
+           config.deformation, config.reactive, std::move(global), std::move(known.points)),
+      follower_(model, config.follower, config.controller.speed) {
+  if (nav_.path().sampleCount() < 2 || nav_.path().n() != model.n())
+    throw std::invalid_argument("controller: the path needs at least two samples of size n");
+  nav_.setKnownShapes(std::move(known.solids), known.point_extent);
+  recoverInputs(model_, nav_.path(), inputs_);
+  // A bounded coordinate that no control field drives alone (the trailer's hitch angle, unlike
+  // the car's steering angle) cannot be held at its bound without the wheels slipping: a step
+  // that takes it past the bound is refused.
+  const int n = model_.n();
+  actuated_.assign(static_cast<std::size_t>(n), false);
+  Mat B0(n, n);
+  model_.fields(nav_.path().front(), B0);
+  for (int j = 0; j < model_.k(); ++j) {
+    Eigen::Index i = 0;
+    B0.col(j).cwiseAbs().maxCoeff(&i);
+    if ((B0.col(j).array() != 0.0).count() == 1) actuated_[static_cast<std::size_t>(i)] = true;
+  }
+  bounds_ = model_.bounds();
+  ahead_.resize(n), k1_.resize(n), k2_.resize(n), k3_.resize(n), k4_.resize(n), x_.resize(n);
+  B_.resize(n, n);
+}
+
+// One RK4 step of q' = sum_{i<k} u_i X_i(q) with the inputs held over dt, into out.
+void Controller::step(ConstVecRef q, const Vec& u, double dt, Vec& out) {
+  const int k = model_.k();
+  const auto f = [&](const Vec& x, Vec& dx) {
+    model_.fields(x, B_);
+    dx.noalias() = B_.leftCols(k) * u;
+  };
+  x_ = q;
+  f(x_, k1_);
+  x_ = q + 0.5 * dt * k1_;
+  f(x_, k2_);
+  x_ = q + 0.5 * dt * k2_;
+  f(x_, k3_);
+  x_ = q + dt * k3_;
+  f(x_, k4_);
+  out = q;
+  out += dt / 6.0 * (k1_ + 2 * k2_ + 2 * k3_ + k4_);
+}
+
+// Whether the next step, from q_est to `ahead`, brings the footprint closer than
+// safety_distance to the navigator's points and closer than it is now.
+bool Controller::approaches(ConstVecRef q_est, ConstVecRef ahead) const {
+  const double cap = 2.0 * settings_.safety_distance + 0.05;
+  const double next = nav_.clearance(ahead, cap);
+  return next < settings_.safety_distance && next < nav_.clearance(q_est, cap);
+}
+
+int Controller::pastABound(ConstVecRef q_est, ConstVecRef ahead) const {
+  for (const auto& b : bounds_)
+    if (!actuated_[b.index] && std::abs(ahead[b.index]) > b.max_abs &&
+        std::abs(ahead[b.index]) > std::abs(q_est[b.index]))
+      return b.index;
+  return -1;
+}
+
+bool Controller::atGoal(ConstVecRef q_est) const {
+  const Path& path = nav_.path();
+  return sigma_ >= path.length() &&
+         (q_est.head<2>() - path.back().head<2>()).norm() < settings_.goal_tolerance;
+}
+
+ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput& out) {
+  const int n = model_.n(), k = model_.k();
+  const Path& path = nav_.path();
+  const double S = path.length();
+  if (out.u.size() != k) out.u.resize(k);
+  if (out.reference.size() != n) out.reference.resize(n);
+  out.u.setZero();
+  out.speed_scale = 0.0;
+  out.hold = Hold::None;
+  out.hold_coordinate = -1;
+  out.cycle = CycleReport{};
+  out.message = "";
+  const auto refuse = [&](const char* why) {
+    out.status = ControllerStatus::InvalidInput;
+    out.message = why;
+    out.progress = sigma_;
+    interpolate(path, sigma_, out.reference);
+    return out.status;
+  };
+  // A robot in doubt holds still: bad input gives zero inputs and changes nothing.
+  if (!std::isfinite(in.t)) return refuse("t: not finite");
+  if (in.t < last_t_) return refuse("t: earlier than the previous call's");
+  if (in.q.size() != n) return refuse("q: not of the model's size n");
+  if (!in.q.allFinite()) return refuse("q: not finite");
+  if (in.has_scan)
+    for (const Vec2& p : in.scan)
+      if (!p.allFinite()) return refuse("scan: a point is not finite");
+  last_t_ = in.t;
+  const double t = in.t;
+  const auto q_est = in.q;
+
+  // The ends of the previous cycle's wait or hold (stopped_since_ and held_since_ are set by
+  // that cycle): the goal, then the timeouts.
+  out.progress = sigma_;
+  interpolate(path, sigma_, out.reference);
+  if (atGoal(q_est)) {
+    out.status = ControllerStatus::GoalReached;
+    out.hold = Hold::AtGoal;
+    return out.status;
+  }
+  // Held, or waiting before a blocked interval, longer than blocked_timeout: the controller
+  // holds the robot still from now on; the path needs replanning (a new controller).
+  if ((last_hold_ != Hold::None && t - held_since_ > settings_.blocked_timeout) ||
+      (stopped_ && blocked_ && t - stopped_since_ > settings_.blocked_timeout)) {
+    if (last_hold_ == Hold::None) last_hold_ = Hold::IntervalAhead;
+    out.status = ControllerStatus::Blocked;
+    out.hold = last_hold_;
+    out.hold_coordinate = last_hold_coordinate_;
+    out.held_since = last_hold_ == Hold::IntervalAhead ? stopped_since_ : held_since_;
+    return out.status;
+  }
+
+  // Perception and deformation when a scan came.
+  if (in.has_scan) {
+    out.cycle = nav_.cycle(t, sigma_, in.scan);
+    blocked_ = nav_.intervalActive() && out.cycle.blocked;
+    if (out.cycle.deformed || out.cycle.new_interval) {
+      recoverInputs(model_, path, inputs_);
+      interpolate(path, sigma_, out.reference);
+    }
+  }
+
+  // The reference advances unless an interval still in collision lies ahead.
+  const double allowed = nav_.intervalActive() ? nav_.intervalStart() - settings_.stop_margin : S;
+  // v ~ sqrt(distance left): a constant deceleration that stops exactly at `allowed`.
+  double scale = std::sqrt(std::clamp((allowed - sigma_) / settings_.slow_down, 0.0, 1.0));
+  if (sigma_ >= S) scale = 0.0;
+  const double sdot = follower_.progressRate(path, inputs_, sigma_) * scale;
+  follower_.control(path, inputs_, sigma_, sdot, q_est, out.u);
+
+  // [I] Protective stops, checked before the inputs are applied: the robot is held still
+  // (inputs zero, reference waiting) when it has left its path, when the commanded step would
+  // bring it closer than safety_distance to a point it knows, or when it would take an
+  // unactuated coordinate past its bound.
+  Hold hold = Hold::None;
+  const bool moving = out.u.cwiseAbs().maxCoeff() > 0.0;
+  if (moving) step(q_est, out.u, period_, ahead_);
+  const double error = (q_est.head<2>() - out.reference.head<2>()).norm();
+  const int bound = moving ? pastABound(q_est, ahead_) : -1;
+  if (settings_.max_tracking_error > 0.0 && error > settings_.max_tracking_error)
+    hold = Hold::TrackingError;
+  else if (moving && settings_.safety_distance > 0.0 && approaches(q_est, ahead_))
+    hold = Hold::CollisionMonitor;
+  else if (bound >= 0)
+    hold = Hold::CoordinateBound;
+  if (hold != Hold::None) {
+    out.u.setZero();
+    if (held_since_ < 0.0) held_since_ = t;
+    out.hold_coordinate = hold == Hold::CoordinateBound ? bound : -1;
+  } else {
+    held_since_ = -1.0;
+    // The reference moves cell by cell at each cell's own rate.
+    sigma_ = std::min(S, std::max(sigma_, std::min(follower_.advance(path, inputs_, sigma_,
+                                                                     scale * period_),
+                                                   allowed)));
+  }
+  last_hold_ = hold;
+  last_hold_coordinate_ = out.hold_coordinate;
+  out.speed_scale = scale;
+  out.held_since = held_since_;
+  // Stopped: waiting (scale 0) or held, short of the goal. The stop starts with the next cycle.
+  const bool now_stopped = (scale == 0.0 || hold != Hold::None) && sigma_ < S;
+  if (now_stopped && !stopped_) {
+    ++stops_;
+    stopped_since_ = t + period_;
+  }
+  stopped_ = now_stopped;
+
+  if (hold != Hold::None) {
+    out.hold = hold;
+    out.status = ControllerStatus::Held;
+  } else if (scale == 0.0 && sigma_ < S && nav_.intervalActive()) {
+    out.hold = Hold::IntervalAhead;
+    out.status = ControllerStatus::Held;
+  } else {
+    out.status = ControllerStatus::Working;
+  }
+  return out.status;
+}
+
+}  // namespace pathdeform::reactive

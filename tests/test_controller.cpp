@@ -1,0 +1,279 @@
+// The reactive controller as a robot calls it (issue 14): one update per cycle, a typed status,
+// bad input refused with the robot held still, the protective stops, and no allocation in
+// update after warm-up for a scan of a fixed size.
+//
+// The allocation count replaces malloc itself (glibc's __libc_* underneath), so that Eigen's
+// buffers are counted as well as operator new's: its own executable, built without the
+// sanitizers (which replace malloc too).
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+
+#include "pathdeform/reactive/controller.hpp"
+#include "pathdeform/sim/sensor.hpp"
+#include "pathdeform/sim/world.hpp"
+#include "test_support.hpp"
+
+#ifdef PATHDEFORM_COUNT_MALLOC
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
+}
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+inline void count() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+}
+}  // namespace
+
+extern "C" {
+void* malloc(std::size_t size) {
+  count();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  count();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  count();
+  return __libc_realloc(p, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  count();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  count();
+  *out = __libc_memalign(alignment, size);
+  return *out ? 0 : 12;  // ENOMEM
+}
+void free(void* p) { __libc_free(p); }
+}
+#endif
+
+namespace pathdeform::reactive {
+namespace {
+
+using test::box;
+
+std::vector<Vec2> sampled(const std::vector<Polygon>& polys, double spacing = 0.05) {
+  std::vector<Vec2> out;
+  for (const Polygon& p : polys)
+    for (const Vec2& v : sampleBoundary(p, spacing)) out.push_back(v);
+  return out;
+}
+
+/// A unicycle (Jackal-sized) down a closed 2.4 m corridor: the walls and the end caps are
+/// known, a box on the path is not. Every beam of the 270° laser hits something, so every scan
+/// has the same number of points.
+struct Corridor {
+  Unicycle model;
+  std::vector<Body> bodies = {Body(0, box(-0.3, -0.25, 0.3, 0.25))};
+  std::vector<Polygon> walls = {box(-2, 1.2, 12, 1.4), box(-2, -1.4, 12, -1.2),
+                                box(-2, -1.4, -1.8, 1.4), box(11.8, -1.4, 12, 1.4)};
+  std::vector<Polygon> truth;
+  Path path;
+  ControllerConfig config;
+  sim::World world;
+  sim::LaserSettings laser_settings;
+
+  explicit Corridor(bool with_box = true) {
+    truth = walls;
+    if (with_box) truth.push_back(box(4.0, -0.2, 4.4, 0.3));
+    world = sim::World(truth);
+    path = integrateInputs(model, Vec::Zero(3), {{Vec2(1.0, 0.0), 9.0}}, 0.04);
+    laser_settings.mount = Pose2{Vec2(0.3, 0.0), 0.0};
+    laser_settings.fov = 4.71239;
+    laser_settings.beams = 271;
+    laser_settings.range = 30.0;
+    laser_settings.noise = 0.0;
+  }
+  KnownObstacles known() const { return {sampled(walls), walls, 0.0}; }
+};
+
+/// Drives the controller with exact integration and the laser every `scan_every` cycles;
+/// calls inspect(cycle, output) after each update. Returns the last status.
+template <class Inspect>
+ControllerStatus drive(Corridor& c, Controller& controller, int cycles, int scan_every,
+                       Inspect&& inspect) {
+  const sim::Laser laser(c.model, c.laser_settings);
+  std::mt19937 rng(1);
+  std::vector<double> ranges;
+  std::vector<Vec2> scan;
+  ControllerInput in;
+  ControllerOutput out;
+  Vec q = c.path.front();
+  in.q = q;
+  Mat B(3, 3);
+  ControllerStatus status = ControllerStatus::Working;
+  for (int i = 0; i < cycles; ++i) {
+    in.t = i * controller.period();
+    in.q = q;
+    in.has_scan = i % scan_every == 0;
+    if (in.has_scan) {
+      laser.scan(c.world, q, rng, ranges);
+      scan.clear();
+      laser.points(ranges, q, scan);
+      in.scan = scan;
+    }
+    status = controller.update(in, out);
+    inspect(i, out);
+    if (status == ControllerStatus::GoalReached || status == ControllerStatus::Blocked) break;
+    // Exact motion of the unicycle over the period, in small Euler steps.
+    const int sub = 10;
+    const double h = controller.period() / sub;
+    for (int s = 0; s < sub; ++s) {
+      c.model.fields(q, B);
+      q += h * B.leftCols(2) * out.u;
+    }
+  }
+  return status;
+}
+
+TEST(Controller, DrivesAroundAnUnknownBoxToTheGoal) {
+  Corridor c;
+  Controller controller(c.model, c.bodies, c.config, c.path, c.known(), 0.05);
+  int deformed = 0, working = 0;
+  double closest = 10.0;
+  Vec q_last;
+  const ControllerStatus status = drive(c, controller, 2000, 2, [&](int, const ControllerOutput& out) {
+    deformed += out.cycle.deformed;
+    working += out.status == ControllerStatus::Working;
+    EXPECT_EQ(out.u.size(), 2);
+    EXPECT_TRUE(out.u.allFinite());
+  });
+  EXPECT_EQ(status, ControllerStatus::GoalReached);
+  EXPECT_GT(deformed, 0);
+  EXPECT_GT(working, 100);
+  // The final path goes around the box with its full footprint.
+  const Path& p = controller.path();
+  for (int j = 0; j < p.sampleCount(); ++j)
+    for (const Polygon& fp : sim::footprints(c.model, c.bodies, p.sample(j)))
+      closest = std::min(closest, c.world.clearance(fp, 10.0));
+  EXPECT_GT(closest, 0.0);
+  (void)q_last;
+}
+
+TEST(Controller, RefusesBadInputAndHoldsStill) {
+  Corridor c;
+  Controller controller(c.model, c.bodies, c.config, c.path, c.known(), 0.05);
+  ControllerInput in;
+  ControllerOutput out;
+  in.t = 1.0;
+  in.q = Vec::Zero(2);  // wrong size
+  EXPECT_EQ(controller.update(in, out), ControllerStatus::InvalidInput);
+  EXPECT_NE(std::string(out.message).find("q:"), std::string::npos) << out.message;
+  EXPECT_EQ(out.u, Vec::Zero(2));
+  in.q = Vec::Zero(3);
+  in.q[1] = std::nan("");
+  EXPECT_EQ(controller.update(in, out), ControllerStatus::InvalidInput);
+  in.q = Vec::Zero(3);
+  const std::vector<Vec2> bad = {Vec2(1.0, std::numeric_limits<double>::infinity())};
+  in.has_scan = true;
+  in.scan = bad;
+  EXPECT_EQ(controller.update(in, out), ControllerStatus::InvalidInput);
+  EXPECT_NE(std::string(out.message).find("scan:"), std::string::npos) << out.message;
+  in.has_scan = false;
+  EXPECT_EQ(controller.update(in, out), ControllerStatus::Working);
+  EXPECT_GT(out.u[0], 0.0);
+  in.t = 0.5;  // back in time
+  EXPECT_EQ(controller.update(in, out), ControllerStatus::InvalidInput);
+  EXPECT_NE(std::string(out.message).find("t:"), std::string::npos) << out.message;
+  EXPECT_EQ(out.u, Vec::Zero(2));
+
+  ControllerConfig bad_config;
+  bad_config.controller.speed = -1.0;
+  EXPECT_THROW(Controller(c.model, c.bodies, bad_config, c.path, c.known(), 0.05),
+               std::invalid_argument);
+  EXPECT_THROW(Controller(c.model, c.bodies, c.config, c.path, c.known(), 0.0),
+               std::invalid_argument);
+}
+
+// A wall across the corridor: the interval cannot clear, the robot waits before it (Held,
+// IntervalAhead) and, after blocked_timeout, the controller reports Blocked with zero inputs.
+TEST(Controller, WaitsBeforeAWallThenReportsBlocked) {
+  Corridor c(false);
+  c.truth.push_back(box(4.0, -1.2, 4.3, 1.2));
+  c.world = sim::World(c.truth);
+  c.config.controller.blocked_timeout = 3.0;
+  Controller controller(c.model, c.bodies, c.config, c.path, c.known(), 0.05);
+  bool waited = false;
+  double first_wait = -1.0, blocked_at = -1.0;
+  const ControllerStatus status = drive(c, controller, 1200, 2, [&](int i, const ControllerOutput& out) {
+    if (out.status == ControllerStatus::Held && out.hold == Hold::IntervalAhead) {
+      waited = true;
+      if (first_wait < 0.0) first_wait = i * 0.05;
+    }
+    if (out.status == ControllerStatus::Blocked) {
+      blocked_at = i * 0.05;
+      EXPECT_EQ(out.u, Vec::Zero(2));
+    }
+  });
+  EXPECT_EQ(status, ControllerStatus::Blocked);
+  EXPECT_TRUE(waited);
+  EXPECT_GE(blocked_at - first_wait, 3.0 - 0.1);
+  EXPECT_LT(controller.progress(), 4.0 - 0.3);  // stopped short of the wall
+}
+
+#ifdef PATHDEFORM_COUNT_MALLOC
+// After warm-up, update allocates nothing: cycles with and without a scan, while the
+// deformation works on an interval (style.md §3, Drake's hot-loop test).
+TEST(ControllerAllocation, UpdateAllocatesNothingAfterWarmUp) {
+  Corridor c;
+  Controller controller(c.model, c.bodies, c.config, c.path, c.known(), 0.05);
+  long during = 0, counted_cycles = 0, deforming = 0;
+  const int warm_up = 20;
+  const sim::Laser laser(c.model, c.laser_settings);
+  std::mt19937 rng(1);
+  std::vector<double> ranges;
+  std::vector<Vec2> scan;
+  ControllerInput in;
+  ControllerOutput out;
+  Vec q = c.path.front();
+  Mat B(3, 3);
+  std::size_t scan_size = 0;
+  for (int i = 0; i < 400; ++i) {
+    in.t = i * controller.period();
+    in.q = q;
+    in.has_scan = i % 2 == 0;
+    if (in.has_scan) {
+      laser.scan(c.world, q, rng, ranges);
+      scan.clear();
+      laser.points(ranges, q, scan);
+      in.scan = scan;
+      if (i == 0) scan_size = scan.size();
+      ASSERT_EQ(scan.size(), scan_size) << "the corridor is closed: every beam hits";
+    }
+    g_allocations = 0;
+    g_counting = i >= warm_up;
+    const ControllerStatus status = controller.update(in, out);
+    g_counting = false;
+    if (i >= warm_up) {
+      during += g_allocations.load();
+      ++counted_cycles;
+      deforming += out.cycle.deformed;
+      EXPECT_EQ(g_allocations.load(), 0) << "cycle " << i << " allocated (deformed "
+                                         << out.cycle.deformed << ", new interval "
+                                         << out.cycle.new_interval << ")";
+    }
+    if (status == ControllerStatus::GoalReached) break;
+    c.model.fields(q, B);
+    q += controller.period() * B.leftCols(2) * out.u;
+  }
+  EXPECT_GT(counted_cycles, 100);
+  EXPECT_GT(deforming, 0) << "the test must cover deformation cycles";
+  EXPECT_EQ(during, 0);
+}
+#endif
+
+}  // namespace
+}  // namespace pathdeform::reactive
