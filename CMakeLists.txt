@@ -143,6 +143,10 @@ if(PATHDEFORM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# The C++ examples: built by default, run by ctest (examples/cpp/CMakeLists.txt).
+if(PATHDEFORM_BUILD_CLI)
+  add_subdirectory(examples/cpp)
+endif()
 
 # --- install: find_package(pathdeform) gives pathdeform::pathdeform -----------------------
 include(GNUInstallDirs)
