@@ -13,8 +13,6 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-# nanoflann: the oracle of the spatial index in the tests (tests/test_potential.cpp)
-find_package(nanoflann REQUIRED)
 
 if(PATHDEFORM_SANITIZE)
   # Every report is fatal (-fno-sanitize-recover): a sanitized test passes only with none.
@@ -103,7 +101,7 @@ if(PATHDEFORM_BUILD_CLI)
   set_target_properties(pathdeform_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
   # --- render: figures with Cairo ---------------------------------------------------------
-  add_library(pathdeform_render src/render/figures.cpp src/render/plot.cpp
+  add_library(pathdeform_render src/render/figures.cpp src/render/plot.cpp src/render/scene.cpp
     src/render/sim_figures.cpp src/render/animation.cpp src/render/bench_figures.cpp)
   add_library(pathdeform::render ALIAS pathdeform_render)
   target_link_libraries(pathdeform_render PUBLIC pathdeform_io PRIVATE PkgConfig::CAIRO)
@@ -148,25 +146,89 @@ if(PATHDEFORM_BUILD_CLI)
   add_subdirectory(examples/cpp)
 endif()
 
-# --- install: find_package(pathdeform) gives pathdeform::pathdeform -----------------------
+# --- install: find_package(pathdeform [COMPONENTS <layer>...]) ----------------------------
+# Every installed header belongs to an installed, exported library: the core's headers
+# (include/pathdeform/*.hpp) go with pathdeform::pathdeform, the folder include/pathdeform/<layer>
+# with pathdeform::<layer> (target pathdeform_<layer>, EXPORT_NAME <layer>, one export file
+# each). bench, campaign, check and render are the project's own tools (the CLI's benchmarks
+# and campaigns, the independent checker, the figures): neither their libraries nor their
+# headers are installed. The config file (cmake/pathdeformConfig.cmake.in) finds each layer's
+# dependencies, the private ones of these static libraries too.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+set(PATHDEFORM_PUBLIC_LAYERS reactive maps planning sim io app)  # bottom-up
+set(PATHDEFORM_PRIVATE_LAYERS bench campaign check render)
+set(PATHDEFORM_INSTALLED_LAYERS reactive)
+if(PATHDEFORM_BUILD_CLI)
+  list(APPEND PATHDEFORM_INSTALLED_LAYERS maps planning sim io app)
+endif()
+# A new folder of headers is sorted into one list or the other before anything installs it.
+file(GLOB _pathdeform_header_dirs LIST_DIRECTORIES true RELATIVE ${PROJECT_SOURCE_DIR}/include/pathdeform
+  ${PROJECT_SOURCE_DIR}/include/pathdeform/*)
+foreach(_dir IN LISTS _pathdeform_header_dirs)
+  if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/include/pathdeform/${_dir}
+     AND NOT _dir IN_LIST PATHDEFORM_PUBLIC_LAYERS AND NOT _dir IN_LIST PATHDEFORM_PRIVATE_LAYERS)
+    message(FATAL_ERROR "include/pathdeform/${_dir}: add it to PATHDEFORM_PUBLIC_LAYERS (installed "
+      "and exported as pathdeform::${_dir}) or to PATHDEFORM_PRIVATE_LAYERS (not installed)")
+  endif()
+endforeach()
+set(PATHDEFORM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pathdeform)
+
 install(TARGETS pathdeform EXPORT pathdeformTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/pathdeform DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-  PATTERN "io" EXCLUDE PATTERN "render" EXCLUDE PATTERN "maps" EXCLUDE PATTERN "planning" EXCLUDE
-  PATTERN "sim" EXCLUDE PATTERN "app" EXCLUDE)
-install(EXPORT pathdeformTargets NAMESPACE pathdeform::
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pathdeform)
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+file(GLOB _pathdeform_core_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/include/pathdeform/*.hpp)
+install(FILES ${_pathdeform_core_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pathdeform)
+install(EXPORT pathdeformTargets NAMESPACE pathdeform:: DESTINATION ${PATHDEFORM_CMAKE_DIR})
+
+foreach(_layer IN LISTS PATHDEFORM_INSTALLED_LAYERS)
+  set_target_properties(pathdeform_${_layer} PROPERTIES EXPORT_NAME ${_layer})
+  install(TARGETS pathdeform_${_layer} EXPORT pathdeform-${_layer}Targets
+    ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY include/pathdeform/${_layer} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pathdeform)
+  install(EXPORT pathdeform-${_layer}Targets NAMESPACE pathdeform:: DESTINATION ${PATHDEFORM_CMAKE_DIR})
+endforeach()
+
+# OMPL's package (1.5.2 on Debian 12) gives paths in variables, not a target, and the static
+# planning library would export those paths as they are. Installed, it links pathdeform::_ompl
+# instead, an imported target the config file makes from find_dependency(ompl); the build tree
+# keeps the paths.
+if(TARGET pathdeform_planning)
+  get_target_property(_type pathdeform_planning TYPE)
+  if(_type STREQUAL "STATIC_LIBRARY")
+    get_target_property(_links pathdeform_planning INTERFACE_LINK_LIBRARIES)
+    set(_rewritten "")
+    set(_seen FALSE)
+    foreach(_link IN LISTS _links)
+      # A private item of a static library appears as $<LINK_ONLY:name>, or bare for a path.
+      foreach(_lib IN LISTS OMPL_LIBRARIES)
+        if(_link STREQUAL "$<LINK_ONLY:${_lib}>" OR _link STREQUAL _lib)
+          set(_link "$<LINK_ONLY:$<BUILD_INTERFACE:${_lib}>>")
+          set(_seen TRUE)
+        endif()
+      endforeach()
+      list(APPEND _rewritten "${_link}")
+    endforeach()
+    if(NOT _seen)
+      message(FATAL_ERROR "pathdeform_planning no longer links \${OMPL_LIBRARIES} privately: "
+        "update the install section (pathdeform::_ompl)")
+    endif()
+    list(APPEND _rewritten "$<LINK_ONLY:$<INSTALL_INTERFACE:pathdeform::_ompl>>")
+    set_property(TARGET pathdeform_planning PROPERTY INTERFACE_LINK_LIBRARIES "${_rewritten}")
+  endif()
+endif()
+
 configure_package_config_file(cmake/pathdeformConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/pathdeformConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pathdeform)
+  INSTALL_DESTINATION ${PATHDEFORM_CMAKE_DIR})
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/pathdeformConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pathdeformConfig.cmake
   ${CMAKE_CURRENT_BINARY_DIR}/pathdeformConfigVersion.cmake
-  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pathdeform)
+  DESTINATION ${PATHDEFORM_CMAKE_DIR})
 if(PATHDEFORM_BUILD_CLI)
   install(TARGETS pathdeform_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -1,5 +1,7 @@
 find_package(GTest REQUIRED)
 find_package(rapidcheck REQUIRED)
+# nanoflann: the oracle of the spatial index (test_potential.cpp)
+find_package(nanoflann REQUIRED)
 include(GoogleTest)
 
 add_executable(pathdeform_tests
@@ -88,8 +90,19 @@ if(PATHDEFORM_BUILD_CLI)
   add_subdirectory(perf)        # no allocation in the hot loop, bench --quick
 endif()
 
-# The installed CMake package, consumed by a tiny project (style.md §10).
+# The installed CMake package, consumed by a tiny project (style.md §10): every installed
+# header included, every exported target linked, the controller driven for a few cycles
+# (consumer/run.cmake). The layers the package must give (comma-separated for the command
+# line): the install section's list, written out again so that dropping one fails here.
+set(_consumer_layers reactive)
+if(PATHDEFORM_BUILD_CLI)
+  list(APPEND _consumer_layers maps planning sim io app)
+endif()
+string(REPLACE ";" "," _consumer_layers "${_consumer_layers}")
 add_test(NAME install_and_consume COMMAND ${CMAKE_COMMAND}
   -DSOURCE=${CMAKE_SOURCE_DIR} -DBINARY=${CMAKE_BINARY_DIR}
   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
+  -DLAYERS=${_consumer_layers} -DCXX=${CMAKE_CXX_COMPILER}
+  -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600)

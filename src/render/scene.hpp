@@ -2,7 +2,7 @@
 /// What the workspace figure, the simulation figures and the animation share, private to
 /// pathdeform_render: the occupancy map as a raster, the view (region of interest) of a
 /// scenario, its obstacles and the robot's footprints as plot items, and the reconstructed
-/// times at which the scan points were first seen. Implemented in sim_figures.cpp.
+/// times at which the scan points were first seen. Implemented in scene.cpp.
 
 #include <cstdint>
 #include <limits>
