@@ -21,6 +21,7 @@
 #include "pathdeform/deformer.hpp"
 #include "pathdeform/io/scenario.hpp"
 #include "pathdeform/render/bench_figures.hpp"
+#include "pathdeform/reactive/controller.hpp"
 #include "pathdeform/reactive/navigator.hpp"
 #include "pathdeform/sim/simulation.hpp"
 
@@ -479,6 +480,124 @@ std::vector<Reference> references(const BenchSettings& settings, const Progress&
   return out;
 }
 
+// --- the controller's cost per cycle ------------------------------------------------------
+
+/// One RK4 step of the true robot with the inputs held over dt, as sim::simulate moves it.
+void integrateRobot(const KinematicModel& model, Vec& q, const Vec& u, double dt, Mat& B) {
+  const int k = model.k();
+  auto f = [&](const Vec& x) {
+    model.fields(x, B);
+    return Vec(B.leftCols(k) * u);
+  };
+  const Vec k1 = f(q), k2 = f(q + 0.5 * dt * k1), k3 = f(q + 0.5 * dt * k2), k4 = f(q + dt * k3);
+  q += dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+}
+
+/// A closed-loop run driven like sim::simulate (the same controller, laser, noise, localisation
+/// and robot, so the same trajectory), with every Controller::update timed on its own. Nothing
+/// else is timed: the laser's ray casting, the robot's motion and the estimate are the
+/// robot's side. The run ends at the goal, when the controller blocks or refuses its input,
+/// or at the scenario's timeout; there is no collision check (sim::simulate has it).
+ControllerEntry timeController(const std::string& name, const io::Scenario& scenario) {
+  const sim::SimulationInput in = app::simulationInput(scenario);
+  const KinematicModel& model = *in.model;
+  const sim::SimulationSettings& cfg = in.simulation;
+  ControllerEntry e;
+  e.scenario = name;
+  e.model = model.name();
+  e.period_s = cfg.dt;
+  reactive::Controller controller(
+      model, in.bodies, {in.deformation, in.reactive, in.follower, cfg}, in.planned,
+      {in.static_points, in.static_solids, in.static_point_extent}, cfg.dt);
+  const sim::Laser laser(model, in.laser);
+  std::mt19937 rng(cfg.seed);
+  Vec q = in.planned.front();
+  Mat B(model.n(), model.n());
+  double t = 0.0, travelled = 0.0, next_scan = 0.0;
+  std::vector<double> ranges;
+  std::vector<Vec2> scan;
+  reactive::ControllerInput input;
+  reactive::ControllerOutput output;
+  const int steps = static_cast<int>(std::ceil(cfg.timeout / cfg.dt));
+  std::vector<double> all, cpu, with_scan, without_scan, deforming;
+  all.reserve(static_cast<std::size_t>(steps));
+  cpu.reserve(static_cast<std::size_t>(steps));
+  e.status = "timeout";
+  for (int step = 0; step < steps; ++step) {
+    input.t = t;
+    input.q = in.localization.estimate(q, travelled);
+    input.has_scan = t >= next_scan - 1e-9;
+    if (input.has_scan) {
+      next_scan += 1.0 / in.laser.rate;
+      laser.scan(in.world, q, rng, ranges);
+      scan.clear();
+      laser.points(ranges, input.q, scan);
+      input.scan = scan;
+    }
+    const double c0 = threadCpuMs();
+    const auto t0 = Clock::now();
+    const reactive::ControllerStatus status = controller.update(input, output);
+    const double ms = msSince(t0);
+    cpu.push_back(threadCpuMs() - c0);
+    all.push_back(ms);
+    (input.has_scan ? with_scan : without_scan).push_back(ms);
+    if (output.cycle.iterations > 0) deforming.push_back(ms);
+    if (status != reactive::ControllerStatus::Working &&
+        status != reactive::ControllerStatus::Held) {
+      e.status = reactive::to_string(status);
+      break;
+    }
+    const Vec2 before = q.head<2>();
+    integrateRobot(model, q, output.u, cfg.dt, B);
+    for (const auto& b : model.bounds()) q[b.index] = std::clamp(q[b.index], -b.max_abs, b.max_abs);
+    travelled += (q.head<2>() - before).norm();
+    t += cfg.dt;
+  }
+  e.simulated_s = t;
+  e.cycles = static_cast<int>(all.size());
+  e.median_ms = median(all);
+  e.p99_ms = quantile(all, 0.99);
+  e.max_ms = quantile(all, 1.0);
+  e.cpu_median_ms = median(cpu);
+  e.cpu_p99_ms = quantile(cpu, 0.99);
+  e.cpu_max_ms = quantile(cpu, 1.0);
+  e.scan_cycles = static_cast<int>(with_scan.size());
+  e.scan_cycles_median_ms = median(with_scan);
+  e.scan_cycles_p99_ms = quantile(with_scan, 0.99);
+  e.plain_cycles_median_ms = median(without_scan);
+  e.deform_cycles = static_cast<int>(deforming.size());
+  e.deform_cycles_median_ms = median(deforming);
+  e.deform_cycles_max_ms = quantile(deforming, 1.0);
+  e.max_share_of_period = e.max_ms / (1e3 * e.period_s);
+  return e;
+}
+
+/// The controller's cost per cycle on the corridor demo and on the depot (a real map: the Nav2
+/// depot, a TurtleBot3-sized unicycle, a path planned with OMPL, three boxes not on the map).
+std::vector<ControllerEntry> timeControllers(const BenchSettings& settings,
+                                             const Progress& progress) {
+  std::vector<ControllerEntry> out;
+  const auto report = [&](const ControllerEntry& e) {
+    if (!progress) return;
+    std::ostringstream msg;
+    msg << "  " << e.scenario << ": update median " << e.median_ms << " ms, p99 " << e.p99_ms
+        << " ms, max " << e.max_ms << " ms over " << e.cycles << " cycles (" << e.status << ")";
+    progress(msg.str());
+  };
+  out.push_back(timeController("corridor_demo", io::parseScenario(io::demoScenarioText(), "demo")));
+  report(out.back());
+  io::Scenario depot = io::loadScenario(examplesDir(settings) + "/depot_unicycle.yaml");
+  if (progress) progress("  depot_unicycle: planning the initial path on the map");
+  const planning::PlanResult plan = app::planScenario(depot);
+  if (plan.status != planning::PlanStatus::Planned)
+    throw std::runtime_error("depot_unicycle: the initial path could not be planned: " +
+                             plan.message);
+  depot.initial_path = plan.path;
+  out.push_back(timeController("depot_unicycle", depot));
+  report(out.back());
+  return out;
+}
+
 void addTargets(BenchReport& report) {
   auto sweep = [&](const std::string& model, int N, int q, int M) -> const SweepEntry* {
     for (const SweepEntry& e : report.sweeps)
@@ -555,6 +674,9 @@ BenchReport runBench(const BenchSettings& settings, const Progress& progress) {
   say("reference scenarios");
   for (const Reference& ref : references(settings, progress))
     report.scenarios.push_back(runScenario(ref, settings, progress));
+
+  say("controller: the cost of one update in closed-loop runs");
+  report.controller = timeControllers(settings, progress);
 
   addTargets(report);
   report.notes.push_back(
@@ -648,6 +770,29 @@ nlohmann::json benchJson(const BenchReport& r) {
     scenarios.push_back(std::move(e));
   }
   j["scenarios"] = std::move(scenarios);
+  nlohmann::json controller = nlohmann::json::array();
+  for (const ControllerEntry& c : r.controller)
+    controller.push_back({{"scenario", c.scenario},
+                          {"model", c.model},
+                          {"period_s", number(c.period_s)},
+                          {"simulated_s", number(c.simulated_s)},
+                          {"status", c.status},
+                          {"cycles", c.cycles},
+                          {"median_ms", number(c.median_ms)},
+                          {"p99_ms", number(c.p99_ms)},
+                          {"max_ms", number(c.max_ms)},
+                          {"cpu_median_ms", number(c.cpu_median_ms)},
+                          {"cpu_p99_ms", number(c.cpu_p99_ms)},
+                          {"cpu_max_ms", number(c.cpu_max_ms)},
+                          {"scan_cycles", c.scan_cycles},
+                          {"scan_cycles_median_ms", number(c.scan_cycles_median_ms)},
+                          {"scan_cycles_p99_ms", number(c.scan_cycles_p99_ms)},
+                          {"plain_cycles_median_ms", number(c.plain_cycles_median_ms)},
+                          {"deform_cycles", c.deform_cycles},
+                          {"deform_cycles_median_ms", number(c.deform_cycles_median_ms)},
+                          {"deform_cycles_max_ms", number(c.deform_cycles_max_ms)},
+                          {"max_share_of_period", number(c.max_share_of_period)}});
+  j["controller"] = std::move(controller);
   nlohmann::json targets = nlohmann::json::array();
   for (const TargetCheck& t : r.targets)
     targets.push_back({{"name", t.name},
@@ -707,6 +852,29 @@ std::string benchTable(const BenchReport& r) {
                     s.reactive_status.c_str());
       out << line;
     }
+  out << "\none control cycle (reactive::Controller::update) in a closed-loop run\n";
+  std::snprintf(line, sizeof line,
+                "%-16s %-9s %6s %9s %8s %8s %8s %8s %6s %9s %9s %9s %7s %8s %8s\n", "scenario",
+                "model", "cycles", "median ms", "p99 ms", "max ms", "cpu p99", "cpu max", "scans",
+                "scan med", "scan p99", "plain med", "deform", "def med", "def max");
+  out << line;
+  for (const ControllerEntry& c : r.controller) {
+    std::snprintf(line, sizeof line,
+                  "%-16s %-9s %6d %9.4f %8.3f %8.3f %8.3f %8.3f %6d %9.4f %9.3f %9.4f %7d %8.3f "
+                  "%8.3f\n",
+                  c.scenario.c_str(), c.model.c_str(), c.cycles, c.median_ms, c.p99_ms, c.max_ms,
+                  c.cpu_p99_ms, c.cpu_max_ms, c.scan_cycles, c.scan_cycles_median_ms,
+                  c.scan_cycles_p99_ms, c.plain_cycles_median_ms, c.deform_cycles,
+                  c.deform_cycles_median_ms, c.deform_cycles_max_ms);
+    out << line;
+  }
+  for (const ControllerEntry& c : r.controller) {
+    std::snprintf(line, sizeof line,
+                  "%s: %.1f s driven (%s), period %.0f ms, the slowest update %.0f %% of it\n",
+                  c.scenario.c_str(), c.simulated_s, c.status.c_str(), 1e3 * c.period_s,
+                  100.0 * c.max_share_of_period);
+    out << line;
+  }
   out << "\ntargets (informative)\n";
   for (const TargetCheck& t : r.targets) {
     std::snprintf(line, sizeof line, "  %-52s %10.3f %-2s (limit %g) %s\n", t.name.c_str(),

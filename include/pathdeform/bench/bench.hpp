@@ -1,7 +1,8 @@
 #pragma once
 /// `pathdeform bench`: timings of one deformation iteration across sizes, time to a
-/// collision-free path on reference scenarios against OMPL replanning from scratch, and the
-/// machine's measured peak. The schema of bench.json is in docs/performance.md.
+/// collision-free path on reference scenarios against OMPL replanning from scratch, the cost
+/// of one control cycle (reactive::Controller::update) in closed-loop runs, and the machine's
+/// measured peak. The schema of bench.json is in docs/performance.md.
 
 #include <functional>
 #include <string>
@@ -80,6 +81,28 @@ struct ScenarioEntry {
   std::string reactive_status;
 };
 
+/// What one call of reactive::Controller::update costs in a closed-loop run: the bench drives
+/// the controller as sim::simulate does (same input, laser, localisation, RK4 robot) and times
+/// every update with steady_clock; the laser, the robot's motion and the checks are not timed.
+struct ControllerEntry {
+  std::string scenario;
+  std::string model;
+  double period_s = 0.0;   ///< the control period (the scenario's simulation.dt) [s]
+  double simulated_s = 0.0;
+  std::string status;      ///< the last update's status (goal_reached, blocked, ...) or timeout
+  int cycles = 0;          ///< update calls timed
+  double median_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;  ///< over every cycle [ms]
+  /// Thread CPU time per update [ms]: unlike the wall time it leaves out the time the thread
+  /// waited for a core, so a max far above cpu_max_ms is preemption, not work.
+  double cpu_median_ms = 0.0, cpu_p99_ms = 0.0, cpu_max_ms = 0.0;
+  int scan_cycles = 0;         ///< cycles with a scan (a perception cycle ran)
+  double scan_cycles_median_ms = 0.0, scan_cycles_p99_ms = 0.0;
+  double plain_cycles_median_ms = 0.0;  ///< cycles without a scan: the follower and the checks
+  int deform_cycles = 0;  ///< cycles that ran deformation iterations
+  double deform_cycles_median_ms = 0.0, deform_cycles_max_ms = 0.0;
+  double max_share_of_period = 0.0;  ///< max_ms / period
+};
+
 /// The measured peak: a dense matrix product with Eigen on one core.
 struct Peak {
   double gflops = 0.0;
@@ -111,6 +134,7 @@ struct BenchReport {
   Peak peak;
   std::vector<SweepEntry> sweeps;
   std::vector<ScenarioEntry> scenarios;
+  std::vector<ControllerEntry> controller;  ///< the cost of one control cycle
   std::vector<TargetCheck> targets;
   std::vector<std::string> notes;
   double total_seconds = 0.0;
