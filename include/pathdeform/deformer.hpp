@@ -112,8 +112,8 @@ struct DeformationResult {
 using IterationCallback = std::function<void(const IterationReport&, const Path&)>;
 
 /// Deforms paths of one model and robot geometry. It owns the workspace of Table I,
-/// allocated when a path of a new size is first seen: after that an iteration allocates
-/// nothing. Not thread-safe: use one Deformer per thread.
+/// allocated when a path of a new size is first seen (the last 8 sizes are kept): after that
+/// an iteration allocates nothing. Not thread-safe: use one Deformer per thread.
 class Deformer {
  public:
   Deformer(const KinematicModel& model, std::vector<Body> bodies, DeformationSettings settings);
@@ -132,6 +132,11 @@ class Deformer {
   /// (the message says which iteration).
   DeformationResult deform(Path& path, const ObstaclePoints& obstacles,
                            const IterationCallback& callback = {});
+
+  /// Whether deform writes DeformationResult::message (default true). A caller in a control
+  /// loop that reads only the status turns it off: deform then allocates nothing once its
+  /// workspace is sized.
+  void setMessages(bool on) { messages_ = on; }
 
   /// One iteration of Table I. Call prepare() first (deform does).
   IterationReport iterate(Path& path, const ObstaclePoints& obstacles);
@@ -183,6 +188,8 @@ class Deformer {
   ObstaclePotential potential_;
   BoundPotential bound_potential_;
   std::unique_ptr<Workspace> ws_;
+  std::vector<std::unique_ptr<Workspace>> spare_;
+  bool messages_ = true;  // other path sizes, least recently used first
 };
 
 }  // namespace pathdeform

@@ -15,6 +15,8 @@ class Path {
   Path() = default;
   /// length: S > 0 (units of s); samples: n x (N+1) with N >= 1.
   Path(double length, Mat samples);
+  /// Becomes Path(length, samples), reusing this path's buffer when the size is the same.
+  void assign(double length, const Eigen::Ref<const Mat>& samples);
 
   int n() const { return static_cast<int>(q_.rows()); }
   int cells() const { return static_cast<int>(q_.cols()) - 1; }    ///< N

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "pathdeform/geometry.hpp"
@@ -22,6 +23,9 @@ class ObstaclePoints {
   /// shared, not rebuilt: adding a scan to a large map costs what the scan costs (plus one
   /// copy of the point list for points()).
   ObstaclePoints(const ObstaclePoints& base, std::vector<Vec2> extra);
+  /// Becomes that layered set, reusing this set's buffers: rebuilt every cycle with as many
+  /// points, it allocates nothing (the reactive loop's remembered scan points).
+  void assignLayer(const ObstaclePoints& base, std::span<const Vec2> extra);
   ~ObstaclePoints();
   ObstaclePoints(ObstaclePoints&&) noexcept;
   ObstaclePoints& operator=(ObstaclePoints&&) noexcept;

@@ -14,7 +14,8 @@ defaults. The submodules mirror the C++ namespaces:
 - ``pathdeform.app``: ``deformScenario``, ``planScenario``, ``simulationInput``,
   ``simulateScenario`` (what the CLI's subcommands run);
 - ``pathdeform.planning``: ``plan``, ``PlannerSettings``; ``pathdeform.sim``: ``simulate``,
-  ``Trace``, ``World``, ``ReactiveNavigator``...; ``pathdeform.render``: ``writeFigures``,
+  ``Trace``, ``World``...; ``pathdeform.reactive``: ``ReactiveNavigator``, ``PathFollower``
+  and their settings (also reachable as ``pathdeform.sim.*``); ``pathdeform.render``: ``writeFigures``,
   ``writeSimulationFigures``, ``writeAnimation``; ``pathdeform.maps``: ``loadMap``.
 
 Units: metres, radians, seconds; s, the path parameter, in units of s. Arrays are float64

@@ -99,6 +99,7 @@ struct Deformer::Workspace {
   Mat R;       // p x p, upper triangular with positive diagonal, P = R^{-1}
   Mat pinvLP;  // p x n
   Mat pinvL;   // p x n (simple direction)
+  Mat US;      // p x n: U S^{-1} of the SVD
   Vec mu, lambda0_perp, lambda_c, lambda_o, lambda, tmp_p, tmp_n, eta1_end;
   // Potential at the nodes (grad before the tangential projection), and the cache key.
   Mat grad_raw, cache_q;
@@ -135,6 +136,7 @@ struct Deformer::Workspace {
     I = Mat::Identity(n, n);
     m.resize(n), w.resize(n), gradj.resize(n);
     L.resize(n, p), LPt.resize(p, n), R.resize(p, p), pinvLP.resize(p, n), pinvL.resize(p, n);
+    US.resize(p, n);
     mu.resize(p), lambda0_perp.resize(p), lambda_c.resize(p), lambda_o.resize(p);
     lambda.resize(p), tmp_p.resize(p), tmp_n.resize(n), eta1_end.resize(n);
     lu = Eigen::PartialPivLU<Mat>(n);
@@ -172,9 +174,31 @@ Deformer::~Deformer() = default;
 Deformer::Deformer(Deformer&&) noexcept = default;
 
 void Deformer::prepare(const Path& path) {
+  const auto fits = [&](const Workspace& w) {
+    return w.n == path.n() && w.N == path.cells() && w.p == basis_.size();
+  };
+  if (!fits(*ws_)) {
+    // [I] Workspaces of the last few path sizes are kept: the reactive loop deforms intervals
+    // of a few lengths over and over, and returning to one allocates nothing.
+    constexpr std::size_t kKept = 8;
+    auto found = std::find_if(spare_.begin(), spare_.end(),
+                              [&](const std::unique_ptr<Workspace>& w) { return fits(*w); });
+    std::unique_ptr<Workspace> next;
+    if (found != spare_.end()) {
+      next = std::move(*found);
+      spare_.erase(found);
+    } else if (spare_.size() >= kKept) {
+      next = std::move(spare_.front());  // the least recently used
+      spare_.erase(spare_.begin());
+    } else {
+      next = std::make_unique<Workspace>();
+    }
+    spare_.push_back(std::move(ws_));
+    ws_ = std::move(next);
+    if (!fits(*ws_)) ws_->resize(model_.n(), model_.k(), path.cells(), basis_.size());
+    ws_->margin = settings_.clearance;
+  }
   Workspace& ws = *ws_;
-  if (ws.n != path.n() || ws.N != path.cells() || ws.p != basis_.size())
-    ws.resize(model_.n(), model_.k(), path.cells(), basis_.size());
   const double h = path.step();
   ws.cache_valid = false;
   ws.omega.setConstant(h);
@@ -365,8 +389,8 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
     return rep;
   }
   // (LP)^+ = U S^{-1} V^T where LP^T = U S V^T (thin).
-  ws.pinvLP.noalias() =
-      ws.svd.matrixU() * sv.cwiseInverse().asDiagonal() * ws.svd.matrixV().transpose();
+  ws.US.noalias() = ws.svd.matrixU() * sv.cwiseInverse().asDiagonal();  // no temporary
+  ws.pinvLP.noalias() = ws.US * ws.svd.matrixV().transpose();
 
   // 8. lambda = lambda_c + lambda_o (spec §5.4, §7.3).
   if (settings_.direction == Direction::Optimal) {
@@ -388,8 +412,8 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
       rep.updated = false;
       return rep;
     }
-    ws.pinvL.noalias() =
-        ws.svd.matrixU() * s2.cwiseInverse().asDiagonal() * ws.svd.matrixV().transpose();
+    ws.US.noalias() = ws.svd.matrixU() * s2.cwiseInverse().asDiagonal();
+    ws.pinvL.noalias() = ws.US * ws.svd.matrixV().transpose();
     ws.lambda_c.noalias() = -ws.pinvL * ws.eta1_end;
     ws.tmp_n.noalias() = ws.L * ws.mu;
     ws.lambda_o = -ws.mu;
@@ -628,8 +652,9 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
     const bool bounds_ok = bound_potential_.satisfied(path.sample(j));
     if (c <= extent || !bounds_ok) {
       result.status = Status::EndpointInCollision;
-      result.message = std::string(j == 0 ? "the first" : "the last") + " configuration " +
-                       (bounds_ok ? "is in collision" : "violates a coordinate bound");
+      if (messages_)
+        result.message = std::string(j == 0 ? "the first" : "the last") + " configuration " +
+                         (bounds_ok ? "is in collision" : "violates a coordinate bound");
       return result;
     }
     ws_->margin = std::min(ws_->margin, c);
@@ -671,7 +696,8 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
     if (within_bounds_iteration >= 0 && within_bounds_iteration < r.iterations &&
         !allWithinBounds(path)) {
       path.samples() = ws_->within_bounds;
-      r.message += "; the path returned is that of iteration " +
+      if (messages_)
+        r.message += "; the path returned is that of iteration " +
                    std::to_string(within_bounds_iteration) +
                    ", the last within the coordinate bounds";
     }
@@ -696,11 +722,13 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
         result.message = "non-finite deformation direction";
       } else {
         result.status = Status::RankDeficient;
-        std::ostringstream msg;
-        msg << "sigma_min(LP) = " << rep.sigma_min
-            << ": the basis cannot keep the endpoints fixed (raise fourier_order, or the path "
-               "does not move on this interval)";
-        result.message = msg.str();
+        if (messages_) {
+          std::ostringstream msg;
+          msg << "sigma_min(LP) = " << rep.sigma_min
+              << ": the basis cannot keep the endpoints fixed (raise fourier_order, or the path "
+                 "does not move on this interval)";
+          result.message = msg.str();
+        }
       }
       if (callback) callback(rep, path);
       return giveUp(result);
@@ -730,19 +758,20 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
     best_clearance = std::max(best_clearance, rep.min_clearance);
     if (it - last_progress >= settings_.stall_iterations) {
       result.status = Status::Stalled;
-      result.message = "no progress over " + std::to_string(settings_.stall_iterations) +
+      if (messages_)
+        result.message = "no progress over " + std::to_string(settings_.stall_iterations) +
                        " iterations (" + unmet(rep) + ")";
       return giveUp(result);
     }
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     if (elapsed > settings_.time_budget) {
       result.status = Status::TimeBudget;
-      result.message = unmet(rep);
+      if (messages_) result.message = unmet(rep);
       return giveUp(result);
     }
   }
   result.status = Status::MaxIterations;
-  result.message = unmet(last);
+  if (messages_) result.message = unmet(last);
   return giveUp(result);
 }
 

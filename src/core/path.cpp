@@ -14,6 +14,14 @@ Path::Path(double length, Mat samples) : length_(length), q_(std::move(samples))
   if (q_.cols() < 2) throw std::invalid_argument("path: at least 2 samples are needed");
 }
 
+void Path::assign(double length, const Eigen::Ref<const Mat>& samples) {
+  if (!(length > 0.0) || !std::isfinite(length))
+    throw std::invalid_argument("path: length must be positive and finite");
+  if (samples.cols() < 2) throw std::invalid_argument("path: at least 2 samples are needed");
+  length_ = length;
+  q_ = samples;  // same size as before: the buffer is reused
+}
+
 Vec Path::at(double s) const {
   const double x = std::clamp(s / step(), 0.0, double(cells()));
   const int j = std::min(static_cast<int>(std::floor(x)), cells() - 1);
@@ -97,13 +105,30 @@ Path integrateInputs(const KinematicModel& model, const Vec& start,
 void recoverInputs(const KinematicModel& model, const Path& path, Mat& u) {
   const int n = path.n(), N = path.cells();
   const double h = path.step();
-  u.resize(n, N);
-  Mat B(n, n);
-  Vec m(n);
+  if (u.rows() != n || u.cols() != N) u.resize(n, N);
+  // Bounded sizes on the stack: no allocation here (the controller calls this every time its
+  // path changes). Models have n <= kMaxDimension (the Deformer checks it).
+  using SmallMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDimension, kMaxDimension>;
+  using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDimension, 1>;
+  if (n > kMaxDimension) {  // beyond the bound: the same arithmetic on the heap
+    Mat B(n, n);
+    Vec m(n);
+    for (int j = 0; j < N; ++j) {
+      m = 0.5 * (path.sample(j) + path.sample(j + 1));
+      model.fields(m, B);
+      u.col(j) = B.partialPivLu().solve((path.sample(j + 1) - path.sample(j)) / h);
+    }
+    return;
+  }
+  SmallMat B(n, n);
+  SmallVec m(n), d(n);
+  Eigen::PartialPivLU<SmallMat> lu(n);
   for (int j = 0; j < N; ++j) {
     m = 0.5 * (path.sample(j) + path.sample(j + 1));
     model.fields(m, B);
-    u.col(j) = B.partialPivLu().solve((path.sample(j + 1) - path.sample(j)) / h);
+    lu.compute(B);
+    d = (path.sample(j + 1) - path.sample(j)) / h;
+    u.col(j) = lu.solve(d);
   }
 }
 

@@ -28,7 +28,7 @@ std::atomic<std::uint64_t> g_next_version{1};
 }  // namespace
 
 struct ObstaclePoints::Index {
-  std::uint64_t version = g_next_version.fetch_add(1);  // ObstaclePoints::version()
+  std::uint64_t version = 0;          // ObstaclePoints::version(), fresh at every rebuild
   std::shared_ptr<const Index> base;  // points 0 .. offset - 1, or null
   std::uint32_t offset = 0;           // index of this layer's first point
   double y0 = 0.0, ytop = 0.0, band = kBandHeight, inv_band = 1.0 / kBandHeight;
@@ -40,11 +40,25 @@ struct ObstaclePoints::Index {
   double xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
 
   Index(const std::vector<Vec2>& pts, std::size_t first, std::shared_ptr<const Index> below)
-      : base(std::move(below)), offset(static_cast<std::uint32_t>(first)) {
+      : base(std::move(below)) {
+    rebuild(pts, first);
+  }
+
+  /// (Re)builds this layer over pts[first ..] in place: the buffers keep their capacity, so a
+  /// layer rebuilt every cycle with as many points allocates nothing (the reactive loop).
+  void rebuild(const std::vector<Vec2>& pts, std::size_t first) {
     if (pts.size() >= std::numeric_limits<std::uint32_t>::max())
       throw std::length_error("obstacle points: too many points");
-    std::vector<std::uint32_t> order;
-    order.reserve(pts.size() - first);
+    version = g_next_version.fetch_add(1);
+    offset = static_cast<std::uint32_t>(first);
+    y0 = ytop = 0.0, band = kBandHeight, inv_band = 1.0 / kBandHeight, bands = 0;
+    start.clear(), xs.clear(), ys.clear(), id.clear(), order.clear();
+    xmin = std::numeric_limits<double>::infinity(), xmax = -xmin, ymin = xmin, ymax = -xmin;
+    // Capacities grow geometrically: a layer that gains a point per cycle reallocates rarely.
+    const auto reserve = [](auto& v, std::size_t size) {
+      if (v.capacity() < size) v.reserve(std::max(size, 2 * v.capacity()));
+    };
+    reserve(order, pts.size() - first);
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (std::size_t i = first; i < pts.size(); ++i) {
       // Never within a finite radius of a robot; beyond kFarAway the band arithmetic would
@@ -71,12 +85,14 @@ struct ObstaclePoints::Index {
       const int ba = bandOf(pts[a].y()), bb = bandOf(pts[b].y());
       return ba != bb ? ba < bb : (pts[a].x() != pts[b].x() ? pts[a].x() < pts[b].x() : a < b);
     });
+    reserve(start, static_cast<std::size_t>(bands) + 1);
     start.assign(static_cast<std::size_t>(bands) + 1, 0);
     for (std::uint32_t i : order) ++start[static_cast<std::size_t>(bandOf(pts[i].y())) + 1];
     for (int b = 0; b < bands; ++b) start[b + 1] += start[b];
-    xs.reserve(order.size()), ys.reserve(order.size()), id.reserve(order.size());
+    reserve(xs, order.size()), reserve(ys, order.size()), reserve(id, order.size());
     for (std::uint32_t i : order) xs.push_back(pts[i].x()), ys.push_back(pts[i].y()), id.push_back(i);
   }
+  std::vector<std::uint32_t> order;  // scratch of rebuild
 
   /// f(x, y, index) for every point of this layer with |p - c| <= r.
   template <class F>
@@ -191,6 +207,18 @@ ObstaclePoints::ObstaclePoints(const ObstaclePoints& base, std::vector<Vec2> ext
   points_ = base.points_;
   points_.insert(points_.end(), extra.begin(), extra.end());
   index_ = std::make_shared<Index>(points_, base.points_.size(), base.index_);
+  solids_ = base.solids_;
+  point_extent_ = base.point_extent_;
+  version_ = index_->version;
+}
+
+void ObstaclePoints::assignLayer(const ObstaclePoints& base, std::span<const Vec2> extra) {
+  points_.assign(base.points_.begin(), base.points_.end());
+  points_.insert(points_.end(), extra.begin(), extra.end());
+  if (index_ && index_.use_count() == 1 && index_->base == base.index_)
+    std::const_pointer_cast<Index>(index_)->rebuild(points_, base.points_.size());
+  else
+    index_ = std::make_shared<Index>(points_, base.points_.size(), base.index_);
   solids_ = base.solids_;
   point_extent_ = base.point_extent_;
   version_ = index_->version;

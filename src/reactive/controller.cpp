@@ -166,7 +166,7 @@ ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput&
       if (!p.allFinite()) return refuse("scan: a point is not finite");
   last_t_ = in.t;
   const double t = in.t;
-  const auto q_est = in.q;
+  const Vec& q_est = in.q;
 
   // The ends of the previous cycle's wait or hold (stopped_since_ and held_since_ are set by
   // that cycle): the goal, then the timeouts.

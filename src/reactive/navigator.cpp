@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <unordered_set>
 
 namespace pathdeform::reactive {
 
@@ -29,6 +28,7 @@ ReactiveNavigator::ReactiveNavigator(const KinematicModel& model, std::vector<Bo
   static_index_ = std::make_unique<ObstaclePoints>(static_points_);
   // Known points occupy their cells: a scan point of a mapped wall adds nothing.
   for (const Vec2& p : static_points_) static_cells_.insert(cellKey(p));
+  remembered_.reserve(1024);
   index_ = std::make_unique<ObstaclePoints>(*static_index_, std::vector<Vec2>{});
 }
 
@@ -36,6 +36,45 @@ void ReactiveNavigator::setKnownShapes(std::vector<Polygon> solids, double point
   if (!solids.empty()) static_index_->setSolids(std::move(solids));
   static_index_->setPointExtent(point_extent);
   index_ = std::make_unique<ObstaclePoints>(*static_index_, std::vector<Vec2>{});
+}
+
+std::size_t CellSet::slot(long long key) const {
+  // splitmix64's finaliser: neighbouring cells spread over the table.
+  auto z = static_cast<std::uint64_t>(key) + 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return static_cast<std::size_t>(z ^ (z >> 31)) & (keys_.size() - 1);
+}
+
+bool CellSet::contains(long long key) const {
+  if (keys_.empty()) return false;
+  for (std::size_t i = slot(key);; i = (i + 1) & (keys_.size() - 1)) {
+    if (stamps_[i] != stamp_) return false;
+    if (keys_[i] == key) return true;
+  }
+}
+
+bool CellSet::insert(long long key) {
+  if (2 * (size_ + 1) > keys_.size()) grow();  // at most half full
+  for (std::size_t i = slot(key);; i = (i + 1) & (keys_.size() - 1)) {
+    if (stamps_[i] != stamp_) {
+      keys_[i] = key, stamps_[i] = stamp_, ++size_;
+      return true;
+    }
+    if (keys_[i] == key) return false;
+  }
+}
+
+void CellSet::grow() {
+  std::vector<long long> old_keys;
+  std::vector<std::uint32_t> old_stamps;
+  old_keys.swap(keys_), old_stamps.swap(stamps_);
+  const std::uint32_t live = stamp_;
+  keys_.assign(std::max<std::size_t>(64, 2 * old_keys.size()), 0);
+  stamps_.assign(keys_.size(), 0);
+  stamp_ = 1, size_ = 0;
+  for (std::size_t i = 0; i < old_keys.size(); ++i)
+    if (old_stamps[i] == live) insert(old_keys[i]);
 }
 
 long long ReactiveNavigator::cellKey(const Vec2& p) const {
@@ -47,20 +86,39 @@ long long ReactiveNavigator::cellKey(const Vec2& p) const {
 void ReactiveNavigator::rebuildPoints(double t, bool scanned) {
   // Forget scan points older than `memory`; merge points closer than `point_spacing`.
   bool forgot = false;
-  while (!remembered_.empty() && remembered_.front().first < t - reactive_.memory) {
-    remembered_.pop_front();
+  while (first_ < remembered_.size() && remembered_[first_].first < t - reactive_.memory) {
+    ++first_;
     forgot = true;
   }
+  if (first_ > 0 && 2 * first_ >= remembered_.size()) {  // compact in place
+    remembered_.erase(remembered_.begin(), remembered_.begin() + std::ptrdiff_t(first_));
+    first_ = 0;
+  }
   if (!scanned && !forgot) return;  // the same points as last cycle
-  std::vector<Vec2> seen;
-  std::unordered_set<long long> cells;
+  seen_.clear();
+  cells_.clear();
   // Newest first, so the kept representative of a cell is the latest sighting.
-  for (auto it = remembered_.rbegin(); it != remembered_.rend(); ++it) {
-    const long long key = cellKey(it->second);
-    if (!static_cells_.count(key) && cells.insert(key).second) seen.push_back(it->second);
+  for (std::size_t i = remembered_.size(); i-- > first_;) {
+    const Vec2& p = remembered_[i].second;
+    const long long key = cellKey(p);
+    if (!static_cells_.contains(key) && cells_.insert(key)) seen_.push_back(p);
   }
   // Only the scan points are indexed; the static index underneath is shared.
-  index_ = std::make_unique<ObstaclePoints>(*static_index_, std::move(seen));
+  index_->assignLayer(*static_index_, seen_);
+}
+
+// The interval's own path, one per size among the last few (as the Deformer's workspaces):
+// returning to an interval length allocates nothing.
+Path& ReactiveNavigator::localPath(int samples) {
+  for (std::size_t i = 0; i < locals_.size(); ++i)
+    if (locals_[i].sampleCount() == samples) {
+      std::rotate(locals_.begin() + std::ptrdiff_t(i), locals_.begin() + std::ptrdiff_t(i) + 1,
+                  locals_.end());  // most recently used last
+      return locals_.back();
+    }
+  if (locals_.size() >= 8) locals_.erase(locals_.begin());
+  locals_.emplace_back(1.0, Mat::Zero(model_.n(), samples));
+  return locals_.back();
 }
 
 // Detection uses the clearance margin; deformation aims at margin + headroom, so a deformed
@@ -143,9 +201,12 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
 
   // Deform the interval within the cycle's budget, then splice it back: its first and last
   // samples are unchanged, so the global path stays continuous.
-  Path local(path_.step() * (jb_ - ja_), path_.samples().middleCols(ja_, jb_ - ja_ + 1));
-  if (!deformer_ || deformer_->settings().max_iterations != deformation_.max_iterations)
+  Path& local = localPath(jb_ - ja_ + 1);
+  local.assign(path_.step() * (jb_ - ja_), path_.samples().middleCols(ja_, jb_ - ja_ + 1));
+  if (!deformer_ || deformer_->settings().max_iterations != deformation_.max_iterations) {
     deformer_ = std::make_unique<Deformer>(model_, bodies_, deformation_);
+    deformer_->setMessages(false);  // the cycle reads the status only
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const DeformationResult res = deformer_->deform(local, *index_);
   rep.compute_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -1,10 +1,14 @@
 # Performance checks that never assert a time: no allocation in the hot loop, and the
 # benchmark program's quick run writing a valid bench.json (docs/performance.md).
 
-# The counting operator new replaces the global one: its own executable.
+# The counting malloc (operator new under the sanitizers) replaces the global one: its own
+# executable.
 add_executable(pathdeform_perf_tests test_no_allocation.cpp)
 target_link_libraries(pathdeform_perf_tests PRIVATE pathdeform GTest::gtest_main)
 target_compile_options(pathdeform_perf_tests PRIVATE ${PATHDEFORM_WARNINGS})
+if(NOT PATHDEFORM_SANITIZE)
+  target_compile_definitions(pathdeform_perf_tests PRIVATE PATHDEFORM_COUNT_MALLOC)
+endif()
 gtest_discover_tests(pathdeform_perf_tests DISCOVERY_TIMEOUT 60)
 
 add_test(NAME bench_quick COMMAND ${CMAKE_COMMAND}

@@ -3,10 +3,10 @@
 /// path in collision, deform an interval around it that keeps clear of the robot, splice it
 /// back, and ask for a stop before the interval while it is still in collision.
 
-#include <deque>
+#include <algorithm>
+#include <cstdint>
 #include <memory>
 #include <span>
-#include <unordered_set>
 #include <vector>
 
 #include "pathdeform/deformer.hpp"
@@ -38,6 +38,31 @@ struct CycleReport {
   double compute_time = 0.0;              ///< [s]
   bool new_interval = false;              ///< a new first collision changed the interval
   bool blocked = false;  ///< the interval stays in collision and no longer improves
+};
+
+/// Open-addressing set of cell keys. clear() is O(1) (a generation stamp); inserting keys up to
+/// the capacity reached before allocates nothing.
+class CellSet {
+ public:
+  void clear() {
+    size_ = 0;
+    if (++stamp_ == 0) {  // wrapped: every slot back to unused
+      std::fill(stamps_.begin(), stamps_.end(), 0u);
+      stamp_ = 1;
+    }
+  }
+  /// True when the key was not in the set.
+  bool insert(long long key);
+  bool contains(long long key) const;
+  std::size_t size() const { return size_; }
+
+ private:
+  std::size_t slot(long long key) const;
+  void grow();
+  std::vector<long long> keys_;
+  std::vector<std::uint32_t> stamps_;  // a slot is used when its stamp is the current one
+  std::uint32_t stamp_ = 1;
+  std::size_t size_ = 0;
 };
 
 class ReactiveNavigator {
@@ -79,14 +104,20 @@ class ReactiveNavigator {
   ReactiveSettings reactive_;
   Path path_;
   std::vector<Vec2> static_points_;
-  std::deque<std::pair<double, Vec2>> remembered_;
+  // Scan points with their time, oldest first from remembered_[first_] (a queue that keeps
+  // its capacity: no allocation once it has reached its steady size).
+  std::vector<std::pair<double, Vec2>> remembered_;
+  std::size_t first_ = 0;
+  std::vector<Vec2> seen_;  // this cycle's merged scan points
   // The static points' index and cells are built once; each cycle only the remembered scan
   // points are indexed, as a layer over the static index.
   std::unique_ptr<ObstaclePoints> static_index_;
-  std::unordered_set<long long> static_cells_;
+  CellSet static_cells_, cells_;
   std::unique_ptr<ObstaclePoints> index_;
   ObstaclePotential potential_;          // clearance tests on the whole path
   std::unique_ptr<Deformer> deformer_;  // the interval deformation
+  std::vector<Path> locals_;            // interval paths of the last few sizes
+  Path& localPath(int samples);
   double detection_clearance_ = 0.0;
   bool active_ = false;
   int ja_ = 0, jb_ = 0;  // interval sample indices
