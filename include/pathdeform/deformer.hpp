@@ -153,7 +153,8 @@ class Deformer {
   /// largest vertex distance from its frame origin; 10 % slack for the curvature within a
   /// sub-cell), so the clearance anywhere on the cell is at least min(c_j, c_{j+1}) - delta/2.
   /// A cell is proven clear when that bound is positive, possibly after halving it (down to
-  /// sub-cells of 1e-4 m of motion): every body's swept motion is collision-free. Returns
+  /// sub-cells of 1e-4 m of motion, and at most 4,096 clearance queries per cell): every
+  /// body's swept motion is collision-free. Returns
   /// the number of cells not proven clear; `clear` holds the samples' clearances (capped at
   /// d1), `first_cell` (when given) receives the first such cell or -1.
   int unprovenCells(const Path& path, const ObstaclePoints& obstacles, const double* clear,

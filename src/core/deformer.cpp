@@ -534,6 +534,11 @@ int Deformer::unprovenCells(const Path& path, const ObstaclePoints& obstacles,
     int top = 0;
     stack[top++] = {0.0, 1.0, ca, cb};
     bool proven = true;
+    // A cell that grazes an obstacle by a hair needs about motion / (clearance - extent)
+    // pieces: past this many clearance queries it is not proven (found by fuzz_deformer, a
+    // cell 1e-12 m clear that took minutes). The deformation then pushes it farther.
+    constexpr int kMaxQueries = 4096;
+    int queries = 0;
     while (top > 0 && proven) {
       const Piece piece = stack[--top];
       const double c = std::min(piece.ca, piece.cb);
@@ -545,7 +550,7 @@ int Deformer::unprovenCells(const Path& path, const ObstaclePoints& obstacles,
       qb = q.col(j) + piece.tb * (q.col(j + 1) - q.col(j));
       const double delta = motion(qa, qb);
       if (c - 0.5 * delta > extent) continue;
-      if (delta < kFinest || top + 2 > kStack) {
+      if (delta < kFinest || top + 2 > kStack || ++queries > kMaxQueries) {
         proven = false;
         break;
       }
