@@ -482,17 +482,6 @@ std::vector<Reference> references(const BenchSettings& settings, const Progress&
 
 // --- the controller's cost per cycle ------------------------------------------------------
 
-/// One RK4 step of the true robot with the inputs held over dt, as sim::simulate moves it.
-void integrateRobot(const KinematicModel& model, Vec& q, const Vec& u, double dt, Mat& B) {
-  const int k = model.k();
-  auto f = [&](const Vec& x) {
-    model.fields(x, B);
-    return Vec(B.leftCols(k) * u);
-  };
-  const Vec k1 = f(q), k2 = f(q + 0.5 * dt * k1), k3 = f(q + 0.5 * dt * k2), k4 = f(q + dt * k3);
-  q += dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
-}
-
 /// A closed-loop run driven like sim::simulate (the same controller, laser, noise, localisation
 /// and robot, so the same trajectory), with every Controller::update timed on its own. Nothing
 /// else is timed: the laser's ray casting, the robot's motion and the estimate are the
@@ -548,7 +537,7 @@ ControllerEntry timeController(const std::string& name, const io::Scenario& scen
       break;
     }
     const Vec2 before = q.head<2>();
-    integrateRobot(model, q, output.u, cfg.dt, B);
+    sim::integrate(model, q, output.u, cfg.dt, B);
     for (const auto& b : model.bounds()) q[b.index] = std::clamp(q[b.index], -b.max_abs, b.max_abs);
     travelled += (q.head<2>() - before).norm();
     t += cfg.dt;

@@ -22,9 +22,6 @@ std::string to_string(SimStatus status) {
   return "unknown";
 }
 
-namespace {
-
-// One RK4 step of q' = sum_{i<k} u_i X_i(q) with the inputs held over dt.
 void integrate(const KinematicModel& model, Vec& q, const Vec& u, double dt, Mat& B) {
   const int k = model.k();
   auto f = [&](const Vec& x) {
@@ -33,6 +30,19 @@ void integrate(const KinematicModel& model, Vec& q, const Vec& u, double dt, Mat
   };
   const Vec k1 = f(q), k2 = f(q + 0.5 * dt * k1), k3 = f(q + 0.5 * dt * k2), k4 = f(q + dt * k3);
   q += dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+}
+
+namespace {
+
+// Why a run that the controller calls blocked ends, naming the check.
+std::string blockedMessage(const KinematicModel& model, const reactive::ControllerOutput& out) {
+  if (out.hold == reactive::Hold::IntervalAhead) return reactive::describe(out.hold);
+  std::string what = reactive::describe(out.hold);
+  if (out.hold == reactive::Hold::CoordinateBound && out.hold_coordinate >= 0)
+    what = "the next step takes " +
+           model.coordinateNames()[static_cast<std::size_t>(out.hold_coordinate)] +
+           " past its bound (held at its stop, the wheels would slip)";
+  return "protective stop since t = " + std::to_string(out.held_since) + " s: " + what;
 }
 
 }  // namespace
@@ -112,16 +122,7 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
     }
     if (status == reactive::ControllerStatus::Blocked) {
       tr.status = SimStatus::StoppedBlocked;
-      if (output.hold == reactive::Hold::IntervalAhead) {
-        tr.message = reactive::describe(output.hold);
-      } else {
-        std::string what = reactive::describe(output.hold);
-        if (output.hold == reactive::Hold::CoordinateBound && output.hold_coordinate >= 0)
-          what = "the next step takes " +
-                 model.coordinateNames()[static_cast<std::size_t>(output.hold_coordinate)] +
-                 " past its bound (held at its stop, the wheels would slip)";
-        tr.message = "protective stop since t = " + std::to_string(output.held_since) + " s: " + what;
-      }
+      tr.message = blockedMessage(model, output);
       break;
     }
     if (status == reactive::ControllerStatus::InvalidInput) {  // a bug of this driver

@@ -73,6 +73,10 @@ struct Trace {
   double compute_time = 0.0;         ///< deformation time in total [s]
 };
 
+/// One RK4 step of the true robot, q' = sum_{i<k} u_i X_i(q), with the inputs u held over dt
+/// (B: an n x n scratch matrix).
+void integrate(const KinematicModel& model, Vec& q, const Vec& u, double dt, Mat& B);
+
 /// Runs the simulation: a reactive::Controller is called every dt with the localisation's
 /// estimate and, at the laser's rate, a scan of the true world; its inputs drive the true robot
 /// (RK4). progress(fraction of the path done, time) is called now and then.
