@@ -2,17 +2,11 @@
 // bad input refused with the robot held still, the protective stops, and no allocation in
 // update after warm-up for a scan of a fixed size.
 //
-// The allocation count replaces malloc itself (glibc's __libc_* underneath), so that Eigen's
-// buffers are counted as well as operator new's: its own executable, built without the
-// sanitizers (which replace malloc too).
+// The allocation count replaces malloc itself (count_malloc.hpp): its own executable, built
+// without the sanitizers.
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#ifdef TRACE_ALLOC
-#include <execinfo.h>
-#include <unistd.h>
-#endif
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,58 +16,7 @@
 #include "pathdeform/sim/world.hpp"
 #include "test_support.hpp"
 
-#ifdef PATHDEFORM_COUNT_MALLOC
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void __libc_free(void*);
-}
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-inline void count() {
-  if (g_counting.load(std::memory_order_relaxed)) {
-    g_allocations.fetch_add(1);
-#ifdef TRACE_ALLOC
-    g_counting = false;
-    void* frames[12];
-    const int n = backtrace(frames, 12);
-    backtrace_symbols_fd(frames, n, 2);
-    write(2, "----\n", 5);
-    g_counting = true;
-#endif
-  }
-}
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) {
-  count();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  count();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  count();
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  count();
-  *out = __libc_memalign(alignment, size);
-  return *out ? 0 : 12;  // ENOMEM
-}
-void free(void* p) { __libc_free(p); }
-}
-#endif
+#include "count_malloc.hpp"
 
 namespace pathdeform::reactive {
 namespace {

@@ -5,6 +5,7 @@
 # executable.
 add_executable(pathdeform_perf_tests test_no_allocation.cpp)
 target_link_libraries(pathdeform_perf_tests PRIVATE pathdeform GTest::gtest_main)
+target_include_directories(pathdeform_perf_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_compile_options(pathdeform_perf_tests PRIVATE ${PATHDEFORM_WARNINGS})
 if(NOT PATHDEFORM_SANITIZE)
   target_compile_definitions(pathdeform_perf_tests PRIVATE PATHDEFORM_COUNT_MALLOC)

@@ -1,6 +1,6 @@
 // After warm-up, one deformation iteration allocates nothing (style.md §3): a counting
 // malloc (or, under the sanitizers, a counting global operator new), armed only around the
-// calls under test. Its own executable, so that
+// calls under test (count_malloc.hpp). Its own executable, so that
 // the replacement does not reach the other tests.
 
 #include <gtest/gtest.h>
@@ -12,51 +12,9 @@
 
 #include "pathdeform/deformer.hpp"
 
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
+#include "count_malloc.hpp"
 
-#ifdef PATHDEFORM_COUNT_MALLOC
-// malloc itself is replaced (glibc's __libc_* underneath): Eigen's buffers are counted as well
-// as operator new's (which calls malloc). Not with the sanitizers, which replace malloc too.
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void __libc_free(void*);
-}
-namespace {
-inline void count() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-extern "C" {
-void* malloc(std::size_t size) {
-  count();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  count();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  count();
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  count();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  count();
-  *out = __libc_memalign(alignment, size);
-  return *out ? 0 : 12;  // ENOMEM
-}
-void free(void* p) { __libc_free(p); }
-}
-#else
+#ifndef PATHDEFORM_COUNT_MALLOC
 namespace {
 void* countedAllocate(std::size_t size, std::size_t alignment = 0) {
   if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
