@@ -581,6 +581,11 @@ std::uint64_t caseSeed(std::uint64_t seed, const std::string& model, int index) 
   return splitmix(h ^ (0x100000000ULL + static_cast<std::uint64_t>(index)));
 }
 
+CaseKind caseKind(int index, const GeneratorSettings& settings) {
+  const int every = settings.closed_loop_every;
+  return every > 0 && index % every == every - 1 ? CaseKind::ClosedLoop : CaseKind::Deform;
+}
+
 GeneratedCase generateCase(const std::string& model, std::uint64_t seed, int index,
                            const GeneratorSettings& settings) {
   if (std::find(campaignModels().begin(), campaignModels().end(), model) ==
@@ -591,9 +596,8 @@ GeneratedCase generateCase(const std::string& model, std::uint64_t seed, int ind
   out.model = model;
   out.index = index;
   out.seed = caseSeed(seed, model, index);
-  const bool closed = settings.closed_loop_every > 0 &&
-                      index % settings.closed_loop_every == settings.closed_loop_every - 1;
-  out.kind = closed ? CaseKind::ClosedLoop : CaseKind::Deform;
+  out.kind = caseKind(index, settings);
+  const bool closed = out.kind == CaseKind::ClosedLoop;
   Rng rng(out.seed);
   // Draws that break a construction rule (a bound, a closure, no obstacle placed) are
   // redrawn from the same stream, so the case stays a function of its seed.

@@ -24,6 +24,12 @@ struct CampaignOptions {
   bool no_verify = false;
   bool strict = false;
   bool quiet = false;
+  std::string shard;
+};
+
+struct MergeOptions {
+  std::vector<std::string> shards;
+  std::string out;
 };
 
 }  // namespace
@@ -65,6 +71,18 @@ Subcommand addCampaignCommand(CLI::App& app) {
               "Also count a failed result outside the deviation, steering or hitch bound as an "
               "invariant violation");
   c->add_flag("--quiet,-q", options->quiet, "No progress on stderr (the table is still printed)");
+  c->add_option("--shard", options->shard,
+                "Run only shard K of N (K/N, 1 <= K <= N): the cases of each kind are dealt to "
+                "the shards in turn; DIR gets the shard's campaign.json, cases.jsonl and failure "
+                "files, for pathdeform campaign-merge")
+      ->check([](const std::string& text) {
+        try {
+          campaign::parseShard(text);
+          return std::string();
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+      });
 
   sub.run = [options]() {
     campaign::CampaignSettings settings;
@@ -76,6 +94,7 @@ Subcommand addCampaignCommand(CLI::App& app) {
     settings.generator.closed_loop_every = options->closed_loop_every;
     settings.verify_reproduction = !options->no_verify;
     settings.strict = options->strict;
+    if (!options->shard.empty()) settings.shard = campaign::parseShard(options->shard);
     settings.out = makeOutputDirectory(options->out).string();
 
     const bool tty = isatty(fileno(stderr)) != 0;
@@ -95,6 +114,39 @@ Subcommand addCampaignCommand(CLI::App& app) {
     std::cout << campaign::summaryTable(result)
               << "-> " << (std::filesystem::path(settings.out) / "campaign.json").string()
               << std::endl;
+    return result.ok() ? 0 : 1;
+  };
+  return sub;
+}
+
+Subcommand addCampaignMergeCommand(CLI::App& app) {
+  auto options = std::make_shared<MergeOptions>();
+  Subcommand sub;
+  sub.command = app.add_subcommand(
+      "campaign-merge",
+      "Merge the output directories of the N shards of one campaign (pathdeform campaign "
+      "--shard K/N) into DIR/campaign.json and DIR/failures/: the result of the unsharded "
+      "campaign with the same settings, timing aside. Exit 0 when there is no false success "
+      "and no invariant violation, 1 otherwise, 2 when the shards do not make one campaign "
+      "(docs/reliability.md)");
+  CLI::App* c = sub.command;
+  c->add_option("shards", options->shards, "The shards' output directories, in any order")
+      ->required();
+  c->add_option("--out,-o", options->out, "Output directory (created if needed)")->required();
+  sub.run = [options]() {
+    checkOutputName(options->out);
+    // Every shard is read (and checked) before the output folder is made.
+    std::string out = options->out;
+    campaign::CampaignResult result;
+    try {
+      campaign::mergeShards(options->shards, options->out, false);
+      out = makeOutputDirectory(options->out).string();
+      result = campaign::mergeShards(options->shards, out);
+    } catch (const campaign::MergeError& e) {
+      throw InputError(std::string("campaign-merge: ") + e.what());
+    }
+    std::cout << campaign::summaryTable(result)
+              << "-> " << (std::filesystem::path(out) / "campaign.json").string() << std::endl;
     return result.ok() ? 0 : 1;
   };
   return sub;

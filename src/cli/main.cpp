@@ -33,6 +33,11 @@
 #define PATHDEFORM_VERSION "(version not set by the build)"
 #endif
 
+namespace pathdeform::cli {
+/// `pathdeform campaign-merge SHARD_DIR... --out DIR` (campaign_command.cpp)
+Subcommand addCampaignMergeCommand(CLI::App& app);
+}  // namespace pathdeform::cli
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -453,8 +458,10 @@ int mainImpl(int argc, char** argv) {
 
   const pathdeform::cli::Subcommand bench = pathdeform::cli::addBenchCommand(app);
   const pathdeform::cli::Subcommand campaign = pathdeform::cli::addCampaignCommand(app);
+  const pathdeform::cli::Subcommand campaign_merge = pathdeform::cli::addCampaignMergeCommand(app);
   bench.command->footer(kFooter);
   campaign.command->footer(kFooter);
+  campaign_merge.command->footer(kFooter);
 
   try {
     app.parse(argc, argv);
@@ -479,6 +486,7 @@ int mainImpl(int argc, char** argv) {
   }
   if (bench.command->parsed()) return bench.run();
   if (campaign.command->parsed()) return campaign.run();
+  if (campaign_merge.command->parsed()) return campaign_merge.run();
   return runDemo(demo_options);
 }
 

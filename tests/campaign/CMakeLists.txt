@@ -22,3 +22,18 @@ add_test(NAME campaign_ci COMMAND pathdeform_cli campaign --model all --count 10
 # Under the sanitizers the 3,000-case campaign would take most of the CI budget; the
 # sanitized suite runs the campaign gtests (a few hundred cases) instead.
 set_tests_properties(campaign_ci PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE LABELS no_sanitize)
+
+# The Dask driver tools/dask_campaign.py (issue 18), run by Debian's python3 with
+# python3-distributed (debian-packages.txt); exit 77 (skipped) when it cannot import Dask.
+# local: a LocalCluster of 2 workers; scheduler_file: a scheduler and 2 workers the test starts;
+# failing_shard: a retried shard and a shard reported by name. A few seconds each.
+if(EXISTS /usr/bin/python3)
+  foreach(_case local scheduler_file failing_shard)
+    add_test(NAME dask_campaign_${_case} COMMAND /usr/bin/python3
+      ${CMAKE_CURRENT_SOURCE_DIR}/test_dask_campaign.py ${_case}
+      --pathdeform $<TARGET_FILE:pathdeform_cli> --source ${CMAKE_SOURCE_DIR}
+      --work ${CMAKE_CURRENT_BINARY_DIR}/dask_${_case})
+    set_tests_properties(dask_campaign_${_case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+      LABELS no_sanitize)
+  endforeach()
+endif()

@@ -1,11 +1,14 @@
 // The campaign (issue 6): generated cases are reproducible and feasible by construction, the
-// runner catches a false success, and campaign.json does not depend on the thread count.
+// runner catches a false success, and campaign.json does not depend on the thread count or on
+// the sharding (issue 18).
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <unistd.h>
 
 #include "pathdeform/campaign/campaign.hpp"
@@ -201,6 +204,187 @@ TEST(Campaign, RejectsBadSettings) {
   EXPECT_THROW(runCampaign(s), std::invalid_argument);
   s.models = {};
   EXPECT_THROW(runCampaign(s), std::invalid_argument);
+}
+
+// --- shards (issue 18) ------------------------------------------------------------------
+
+TEST(Shards, ParseShard) {
+  const Shard s = parseShard("2/7");
+  EXPECT_EQ(s.index, 2);
+  EXPECT_EQ(s.count, 7);
+  EXPECT_TRUE(s.active());
+  EXPECT_EQ(parseShard("1/1").count, 1);
+  for (const char* bad : {"0/3", "4/3", "3", "/3", "1/", "1/0", "-1/3", "1/3x", " 1/3", "1/1000000",
+                          "a/b", "1//3"})
+    EXPECT_THROW(parseShard(bad), std::invalid_argument) << bad;
+  EXPECT_FALSE(Shard{}.active());
+}
+
+// Every case is in exactly one shard, and each shard has as many cases of each kind as any
+// other, give or take one.
+TEST(Shards, EveryCaseInOneShardKindsDealtEvenly) {
+  CampaignSettings s;
+  s.count = 50;
+  s.generator.closed_loop_every = 4;
+  const int total = 3 * s.count;
+  EXPECT_EQ(shardCases(s).size(), static_cast<std::size_t>(total));
+  for (const int n : {1, 2, 3, 7, 20, 200}) {
+    std::vector<int> owner(static_cast<std::size_t>(total), 0);
+    int most[2] = {0, 0}, least[2] = {total, total};
+    for (int k = 1; k <= n; ++k) {
+      s.shard = {k, n};
+      const std::vector<int> mine = shardCases(s);
+      EXPECT_TRUE(std::is_sorted(mine.begin(), mine.end()));
+      int kinds[2] = {0, 0};
+      for (const int t : mine) {
+        ASSERT_GE(t, 0);
+        ASSERT_LT(t, total);
+        EXPECT_EQ(owner[static_cast<std::size_t>(t)], 0) << "case " << t << " in two shards";
+        owner[static_cast<std::size_t>(t)] = k;
+        ++kinds[caseKind(t % s.count, s.generator) == CaseKind::Deform ? 0 : 1];
+      }
+      for (int i = 0; i < 2; ++i) {
+        most[i] = std::max(most[i], kinds[i]);
+        least[i] = std::min(least[i], kinds[i]);
+      }
+    }
+    EXPECT_EQ(std::count(owner.begin(), owner.end(), 0), 0) << n << " shards";
+    EXPECT_LE(most[0] - least[0], 1) << n << " shards";
+    EXPECT_LE(most[1] - least[1], 1) << n << " shards";
+  }
+}
+
+std::string fileBytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+std::vector<std::string> failureFiles(const fs::path& dir) {
+  std::vector<std::string> names;
+  if (fs::exists(dir / "failures"))
+    for (const auto& e : fs::directory_iterator(dir / "failures"))
+      names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+nlohmann::json readJson(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+// A small campaign with failures: seed 4 has two failing car cases (a closed-loop stop and a
+// stalled deformation), of which only the first gets a file (max_failure_files 1).
+CampaignSettings shardedCampaign(const fs::path& out) {
+  CampaignSettings s;
+  s.count = 13;
+  s.seed = 4;
+  s.generator.closed_loop_every = 6;
+  s.max_failure_files = 1;
+  s.out = out.string();
+  return s;
+}
+
+// The merged shards give the unsharded campaign.json (timing aside), the same failure list in
+// the same order and the same failure files, byte for byte, for 1, 2 and 7 shards.
+TEST(Shards, MergedShardsEqualTheUnshardedCampaign) {
+  const fs::path base =
+      fs::temp_directory_path() / ("pathdeform_shard_test_" + std::to_string(::getpid()));
+  const CampaignResult whole = runCampaign(shardedCampaign(base / "whole"));
+  const nlohmann::json expected = withoutTiming(campaignJson(whole));
+  ASSERT_EQ(withoutTiming(readJson(base / "whole" / "campaign.json")), expected);
+  // The selection of failure files across shards is exercised.
+  EXPECT_GE(expected["models"]["car"]["failures"]["total"].get<int>(), 2);
+  EXPECT_EQ(expected["models"]["car"]["failures"]["files_written"], 1);
+  const std::vector<std::string> files = failureFiles(base / "whole");
+  ASSERT_FALSE(files.empty());
+
+  for (const int n : {1, 2, 7}) {
+    SCOPED_TRACE(std::to_string(n) + " shards");
+    std::vector<std::string> dirs;
+    std::size_t cases = 0;
+    for (int k = n; k >= 1; --k) {  // run and listed in reverse: the order does not matter
+      CampaignSettings s = shardedCampaign(base / std::to_string(n) / std::to_string(k));
+      s.shard = {k, n};
+      s.threads = 1;
+      const CampaignResult part = runCampaign(s);
+      cases += part.cases.size();
+      const nlohmann::json j = readJson(s.out + "/campaign.json");
+      EXPECT_EQ(j["shard"]["index"], k);
+      EXPECT_EQ(j["shard"]["cases"], part.cases.size());
+      dirs.push_back(s.out);
+    }
+    EXPECT_EQ(cases, whole.cases.size());
+    const fs::path merged = base / std::to_string(n) / "merged";
+    const CampaignResult m = mergeShards(dirs, merged.string());
+    EXPECT_EQ(m.merged_shards, n);
+    EXPECT_EQ(withoutTiming(campaignJson(m)), expected);
+    const nlohmann::json on_disk = readJson(merged / "campaign.json");
+    EXPECT_FALSE(on_disk.contains("shard"));
+    EXPECT_EQ(on_disk["timing"]["shards"], n);
+    EXPECT_EQ(withoutTiming(on_disk), expected);
+    EXPECT_EQ(withoutTiming(on_disk).dump(2), expected.dump(2));
+    ASSERT_EQ(failureFiles(merged), files);
+    for (const std::string& f : files)
+      EXPECT_EQ(fileBytes(merged / "failures" / f), fileBytes(base / "whole" / "failures" / f)) << f;
+    EXPECT_EQ(m.ok(), whole.ok());
+    EXPECT_EQ(m.failure_files, whole.failure_files);
+  }
+  std::error_code ec;
+  fs::remove_all(base, ec);
+}
+
+// A set of directories that is not one campaign's shards is refused, naming the problem.
+TEST(Shards, MergeRefusesWhatIsNotOneCampaign) {
+  const fs::path base =
+      fs::temp_directory_path() / ("pathdeform_shard_bad_" + std::to_string(::getpid()));
+  CampaignSettings s;
+  s.models = {"unicycle"};
+  s.count = 6;
+  s.generator.closed_loop_every = 0;
+  s.threads = 1;
+  for (int k = 1; k <= 3; ++k) {
+    s.shard = {k, 3};
+    s.out = (base / std::to_string(k)).string();
+    runCampaign(s);
+  }
+  s.seed = 2;
+  s.shard = {3, 3};
+  s.out = (base / "other_seed").string();
+  runCampaign(s);
+  s.shard = {};
+  s.out = (base / "unsharded").string();
+  runCampaign(s);
+  const std::string d1 = (base / "1").string(), d2 = (base / "2").string(),
+                    d3 = (base / "3").string();
+  const auto refused = [&](const std::vector<std::string>& dirs, const std::string& words) {
+    try {
+      mergeShards(dirs, (base / "out").string());
+      ADD_FAILURE() << "merged: " << words;
+    } catch (const MergeError& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(base / "out" / "campaign.json"));
+  };
+  refused({d1, d3}, "1 of 3 shards missing: 2/3");
+  refused({d1, d2, d3, d2}, "shard 2/3 given twice");
+  refused({d1, d2, (base / "other_seed").string()}, "settings differ");
+  refused({d1, d2, (base / "unsharded").string()}, "not a shard's campaign.json");
+  refused({d1, d2, (base / "nowhere").string()}, "cannot read");
+  refused({d1, d2, d3, d1}, "given twice");
+  // A shard cut short (a crashed run's leftovers, a copy that stopped half-way).
+  {
+    std::string lines = fileBytes(base / "3" / "cases.jsonl");
+    lines.erase(lines.rfind('\n', lines.size() - 2) + 1);
+    std::ofstream(base / "3" / "cases.jsonl", std::ios::binary | std::ios::trunc) << lines;
+  }
+  refused({d1, d2, d3}, "an unfinished shard?");
+  EXPECT_THROW(mergeShards({d1, d2, d3}, d2), MergeError);  // out is a shard
+  EXPECT_THROW(mergeShards({}, (base / "out").string()), MergeError);
+  std::error_code ec;
+  fs::remove_all(base, ec);
 }
 
 }  // namespace

@@ -6,9 +6,14 @@
 /// Determinism: a case depends only on (seed, model, index); deformations run on iteration
 /// budgets, never on time; results are gathered in index order. campaignJson() is therefore
 /// the same for any thread count, except its "timing" object.
+///
+/// Shards (issue 18): a campaign can be split into N shards (`Shard`), run anywhere, and
+/// merged (`mergeShards`) into the campaign.json the unsharded run writes, timing aside.
 
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -18,6 +23,23 @@
 #include "pathdeform/check/checker.hpp"
 
 namespace pathdeform::campaign {
+
+/// Shard `index` of `count` (1-based); count 0: the whole campaign, not sharded.
+struct Shard {
+  int index = 0;
+  int count = 0;
+  bool active() const { return count > 0; }
+};
+
+/// Parses "K/N" (1 <= K <= N <= 100000). Throws std::invalid_argument otherwise.
+Shard parseShard(const std::string& text);
+
+/// Thrown by mergeShards for a set of shard directories that does not make one campaign
+/// (a shard missing or given twice, different settings, a file missing or malformed).
+class MergeError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 struct CampaignSettings {
   std::vector<std::string> models = {"unicycle", "trailer", "car"};
@@ -33,7 +55,18 @@ struct CampaignSettings {
   bool strict = false;
   GeneratorSettings generator;
   check::CheckSettings check;
+  /// Run only this shard of the campaign (see shardCases); its campaign.json then holds the
+  /// shard's own statistics, a "shard" object, and DIR/cases.jsonl the records mergeShards
+  /// needs.
+  Shard shard;
 };
+
+/// The cases shard `settings.shard` runs, as positions in campaign order (t = model position
+/// x count + index); every case when the campaign is not sharded. The deformation cases, in
+/// campaign order, are dealt to shards 1, 2, ..., N, 1, 2, ... in turn, and the closed-loop
+/// cases likewise, so that every shard has as many cases of each kind as any other, give or
+/// take one; which shard runs a case depends on (model, index) and the settings alone.
+std::vector<int> shardCases(const CampaignSettings& settings);
 
 /// The outcome of one case.
 struct CaseResult {
@@ -76,6 +109,10 @@ struct CampaignResult {
   int invariant_violations = 0;
   int failed_outside_bounds = 0;  ///< failed results outside a bound (see CaseResult)
   int failure_files = 0;     ///< files written in all
+  /// Set by mergeShards: the number of shards merged; threads and wall_time are then sums
+  /// over the shards, and shard_wall_time_max the longest shard.
+  int merged_shards = 0;
+  double shard_wall_time_max = 0.0;
   bool ok() const { return false_successes == 0 && invariant_violations == 0; }
 };
 
@@ -84,6 +121,16 @@ struct CampaignResult {
 /// set. Throws std::invalid_argument for bad settings.
 CampaignResult runCampaign(const CampaignSettings& settings,
                            const std::function<void(int, int)>& progress = {});
+
+/// Merges the output directories of the N shards of one campaign (each written by
+/// runCampaign with settings.shard set, in any order) into `out`: out/campaign.json is the
+/// document the unsharded run writes (timing aside: it says the shards' times), and
+/// out/failures/ holds the same failure files (the first max_failure_files failing cases of
+/// each model, by index, copied from the shards). `write` false: everything is read and
+/// checked, nothing written. Throws MergeError naming what is wrong (nothing written),
+/// std::runtime_error when out cannot be written.
+CampaignResult mergeShards(const std::vector<std::string>& shard_dirs, const std::string& out,
+                           bool write = true);
 
 /// The campaign.json document. Everything outside its "timing" object is a function of the
 /// settings alone (not of the thread count or the machine's speed).

@@ -36,6 +36,9 @@ struct GeneratorSettings {
   int closed_loop_every = 20;
 };
 
+/// The kind of case `index`: closed loop when index % closed_loop_every == closed_loop_every - 1.
+CaseKind caseKind(int index, const GeneratorSettings& settings);
+
 /// One generated case: the scenario to run and what the checker needs.
 struct GeneratedCase {
   std::string model;  ///< "unicycle", "trailer", "car"
