@@ -18,7 +18,8 @@ gtest_discover_tests(pathdeform_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "RC_PARAMS=seed=20041201 max_success=200")
 
 if(PATHDEFORM_BUILD_CLI)
-  add_executable(pathdeform_io_tests test_scenario.cpp test_scenario_writer.cpp test_result.cpp test_figures.cpp)
+  add_executable(pathdeform_io_tests test_scenario.cpp test_scenario_writer.cpp test_result.cpp test_figures.cpp
+    test_settings_schema.cpp)
   target_link_libraries(pathdeform_io_tests PRIVATE pathdeform_io pathdeform_render pathdeform_app PkgConfig::CAIRO GTest::gtest_main)
   target_compile_definitions(pathdeform_io_tests PRIVATE
     PATHDEFORM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "pathdeform/io/settings_schema.hpp"
+
 namespace pathdeform::io {
 
 namespace {
@@ -12,28 +14,6 @@ namespace {
 nlohmann::json number(double value) {
   if (!std::isfinite(value)) return nullptr;
   return value;
-}
-
-nlohmann::json settingsJson(const DeformationSettings& s) {
-  return {
-      {"fourier_order", s.fourier_order},
-      {"d0", number(s.d0)},
-      {"d1", number(s.d1)},
-      {"eta_max", number(s.eta_max)},
-      {"alpha", number(s.alpha)},
-      {"clearance", number(s.clearance)},
-      {"admissibility_tolerance", number(s.admissibility_tolerance)},
-      {"max_iterations", s.max_iterations},
-      {"time_budget", number(s.time_budget)},  // null: unlimited
-      {"stall_iterations", s.stall_iterations},
-      {"direction", to_string(s.direction)},
-      {"inside", to_string(s.inside)},
-      {"decoupled_correction", s.decoupled_correction},
-      {"tangential_gradient", to_string(s.tangential_gradient)},
-      {"rank_tolerance", number(s.rank_tolerance)},
-      {"bound_d0", number(s.bound_d0)},
-      {"bound_d1", number(s.bound_d1)},
-  };
 }
 
 nlohmann::json metricsJson(const PathMetrics& m) {

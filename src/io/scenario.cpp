@@ -11,9 +11,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -27,6 +27,8 @@
 #include <string_view>
 #include <tuple>
 
+#include "pathdeform/io/settings_schema.hpp"
+
 namespace pathdeform::io {
 
 namespace {
@@ -34,21 +36,15 @@ namespace {
 /// Resource guards: a scenario may not ask for more than this.
 constexpr double kMaxPathSamples = 1'000'000;      // S / step, or rows of path.samples
 constexpr double kMaxBoundarySamples = 1'000'000;  // sum of polygon perimeters / spacing
-constexpr int kMaxFourierOrder = 50;
-constexpr int kMaxIterations = 1'000'000;              // history is kept per iteration
 constexpr std::size_t kMaxPolygonVertices = 10'000;    // simplicity test is quadratic
 constexpr std::size_t kMaxObstacleVertices = 100'000;  // all obstacle polygons together
 constexpr std::size_t kMaxBodyVertices = 1'000;
 constexpr std::size_t kMaxBodies = 100;
 constexpr std::size_t kMaxFileBytes = std::size_t{256} << 20;
-constexpr int kMaxSeed = std::numeric_limits<int>::max();
-constexpr int kMaxBeams = 100'000;
 constexpr double kMaxSimulationSteps = 1'000'000;  // timeout / dt: the trace keeps every step
 // A planned path's length is not known before planning: its step has a floor instead (1 km
-// of path at this step is 10^6 samples), and the planner's clock a ceiling (it becomes an
-// integer count of nanoseconds).
-constexpr double kMinPlannedStep = 1e-3;       // [m]
-constexpr double kMaxPlannerTimeLimit = 3600;  // [s]
+// of path at this step is 10^6 samples).
+constexpr double kMinPlannedStep = 1e-3;  // [m]
 
 // Ranges of the geometry (docs/scenario.md): far beyond any robot or building, well inside
 // what the arithmetic survives (a footprint at 1e6 m still has millimetre resolution).
@@ -63,7 +59,7 @@ constexpr double kMaxLength = 1e9;           // [units of s] path.length (10^6 c
 constexpr double kCellMotionFraction = 0.25;
 // A goal given with a path must be where the path ends, to this [m, rad].
 constexpr double kGoalTolerance = 0.01;
-constexpr double kMaxStep = 1e3;  // [units of s] path.step, path.planner.step
+constexpr double kMaxStep = 1e3;  // [units of s] path.step (as path.planner.step in its table)
 
 [[noreturn]] void fail(const std::string& field, const std::string& reason) {
   throw ScenarioError(field + ": " + reason);
@@ -121,7 +117,7 @@ bool isPlainScalar(const YAML::Node& node) { return node.IsScalar() && node.Tag(
 /// A mapping's entries after checking that every key is known and given once.
 class Fields {
  public:
-  Fields(const YAML::Node& node, std::string path, std::initializer_list<const char*> allowed)
+  Fields(const YAML::Node& node, std::string path, const std::vector<std::string>& allowed)
       : path_(std::move(path)) {
     if (!node.IsMap()) fail(path_, "expected a mapping (got " + describe(node) + ")");
     for (const auto& entry : node) {
@@ -129,8 +125,7 @@ class Fields {
         fail(path_, "keys must be strings (got " + describe(entry.first) + ")");
       const std::string key = entry.first.Scalar();
       const std::string field = child(path_, oneLine(key));
-      if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) ==
-          allowed.end())
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
         fail(field, "unknown key");
       if (!entries_.emplace(key, entry.second).second) fail(field, "duplicate key");
     }
@@ -199,12 +194,6 @@ double toPositive(const YAML::Node& node, const std::string& field) {
   return value;
 }
 
-double toNonNegative(const YAML::Node& node, const std::string& field) {
-  const double value = toNumber(node, field);
-  if (!(value >= 0.0)) fail(field, "must be non-negative (got " + node.Scalar() + ")");
-  return value;
-}
-
 /// A bound as written in messages and docs: 1e-4, 0.5, 1e6.
 std::string boundText(double value) {
   char buffer[32];
@@ -224,30 +213,28 @@ std::string boundText(double value) {
   return buffer;
 }
 
-/// A setting's range [lo, hi] (closed), with its unit for messages ("s", "m", "" for none).
-/// Every numeric setting has one: it keeps the arithmetic that uses it finite.
-struct Range {
+/// A range [lo, hi] (closed) of a number that is not a setting (a coordinate, a robot length),
+/// with its unit for messages ("m", "rad", "" for none). Every number has one: it keeps the
+/// arithmetic that uses it finite. The settings' ranges are in their tables.
+struct Bounds {
   double lo, hi;
   const char* unit;
 };
 
-constexpr Range kPlannerClearance{0, 10, "m"};  // path.planner.clearance
-constexpr Range kWallTime{1e-6, 1e6, "s"};       // wall-clock budgets
-
-[[noreturn]] void failRange(const std::string& field, const Range& range, const std::string& got) {
+[[noreturn]] void failRange(const std::string& field, const Bounds& range, const std::string& got) {
   fail(field, "must be in [" + boundText(range.lo) + ", " + boundText(range.hi) + "]" +
                   (*range.unit ? std::string(" ") + range.unit : std::string()) + " (got " +
                   got + ")");
 }
 
 double checkRange(double value, const YAML::Node& node, const std::string& field,
-                  const Range& range) {
+                  const Bounds& range) {
   if (!(value >= range.lo && value <= range.hi)) failRange(field, range, node.Scalar());
   return value;
 }
 
 /// A positive number within range ("must be positive" for a value <= 0).
-double toPositiveIn(const YAML::Node& node, const std::string& field, const Range& range) {
+double toPositiveIn(const YAML::Node& node, const std::string& field, const Bounds& range) {
   return checkRange(toPositive(node, field), node, field, range);
 }
 
@@ -259,20 +246,6 @@ double toPositiveAtMost(const YAML::Node& node, const std::string& field, double
   if (!(value <= hi))
     fail(field, "must be at most " + boundText(hi) + (*unit ? std::string(" ") + unit : "") +
                     " (got " + node.Scalar() + ")");
-  return value;
-}
-
-/// A non-negative number within range ("must be non-negative" for a value < 0).
-double toNonNegativeIn(const YAML::Node& node, const std::string& field, const Range& range) {
-  return checkRange(toNonNegative(node, field), node, field, range);
-}
-
-/// An integer in [lo, hi].
-int toIntIn(const YAML::Node& node, const std::string& field, int lo, int hi) {
-  const int value = toInt(node, field);
-  if (value < lo || value > hi)
-    fail(field, "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                    "] (got " + node.Scalar() + ")");
   return value;
 }
 
@@ -316,6 +289,100 @@ std::string toString(const YAML::Node& node, const std::string& field) {
   return node.Scalar();
 }
 
+// --- settings sections: read from their tables (settings_schema.hpp) --------------------------
+
+/// A setting's unit in messages: none for lengths along the path (their unit is the inputs').
+std::string messageUnit(const Setting& setting) {
+  const std::string_view unit = setting.unit;
+  return unit.empty() || unit == kUnitsOfS ? std::string() : " " + std::string(unit);
+}
+
+/// A number against the range its table declares, with the messages of docs/scenario.md.
+void checkSetting(double value, const YAML::Node& node, const std::string& field,
+                  const Setting& setting, bool integer) {
+  const Range& range = setting.range;
+  const std::string got = " (got " + node.Scalar() + ")", unit = messageUnit(setting);
+  auto bound = [integer](double b) {
+    return integer ? std::to_string(static_cast<long long>(b)) : boundText(b);
+  };
+  if (!range.validated) {
+    if (range.sign == Sign::Positive && !(value > 0.0)) fail(field, "must be positive" + got);
+    if (range.sign == Sign::NonNegative && !(value >= 0.0))
+      fail(field, "must be non-negative" + got);
+    if (range.sign == Sign::AtLeast && !(value >= range.lo))
+      fail(field, "must be at least " + bound(range.lo) + unit + got);
+  }
+  if (range.hi_limit && value > range.hi) fail(field, "at most " + bound(range.hi) + unit + got);
+  if (range.validated || (value >= range.lo && value <= range.hi)) return;
+  if (integer)
+    fail(field, "must be an integer in [" + bound(range.lo) + ", " + bound(range.hi) + "]" + got);
+  if (std::isinf(range.lo)) fail(field, "must be at most " + bound(range.hi) + unit + got);
+  fail(field, "must be in [" + bound(range.lo) + ", " + bound(range.hi) + "]" + unit + got);
+}
+
+/// One of an enum's values by name: "unknown direction "x" (expected optimal or simple)".
+template <class E>
+E toChoice(const YAML::Node& node, const std::string& field, const Setting& setting) {
+  const std::string text = toString(node, field);
+  const std::vector<E> values = choices(E{});
+  std::string expected;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (text == to_string(values[i])) return values[i];
+    expected += (i == 0 ? "" : i + 1 == values.size() ? " or " : ", ") + to_string(values[i]);
+  }
+  fail(field, "unknown " + std::string(setting.noun ? setting.noun : setting.key) + " " +
+                  describe(node) + " (expected " + expected + ")");
+}
+
+template <class S>
+void readField(const YAML::Node& node, const std::string& field, const Field<S>& setting,
+               S& settings) {
+  std::visit(
+      [&](auto member) {
+        if constexpr (!std::is_same_v<decltype(member), std::monostate>) {
+          using T = std::remove_reference_t<decltype(settings.*member)>;
+          if constexpr (std::is_same_v<T, double>) {
+            if (setting.range.null_none && node.IsNull()) {  // none, as in the JSON files
+              settings.*member = std::numeric_limits<double>::infinity();
+              return;
+            }
+            const double value = toNumber(node, field);
+            checkSetting(value, node, field, setting, false);
+            settings.*member = value;
+          } else if constexpr (std::is_same_v<T, bool>) {
+            settings.*member = toBool(node, field);
+          } else if constexpr (std::is_enum_v<T>) {
+            settings.*member = toChoice<T>(node, field, setting);
+          } else {  // int, unsigned
+            const int value = toInt(node, field);
+            checkSetting(value, node, field, setting, true);
+            settings.*member = static_cast<T>(value);
+          }
+        }
+      },
+      setting.member);
+}
+
+/// Reads a settings section from its table, in the table's order; the keys the table leaves
+/// to its section (by_hand, or without a member) go to by_hand(setting, value, field).
+/// Returns the section's entries, for the checks between keys.
+template <class S, class ByHand = std::nullptr_t>
+Fields readSettings(const YAML::Node& node, S& settings, ByHand by_hand = nullptr) {
+  const Section<S>& section = schema<S>();
+  std::vector<std::string> keys;
+  for (const Field<S>& field : section.fields) keys.push_back(field.key);
+  Fields fields(node, section.path, keys);
+  for (const Field<S>& field : section.fields) {
+    const auto value = fields.get(field.key);
+    if (!value) continue;
+    if (!field.by_hand && !std::holds_alternative<std::monostate>(field.member))
+      readField(*value, fields.field(field.key), field, settings);
+    else if constexpr (!std::is_same_v<ByHand, std::nullptr_t>)
+      by_hand(field, *value, fields.field(field.key));
+  }
+  return fields;
+}
+
 std::vector<double> toNumbers(const YAML::Node& node, const std::string& field, std::size_t count,
                               const std::string& note) {
   if (!node.IsSequence())
@@ -341,7 +408,7 @@ Vec toVec(const YAML::Node& node, const std::string& field, int count, const std
 /// A point [x, y] with |x|, |y| <= limit [m].
 Vec2 toPoint(const YAML::Node& node, const std::string& field, double limit) {
   const auto xy = toNumbers(node, field, 2, " [x, y]");
-  const Range range{-limit, limit, "m"};
+  const Bounds range{-limit, limit, "m"};
   for (std::size_t i = 0; i < 2; ++i)
     if (!(std::abs(xy[i]) <= limit)) failRange(index(field, i), range, formatNumber(xy[i]));
   return {xy[0], xy[1]};
@@ -353,8 +420,8 @@ Vec toConfiguration(const YAML::Node& node, const std::string& field, int n,
                     const std::string& note) {
   Vec q = toVec(node, field, n, note);
   for (int i = 0; i < n; ++i) {
-    const Range range = i < 2 ? Range{-kMaxWorldCoordinate, kMaxWorldCoordinate, "m"}
-                              : Range{-kMaxAngle, kMaxAngle, "rad"};
+    const Bounds range = i < 2 ? Bounds{-kMaxWorldCoordinate, kMaxWorldCoordinate, "m"}
+                               : Bounds{-kMaxAngle, kMaxAngle, "rad"};
     if (!(std::abs(q[i]) <= range.hi))
       failRange(index(field, std::size_t(i)), range, formatNumber(q[i]));
   }
@@ -516,7 +583,7 @@ std::string frameList(const KinematicModel& model) {
 }
 
 /// l_r, l_t, wheelbase [m]: from a toy robot to a truck.
-constexpr Range kRobotLength{1e-3, 100, "m"};
+constexpr Bounds kRobotLength{1e-3, 100, "m"};
 
 void readRobot(const YAML::Node& node, Scenario& scenario) {
   const std::string path = "robot";
@@ -659,29 +726,12 @@ double maxCellMotion(const KinematicModel& model, const std::vector<Body>& bodie
   return largest;
 }
 
-void readPlanner(const YAML::Node& node, const std::string& path, Scenario& scenario) {
-  const Fields fields(node, path,
-                      {"time_limit", "turning_radius", "reverse", "clearance", "step", "seed"});
-  planning::PlannerSettings& p = scenario.planner;
-  if (const auto v = fields.get("time_limit")) {
-    p.time_limit = toPositive(*v, fields.field("time_limit"));
-    if (p.time_limit > kMaxPlannerTimeLimit)
-      fail(fields.field("time_limit"), "at most " + formatNumber(kMaxPlannerTimeLimit) +
-                                           " s (got " + v->Scalar() + ")");
-  }
-  if (const auto v = fields.get("turning_radius"))
-    p.turning_radius = toPositive(*v, fields.field("turning_radius"));
-  if (const auto v = fields.get("reverse")) p.reverse = toBool(*v, fields.field("reverse"));
-  if (const auto v = fields.get("clearance"))
-    p.clearance = toNonNegativeIn(*v, fields.field("clearance"), kPlannerClearance);
-  if (const auto v = fields.get("step"))
-    p.step = toPositiveAtMost(*v, fields.field("step"), kMaxStep, "");
-  if (const auto v = fields.get("seed"))
-    p.seed = static_cast<unsigned>(toIntIn(*v, fields.field("seed"), 0, kMaxSeed));
-  if (p.step < kMinPlannedStep)
+void readPlanner(const YAML::Node& node, Scenario& scenario) {
+  const Fields fields = readSettings(node, scenario.planner);
+  if (scenario.planner.step < kMinPlannedStep)
     fail(fields.has("step") ? fields.field("step") : "path.step",
          "at least " + formatNumber(kMinPlannedStep) + " for a planned path (got " +
-             formatNumber(p.step) + ")");
+             formatNumber(scenario.planner.step) + ")");
 }
 
 /// The path's end against a goal given with it: x, y within kGoalTolerance [m] and theta
@@ -731,7 +781,7 @@ void readPath(const YAML::Node& node, Scenario& scenario) {
     scenario.goal = toConfiguration(fields.require("goal"), fields.field("goal"), n, n_note);
   if (const auto planner = fields.get("planner")) {
     if (!has_goal) fail(fields.field("planner"), "only allowed with path.goal");
-    readPlanner(*planner, fields.field("planner"), scenario);
+    readPlanner(*planner, scenario);
   }
   // The lower bounds of planning::turningRadiusLowerBound that need no world: 1 cm, and at
   // most a full turn per planner.step (the world's own bound is checked by the planner).
@@ -950,79 +1000,7 @@ void readObstacles(const YAML::Node& node, Scenario& scenario) {
 // --- deformation -----------------------------------------------------------------------------
 
 void readDeformation(const YAML::Node& node, DeformationSettings& settings) {
-  const Fields fields(
-      node, "deformation",
-      {"fourier_order", "d0", "d1", "eta_max", "alpha", "clearance", "max_iterations",
-       "time_budget", "stall_iterations", "direction", "inside", "decoupled_correction",
-       "tangential_gradient", "rank_tolerance", "bound_d0", "bound_d1",
-       "admissibility_tolerance"});
-  auto number = [&](const char* key, double& target) {
-    if (const auto value = fields.get(key)) target = toNumber(*value, fields.field(key));
-  };
-  auto integer = [&](const char* key, int& target) {
-    if (const auto value = fields.get(key)) target = toInt(*value, fields.field(key));
-  };
-  integer("fourier_order", settings.fourier_order);
-  if (settings.fourier_order > kMaxFourierOrder)
-    fail(fields.field("fourier_order"), "at most " + std::to_string(kMaxFourierOrder) + " (got " +
-                                            std::to_string(settings.fourier_order) + ")");
-  number("d0", settings.d0);
-  number("d1", settings.d1);
-  number("eta_max", settings.eta_max);
-  number("alpha", settings.alpha);
-  number("clearance", settings.clearance);
-  number("admissibility_tolerance", settings.admissibility_tolerance);
-  integer("max_iterations", settings.max_iterations);
-  if (settings.max_iterations > kMaxIterations)
-    fail(fields.field("max_iterations"), "at most " + std::to_string(kMaxIterations) + " (got " +
-                                             std::to_string(settings.max_iterations) + ")");
-  if (const auto value = fields.get("time_budget")) {
-    // null means unlimited, as in result.json.
-    settings.time_budget = value->IsNull()
-                               ? std::numeric_limits<double>::infinity()
-                               : toPositiveIn(*value, fields.field("time_budget"), kWallTime);
-  }
-  integer("stall_iterations", settings.stall_iterations);
-  if (settings.stall_iterations > kMaxIterations)
-    fail(fields.field("stall_iterations"), "at most " + std::to_string(kMaxIterations) +
-                                               " (got " + std::to_string(settings.stall_iterations) +
-                                               ")");
-  if (const auto value = fields.get("direction")) {
-    const std::string text = toString(*value, fields.field("direction"));
-    if (text == "optimal")
-      settings.direction = Direction::Optimal;
-    else if (text == "simple")
-      settings.direction = Direction::Simple;
-    else
-      fail(fields.field("direction"),
-           "unknown direction " + describe(*value) + " (expected optimal or simple)");
-  }
-  if (const auto value = fields.get("inside")) {
-    const std::string text = toString(*value, fields.field("inside"));
-    if (text == "penetration")
-      settings.inside = InsideMode::Penetration;
-    else if (text == "zero")
-      settings.inside = InsideMode::Zero;
-    else
-      fail(fields.field("inside"),
-           "unknown inside mode " + describe(*value) + " (expected penetration or zero)");
-  }
-  if (const auto value = fields.get("decoupled_correction"))
-    settings.decoupled_correction = toBool(*value, fields.field("decoupled_correction"));
-  if (const auto value = fields.get("tangential_gradient")) {
-    const std::string text = toString(*value, fields.field("tangential_gradient"));
-    if (text == "remove")
-      settings.tangential_gradient = TangentialGradient::Remove;
-    else if (text == "keep")
-      settings.tangential_gradient = TangentialGradient::Keep;
-    else
-      fail(fields.field("tangential_gradient"),
-           "unknown mode " + describe(*value) + " (expected remove or keep)");
-  }
-  number("rank_tolerance", settings.rank_tolerance);
-  number("bound_d0", settings.bound_d0);
-  number("bound_d1", settings.bound_d1);
-
+  readSettings(node, settings);
   if (const std::string problem = settings.validate(); !problem.empty())
     throw ScenarioError("deformation." + problem);
 }
@@ -1074,42 +1052,34 @@ void readWorld(const YAML::Node& node, Scenario& scenario) {
 }
 
 void readSensor(const YAML::Node& node, Scenario& scenario) {
-  const Fields fields(node, "sensor", {"body", "pose", "fov", "beams", "range", "noise", "rate"});
   sim::LaserSettings& laser = scenario.sensor;
-  if (const auto body = fields.get("body")) {
-    const std::string name = toString(*body, fields.field("body"));
-    laser.frame = findFrame(*scenario.model, name);
-    if (laser.frame < 0)
-      fail(fields.field("body"), "unknown body " + describe(*body) + " for model " +
-                                     scenario.model->name() +
-                                     " (bodies: " + frameList(*scenario.model) + ")");
-  }
-  if (const auto pose = fields.get("pose")) {
-    const auto xyt = toNumbers(*pose, fields.field("pose"), 3, " [x, y, yaw]");
-    for (std::size_t i = 0; i < 3; ++i) {
-      const Range range = i < 2 ? Range{-kMaxBodyCoordinate, kMaxBodyCoordinate, "m"}
-                                : Range{-kMaxAngle, kMaxAngle, "rad"};
-      if (!(std::abs(xyt[i]) <= range.hi))
-        failRange(index(fields.field("pose"), i), range, formatNumber(xyt[i]));
-    }
-    laser.mount = Pose2{Vec2(xyt[0], xyt[1]), xyt[2]};
-  }
-  if (const auto fov = fields.get("fov")) {
-    // 2 pi written with a few decimals (6.28319) is a full turn.
-    constexpr double kFullTurn = 2.0 * std::numbers::pi, kSlack = 1e-5;
-    laser.fov = toNumber(*fov, fields.field("fov"));
-    if (!(laser.fov > 0.0 && laser.fov <= kFullTurn + kSlack))
-      fail(fields.field("fov"), "must be in (0, 2 pi] (got " + fov->Scalar() + ")");
-    laser.fov = std::min(laser.fov, kFullTurn);
-  }
-  if (const auto beams = fields.get("beams"))
-    laser.beams = toIntIn(*beams, fields.field("beams"), 1, kMaxBeams);
-  if (const auto range = fields.get("range"))
-    laser.range = toPositiveIn(*range, fields.field("range"), {1e-3, 1e3, "m"});
-  if (const auto noise = fields.get("noise"))
-    laser.noise = toNonNegativeIn(*noise, fields.field("noise"), {0, 10, "m"});
-  if (const auto rate = fields.get("rate"))
-    laser.rate = toPositiveIn(*rate, fields.field("rate"), {1e-3, 1e3, "Hz"});
+  // body and pose name the model's frames; fov has a slack the table cannot say.
+  readSettings(
+      node, laser, [&](const Setting& setting, const YAML::Node& value, const std::string& field) {
+        const std::string_view key = setting.key;
+        if (key == "body") {
+          const std::string name = toString(value, field);
+          laser.frame = findFrame(*scenario.model, name);
+          if (laser.frame < 0)
+            fail(field, "unknown body " + describe(value) + " for model " + scenario.model->name() +
+                            " (bodies: " + frameList(*scenario.model) + ")");
+        } else if (key == "pose") {
+          const auto xyt = toNumbers(value, field, 3, " [x, y, yaw]");
+          for (std::size_t i = 0; i < 3; ++i) {
+            const Bounds range = i < 2 ? Bounds{-kMaxBodyCoordinate, kMaxBodyCoordinate, "m"}
+                                       : Bounds{-kMaxAngle, kMaxAngle, "rad"};
+            if (!(std::abs(xyt[i]) <= range.hi))
+              failRange(index(field, i), range, formatNumber(xyt[i]));
+          }
+          laser.mount = Pose2{Vec2(xyt[0], xyt[1]), xyt[2]};
+        } else {  // fov: 2 pi written with a few decimals (6.28319) is a full turn
+          constexpr double kFullTurn = 2.0 * std::numbers::pi, kSlack = 1e-5;
+          laser.fov = toNumber(value, field);
+          if (!(laser.fov > 0.0 && laser.fov <= kFullTurn + kSlack))
+            fail(field, "must be in (0, 2 pi] (got " + value.Scalar() + ")");
+          laser.fov = std::min(laser.fov, kFullTurn);
+        }
+      });
 }
 
 /// [dx, dy, dtheta] with |dx|, |dy| <= position and |dtheta| <= angle.
@@ -1117,42 +1087,15 @@ Eigen::Vector3d toVector3(const YAML::Node& node, const std::string& field, doub
                           double angle, const char* position_unit, const char* angle_unit) {
   const auto v = toNumbers(node, field, 3, " [dx, dy, dtheta]");
   for (std::size_t i = 0; i < 3; ++i) {
-    const Range range = i < 2 ? Range{-position, position, position_unit}
-                              : Range{-angle, angle, angle_unit};
+    const Bounds range =
+        i < 2 ? Bounds{-position, position, position_unit} : Bounds{-angle, angle, angle_unit};
     if (!(std::abs(v[i]) <= range.hi)) failRange(index(field, i), range, formatNumber(v[i]));
   }
   return {v[0], v[1], v[2]};
 }
 
 void readSimulation(const YAML::Node& node, sim::SimulationSettings& sim) {
-  const Fields fields(node, "simulation",
-                      {"dt", "timeout", "speed", "seed", "goal_tolerance", "blocked_timeout",
-                       "stop_margin", "slow_down", "safety_distance", "max_tracking_error",
-                       "max_wall_time"});
-  auto positive = [&](const char* key, double& target, const Range& range) {
-    if (const auto value = fields.get(key))
-      target = toPositiveIn(*value, fields.field(key), range);
-  };
-  positive("dt", sim.dt, {1e-4, 1, "s"});
-  positive("timeout", sim.timeout, {1e-4, 1e6, "s"});
-  positive("speed", sim.speed, {1e-3, 100, "m/s"});
-  positive("goal_tolerance", sim.goal_tolerance, {1e-4, 100, "m"});
-  positive("blocked_timeout", sim.blocked_timeout, {1e-4, 1e6, "s"});
-  positive("slow_down", sim.slow_down, {1e-4, 1e4, ""});
-  auto nonNegative = [&](const char* key, double& target, const Range& range) {
-    if (const auto value = fields.get(key))
-      target = toNonNegativeIn(*value, fields.field(key), range);
-  };
-  nonNegative("stop_margin", sim.stop_margin, {0, 1e4, ""});
-  nonNegative("safety_distance", sim.safety_distance, {0, 10, "m"});
-  nonNegative("max_tracking_error", sim.max_tracking_error, {0, 1e3, "m"});
-  if (const auto v = fields.get("max_wall_time")) {
-    // null means unlimited, as deformation.time_budget.
-    sim.max_wall_time = v->IsNull() ? std::numeric_limits<double>::infinity()
-                                    : toPositiveIn(*v, fields.field("max_wall_time"), kWallTime);
-  }
-  if (const auto v = fields.get("seed"))
-    sim.seed = static_cast<unsigned>(toIntIn(*v, fields.field("seed"), 0, kMaxSeed));
+  const Fields fields = readSettings(node, sim);
   if (sim.dt > sim.timeout)
     fail(fields.field("dt"), "must not exceed simulation.timeout (got " + formatNumber(sim.dt) +
                                  " > " + formatNumber(sim.timeout) + ")");
@@ -1161,46 +1104,8 @@ void readSimulation(const YAML::Node& node, sim::SimulationSettings& sim) {
                                  ", at most " + formatNumber(kMaxSimulationSteps) + ")");
 }
 
-void readReactive(const YAML::Node& node, reactive::ReactiveSettings& r) {
-  const Fields fields(node, "reactive",
-                      {"half_width", "stop_distance", "min_length", "iterations_per_cycle",
-                       "memory", "point_spacing"});
-  if (const auto v = fields.get("half_width"))
-    r.half_width = toPositiveIn(*v, fields.field("half_width"), {1e-3, 1e4, ""});
-  if (const auto v = fields.get("stop_distance"))
-    r.stop_distance = toNonNegativeIn(*v, fields.field("stop_distance"), {0, 1e4, ""});
-  if (const auto v = fields.get("min_length"))
-    r.min_length = toPositiveIn(*v, fields.field("min_length"), {1e-3, 1e4, ""});
-  if (const auto v = fields.get("iterations_per_cycle"))
-    r.iterations_per_cycle = toIntIn(*v, fields.field("iterations_per_cycle"), 1, kMaxIterations);
-  if (const auto v = fields.get("memory"))
-    r.memory = toNonNegativeIn(*v, fields.field("memory"), {0, 1e6, "s"});
-  if (const auto v = fields.get("point_spacing"))
-    r.point_spacing = toPositiveIn(*v, fields.field("point_spacing"), {1e-3, 10, "m"});
-}
-
 void readFollower(const YAML::Node& node, reactive::FollowerSettings& f) {
-  const Fields fields(node, "follower",
-                      {"horizon", "lqr_step", "position_weight", "angle_weight", "input_weight",
-                       "turn_rate", "max_speed_factor", "max_rate"});
-  auto positive = [&](const char* key, double& target, const Range& range) {
-    if (const auto value = fields.get(key))
-      target = toPositiveIn(*value, fields.field(key), range);
-  };
-  constexpr Range kWeight{1e-6, 1e6, ""};
-  positive("horizon", f.horizon, {1e-3, 1e3, "s"});
-  positive("lqr_step", f.lqr_step, {1e-4, 1e3, "s"});
-  positive("position_weight", f.position_weight, kWeight);
-  positive("angle_weight", f.angle_weight, kWeight);
-  positive("input_weight", f.input_weight, kWeight);
-  positive("turn_rate", f.turn_rate, {1e-3, 1e3, "rad/s"});
-  positive("max_rate", f.max_rate, {1e-3, 1e3, "rad/s"});
-  if (const auto v = fields.get("max_speed_factor")) {
-    f.max_speed_factor = toNumber(*v, fields.field("max_speed_factor"));
-    if (!(f.max_speed_factor >= 1.0))
-      fail(fields.field("max_speed_factor"), "must be at least 1 (got " + v->Scalar() + ")");
-    checkRange(f.max_speed_factor, *v, fields.field("max_speed_factor"), {1, 1e3, ""});
-  }
+  const Fields fields = readSettings(node, f);
   if (f.lqr_step > f.horizon)
     fail(fields.field("lqr_step"), "must not exceed follower.horizon (got " +
                                        formatNumber(f.lqr_step) + " > " + formatNumber(f.horizon) +
@@ -1250,7 +1155,7 @@ Scenario parseDocument(const YAML::Node& root, const std::string& source,
         toVector3(*drift, "localization_drift", 1.0, 1.0, "m/m", "rad/m");
   if (const auto simulation = fields.get("simulation"))
     readSimulation(*simulation, scenario.simulation);
-  if (const auto reactive = fields.get("reactive")) readReactive(*reactive, scenario.reactive);
+  if (const auto reactive = fields.get("reactive")) readSettings(*reactive, scenario.reactive);
   if (const auto follower = fields.get("follower")) readFollower(*follower, scenario.follower);
   // Last: loading a building is the slow part, and every other field is checked by then.
   if (const auto map = fields.get("map")) readMap(*map, base_dir, scenario);

@@ -2,6 +2,8 @@
 // the same values. Numbers use the shortest text that round-trips (std::to_chars), so a saved
 // scenario reproduces a run bit for bit.
 
+#include <unistd.h>
+
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -9,11 +11,9 @@
 #include <sstream>
 #include <system_error>
 
-#include <unistd.h>
-
-#include "pathdeform/io/scenario.hpp"
-
 #include "pathdeform/io/files.hpp"
+#include "pathdeform/io/scenario.hpp"
+#include "pathdeform/io/settings_schema.hpp"
 
 namespace pathdeform::io {
 
@@ -70,7 +70,35 @@ std::string flowPolygon(const Polygon& polygon) {
   return out + "]";
 }
 
-const char* boolean(bool value) { return value ? "true" : "false"; }
+// A setting's value as the reader reads it back (settings_schema.hpp).
+std::string value(const Setting& setting, double v) {
+  return setting.range.null_none && !std::isfinite(v) ? "null" : number(v);
+}
+std::string value(const Setting&, int v) { return std::to_string(v); }
+std::string value(const Setting&, unsigned v) { return std::to_string(v); }
+std::string value(const Setting&, bool v) { return v ? "true" : "false"; }
+template <class E>  // an enum
+std::string value(const Setting&, E v) {
+  static_assert(std::is_enum_v<E>);
+  return to_string(v);
+}
+
+/// "key: value" of every setting of S that has a member, in its table's order.
+template <class S>
+std::vector<std::string> entries(const S& settings) {
+  std::vector<std::string> out;
+  forEachMember<S>([&](const Field<S>& field, auto member) {
+    out.push_back(std::string(field.key) + ": " + value(field, settings.*member));
+  });
+  return out;
+}
+
+/// {key: value, ...}
+template <class S>
+std::string flowSettings(const S& settings, std::string first = "") {
+  for (const std::string& entry : entries(settings)) first += (first.empty() ? "" : ", ") + entry;
+  return "{" + first + "}";
+}
 
 void writeRobot(std::ostream& out, const Scenario& scenario) {
   const KinematicModel& model = *scenario.model;
@@ -107,13 +135,9 @@ void writePath(std::ostream& out, const Scenario& scenario) {
     out << "  start: " << flowVector(*scenario.start) << "\n";
   }
   if (scenario.goal) {
-    const planning::PlannerSettings& p = scenario.planner;
     out << "  goal: " << flowVector(*scenario.goal) << "\n"
-        << "  step: " << number(p.step) << "\n"
-        << "  planner: {time_limit: " << number(p.time_limit)
-        << ", turning_radius: " << number(p.turning_radius) << ", reverse: " << boolean(p.reverse)
-        << ", clearance: " << number(p.clearance) << ", step: " << number(p.step)
-        << ", seed: " << p.seed << "}\n";
+        << "  step: " << number(scenario.planner.step) << "\n"
+        << "  planner: " << flowSettings(scenario.planner) << "\n";
   }
 }
 
@@ -126,26 +150,8 @@ void writeObstacles(std::ostream& out, const Scenario& scenario) {
 }
 
 void writeDeformation(std::ostream& out, const DeformationSettings& s) {
-  out << "deformation:\n"
-      << "  fourier_order: " << s.fourier_order << "\n"
-      << "  d0: " << number(s.d0) << "\n"
-      << "  d1: " << number(s.d1) << "\n"
-      << "  eta_max: " << number(s.eta_max) << "\n"
-      << "  alpha: " << number(s.alpha) << "\n"
-      << "  clearance: " << number(s.clearance) << "\n"
-      << "  admissibility_tolerance: " << number(s.admissibility_tolerance) << "\n"
-      << "  max_iterations: " << s.max_iterations << "\n"
-      << "  time_budget: " << (std::isfinite(s.time_budget) ? number(s.time_budget) : "null")
-      << "\n"
-      << "  stall_iterations: " << s.stall_iterations << "\n"
-      << "  direction: " << (s.direction == Direction::Optimal ? "optimal" : "simple") << "\n"
-      << "  inside: " << (s.inside == InsideMode::Penetration ? "penetration" : "zero") << "\n"
-      << "  decoupled_correction: " << boolean(s.decoupled_correction) << "\n"
-      << "  tangential_gradient: "
-      << (s.tangential_gradient == TangentialGradient::Remove ? "remove" : "keep") << "\n"
-      << "  rank_tolerance: " << number(s.rank_tolerance) << "\n"
-      << "  bound_d0: " << number(s.bound_d0) << "\n"
-      << "  bound_d1: " << number(s.bound_d1) << "\n";
+  out << "deformation:\n";
+  for (const std::string& entry : entries(s)) out << "  " << entry << "\n";
 }
 
 void writeSimulationParts(std::ostream& out, const Scenario& scenario) {
@@ -154,37 +160,17 @@ void writeSimulationParts(std::ostream& out, const Scenario& scenario) {
     out << "    - " << flowPolygon(polygon) << "\n";
 
   const sim::LaserSettings& laser = scenario.sensor;
-  out << "sensor: {body: " << scenario.model->frameName(laser.frame) << ", pose: ["
-      << number(laser.mount.origin.x()) << ", " << number(laser.mount.origin.y()) << ", "
-      << number(laser.mount.heading) << "], fov: " << number(laser.fov) << ", beams: " << laser.beams
-      << ", range: " << number(laser.range) << ", noise: " << number(laser.noise)
-      << ", rate: " << number(laser.rate) << "}\n";
+  out << "sensor: "
+      << flowSettings(laser, "body: " + scenario.model->frameName(laser.frame) + ", pose: [" +
+                                 number(laser.mount.origin.x()) + ", " +
+                                 number(laser.mount.origin.y()) + ", " +
+                                 number(laser.mount.heading) + "]")
+      << "\n";
   out << "localization_error: " << flowVector(scenario.localization.offset) << "\n"
       << "localization_drift: " << flowVector(scenario.localization.drift) << "\n";
-
-  const sim::SimulationSettings& s = scenario.simulation;
-  out << "simulation: {dt: " << number(s.dt) << ", timeout: " << number(s.timeout)
-      << ", speed: " << number(s.speed) << ", seed: " << s.seed
-      << ", goal_tolerance: " << number(s.goal_tolerance)
-      << ", blocked_timeout: " << number(s.blocked_timeout)
-      << ", stop_margin: " << number(s.stop_margin) << ", slow_down: " << number(s.slow_down)
-      << ", safety_distance: " << number(s.safety_distance)
-      << ", max_tracking_error: " << number(s.max_tracking_error) << ", max_wall_time: "
-      << (std::isfinite(s.max_wall_time) ? number(s.max_wall_time) : "null") << "}\n";
-
-  const reactive::ReactiveSettings& r = scenario.reactive;
-  out << "reactive: {half_width: " << number(r.half_width)
-      << ", stop_distance: " << number(r.stop_distance) << ", min_length: " << number(r.min_length)
-      << ", iterations_per_cycle: " << r.iterations_per_cycle << ", memory: " << number(r.memory)
-      << ", point_spacing: " << number(r.point_spacing) << "}\n";
-
-  const reactive::FollowerSettings& f = scenario.follower;
-  out << "follower: {horizon: " << number(f.horizon) << ", lqr_step: " << number(f.lqr_step)
-      << ", position_weight: " << number(f.position_weight)
-      << ", angle_weight: " << number(f.angle_weight)
-      << ", input_weight: " << number(f.input_weight) << ", turn_rate: " << number(f.turn_rate)
-      << ", max_speed_factor: " << number(f.max_speed_factor)
-      << ", max_rate: " << number(f.max_rate) << "}\n";
+  out << "simulation: " << flowSettings(scenario.simulation) << "\n"
+      << "reactive: " << flowSettings(scenario.reactive) << "\n"
+      << "follower: " << flowSettings(scenario.follower) << "\n";
 }
 
 }  // namespace

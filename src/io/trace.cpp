@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "pathdeform/io/result.hpp"
+#include "pathdeform/io/settings_schema.hpp"
 
 namespace pathdeform::io {
 
@@ -46,15 +47,6 @@ json trajectoryJson(const std::vector<double>& t, const Mat& q) {
   return {{"t", std::move(ts)}, {"q", std::move(qs)}};
 }
 
-json plannerJson(const planning::PlannerSettings& p) {
-  return {{"time_limit", number(p.time_limit)},
-          {"turning_radius", number(p.turning_radius)},
-          {"reverse", p.reverse},
-          {"clearance", number(p.clearance)},
-          {"step", number(p.step)},
-          {"seed", p.seed}};
-}
-
 json segmentsJson(const std::vector<InputSegment>& segments) {
   json out = json::array();
   for (const auto& s : segments)
@@ -71,55 +63,18 @@ std::vector<std::string> coordinates(const Scenario& scenario) {
 }
 
 json simulationSettingsJson(const Scenario& s) {
-  const sim::SimulationSettings& sim = s.simulation;
   const sim::LaserSettings& laser = s.sensor;
-  const reactive::ReactiveSettings& r = s.reactive;
-  const reactive::FollowerSettings& f = s.follower;
+  json sensor = settingsJson(laser);
+  sensor["body"] = s.model ? s.model->frameName(laser.frame) : std::string();
+  sensor["pose"] = {number(laser.mount.origin.x()), number(laser.mount.origin.y()),
+                    number(laser.mount.heading)};
   return {
-      {"simulation",
-       {{"dt", number(sim.dt)},
-        {"timeout", number(sim.timeout)},
-        {"speed", number(sim.speed)},
-        {"seed", sim.seed},
-        {"goal_tolerance", number(sim.goal_tolerance)},
-        {"blocked_timeout", number(sim.blocked_timeout)},
-        {"stop_margin", number(sim.stop_margin)},
-        {"slow_down", number(sim.slow_down)},
-        {"safety_distance", number(sim.safety_distance)},
-        {"max_tracking_error", number(sim.max_tracking_error)},
-        {"max_wall_time", number(sim.max_wall_time)}}},  // null: none
-      {"sensor",
-       {{"body", s.model ? s.model->frameName(laser.frame) : std::string()},
-        {"pose",
-         {number(laser.mount.origin.x()), number(laser.mount.origin.y()),
-          number(laser.mount.heading)}},
-        {"fov", number(laser.fov)},
-        {"beams", laser.beams},
-        {"range", number(laser.range)},
-        {"noise", number(laser.noise)},
-        {"rate", number(laser.rate)}}},
-      {"localization_error",
-       {number(s.localization.offset[0]), number(s.localization.offset[1]),
-        number(s.localization.offset[2])}},
-      {"localization_drift",
-       {number(s.localization.drift[0]), number(s.localization.drift[1]),
-        number(s.localization.drift[2])}},
-      {"reactive",
-       {{"half_width", number(r.half_width)},
-        {"stop_distance", number(r.stop_distance)},
-        {"min_length", number(r.min_length)},
-        {"iterations_per_cycle", r.iterations_per_cycle},
-        {"memory", number(r.memory)},
-        {"point_spacing", number(r.point_spacing)}}},
-      {"follower",
-       {{"horizon", number(f.horizon)},
-        {"lqr_step", number(f.lqr_step)},
-        {"position_weight", number(f.position_weight)},
-        {"angle_weight", number(f.angle_weight)},
-        {"input_weight", number(f.input_weight)},
-        {"turn_rate", number(f.turn_rate)},
-        {"max_speed_factor", number(f.max_speed_factor)},
-        {"max_rate", number(f.max_rate)}}},
+      {"simulation", settingsJson(s.simulation)},
+      {"sensor", std::move(sensor)},
+      {"localization_error", vectorJson(s.localization.offset)},
+      {"localization_drift", vectorJson(s.localization.drift)},
+      {"reactive", settingsJson(s.reactive)},
+      {"follower", settingsJson(s.follower)},
   };
 }
 
@@ -135,7 +90,7 @@ json planningJson(const Scenario& scenario, const planning::PlanResult& plan) {
       {"start", scenario.start ? vectorJson(*scenario.start) : json(nullptr)},
       {"goal", scenario.goal ? vectorJson(*scenario.goal) : json(nullptr)},
       {"segments", segmentsJson(plan.segments)},
-      {"planner", plannerJson(scenario.planner)},
+      {"planner", settingsJson(scenario.planner)},
   };
 }
 

@@ -1,0 +1,273 @@
+// The settings tables (io/settings_schema.hpp): every member of every settings struct is in
+// its table, every setting reads and writes back bit for bit, and every declared range is
+// what the reader (or DeformationSettings::validate) enforces.
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+
+#include "pathdeform/io/scenario.hpp"
+#include "pathdeform/io/settings_schema.hpp"
+
+namespace pathdeform::io {
+namespace {
+
+const std::string kTrailer = "robot: {model: trailer}\n";
+const std::string kPath = "path: {start: [0, 0, 0, 0], segments: [{inputs: [1, 0], length: 2}]";
+const std::string kGoal = ", goal: [2, 0, 0, 0]";
+
+std::string errorOf(const std::string& text) {
+  try {
+    parseScenario(text, "test.yaml");
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string shortest(double value) {
+  char buffer[32];
+  return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, value).ptr);
+}
+
+/// The number of members of an aggregate (a base class counts as one).
+struct AnyValue {
+  template <class T>
+  operator T() const;  // never called: only in requires-expressions
+};
+template <class S, class... A>
+constexpr std::size_t memberCount() {
+  if constexpr (requires { S{A{}..., AnyValue{}}; })
+    return memberCount<S, A..., AnyValue>();
+  else
+    return sizeof...(A);
+}
+
+template <class S>
+std::size_t tableMembers() {
+  std::size_t count = 0;
+  forEachMember<S>([&](const auto&, auto) { ++count; });
+  return count;
+}
+
+TEST(SettingsSchema, EveryStructMemberIsInItsTable) {
+  // A member added to a struct without a line in its table fails here.
+  EXPECT_EQ(tableMembers<DeformationSettings>(), memberCount<DeformationSettings>());
+  EXPECT_EQ(tableMembers<planning::PlannerSettings>(), memberCount<planning::PlannerSettings>());
+  EXPECT_EQ(tableMembers<reactive::ReactiveSettings>(), memberCount<reactive::ReactiveSettings>());
+  EXPECT_EQ(tableMembers<reactive::FollowerSettings>(), memberCount<reactive::FollowerSettings>());
+  // LaserSettings: frame and mount are the rows `body` and `pose`, read by hand.
+  EXPECT_EQ(schema<sim::LaserSettings>().fields.size(), memberCount<sim::LaserSettings>());
+  EXPECT_EQ(tableMembers<sim::LaserSettings>() + 2, memberCount<sim::LaserSettings>());
+  // SimulationSettings: the controller's members and its own (the base counts as one), but
+  // snapshot_count, an output option of `simulate` like deform's --snapshots, not a setting.
+  EXPECT_EQ(
+      tableMembers<sim::SimulationSettings>(),
+      memberCount<reactive::ControllerSettings>() + memberCount<sim::SimulationSettings>() - 1 - 1);
+}
+
+// --- every setting, non-default, read and written back bit for bit ---------------------------
+
+bool same(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+template <class T>
+bool same(T a, T b) {
+  return a == b;
+}
+
+/// A value other than the default, valid alone and with the others of nonDefaults (the checks
+/// between keys: dt <= timeout, lqr_step <= horizon, d0 < d1, clearance < d1, ...).
+double otherValue(const Setting& setting, double value) {
+  const Range& r = setting.range;
+  if (std::isinf(value)) return 100.0 / 3.0;
+  double other = value * 4.0 / 3.0;
+  if (other > r.hi || (r.hi_open && other >= r.hi)) other = value * 2.0 / 3.0;
+  return other;
+}
+int otherValue(const Setting& setting, int value) {
+  return value + 1 <= setting.range.hi ? value + 1 : value - 1;
+}
+unsigned otherValue(const Setting&, unsigned value) { return value + 1; }
+bool otherValue(const Setting&, bool value) { return !value; }
+template <class E>  // an enum
+E otherValue(const Setting&, E value) {
+  static_assert(std::is_enum_v<E>);
+  for (const E choice : choices(E{}))
+    if (choice != value) return choice;
+  return value;
+}
+
+std::string text(double value) { return shortest(value); }
+std::string text(int value) { return std::to_string(value); }
+std::string text(unsigned value) { return std::to_string(value); }
+std::string text(bool value) { return value ? "true" : "false"; }
+template <class E>  // an enum
+std::string text(E value) {
+  static_assert(std::is_enum_v<E>);
+  return to_string(value);
+}
+
+/// Sets every member of `expected` to another value than its default; returns them as
+/// "key: value, ..." the way a user writes them.
+template <class S>
+std::string nonDefaults(S& expected) {
+  std::string out;
+  const S defaults{};
+  forEachMember<S>([&](const Field<S>& field, auto member) {
+    expected.*member = otherValue(field, defaults.*member);
+    EXPECT_FALSE(same(expected.*member, defaults.*member)) << field.key;
+    out += (out.empty() ? "" : ", ") + std::string(field.key) + ": " + text(expected.*member);
+  });
+  return out;
+}
+
+template <class S>
+void expectSame(const S& a, const S& b, const std::string& what) {
+  forEachMember<S>([&](const Field<S>& field, auto member) {
+    EXPECT_TRUE(same(a.*member, b.*member))
+        << what << ": " << schema<S>().path << "." << field.key << " = " << text(a.*member)
+        << ", expected " << text(b.*member);
+  });
+}
+
+TEST(SettingsSchema, EveryFieldRoundTripsBitForBit) {
+  DeformationSettings deformation;
+  planning::PlannerSettings planner;
+  sim::SimulationSettings simulation;
+  reactive::ReactiveSettings reactive;
+  reactive::FollowerSettings follower;
+  sim::LaserSettings sensor;
+  const std::string file =
+      kTrailer + kPath + kGoal + ", planner: {" + nonDefaults(planner) + "}}\n" + "deformation: {" +
+      nonDefaults(deformation) + "}\n" + "sensor: {body: trailer, pose: [-1.3, 0.1, 3], " +
+      nonDefaults(sensor) + "}\n" + "simulation: {" + nonDefaults(simulation) + "}\n" +
+      "reactive: {" + nonDefaults(reactive) + "}\n" + "follower: {" + nonDefaults(follower) + "}\n";
+  SCOPED_TRACE(file);
+  const Scenario read = parseScenario(file, "every_setting.yaml");
+  expectSame(read.settings, deformation, "read");
+  expectSame(read.planner, planner, "read");
+  expectSame(read.simulation, simulation, "read");
+  expectSame(read.reactive, reactive, "read");
+  expectSame(read.follower, follower, "read");
+  expectSame(read.sensor, sensor, "read");
+  EXPECT_EQ(read.sensor.frame, 1);
+  EXPECT_TRUE(read.sensor.mount.origin == Vec2(-1.3, 0.1) && read.sensor.mount.heading == 3.0);
+
+  const std::string written = scenarioYaml(read);
+  const Scenario reread = parseScenario(written, "every_setting.yaml");
+  expectSame(reread.settings, deformation, "written");
+  expectSame(reread.planner, planner, "written");
+  expectSame(reread.simulation, simulation, "written");
+  expectSame(reread.reactive, reactive, "written");
+  expectSame(reread.follower, follower, "written");
+  expectSame(reread.sensor, sensor, "written");
+  EXPECT_EQ(reread.sensor.frame, 1);
+  EXPECT_TRUE(reread.sensor.mount.origin == read.sensor.mount.origin &&
+              reread.sensor.mount.heading == read.sensor.mount.heading);
+  EXPECT_EQ(scenarioYaml(reread), written);
+  // Each value is written as it was given (the shortest text that reads back to it).
+  for (const std::string entry : {"headroom: 0.06666666666666667", "stall_cycles: 11",
+                                  "time_budget: 33.333333333333336", "direction: simple"})
+    EXPECT_NE(written.find(entry), std::string::npos) << entry << " not in\n" << written;
+}
+
+TEST(SettingsSchema, UnlimitedBudgetsAreWrittenAsNull) {
+  const Scenario s = parseScenario(kTrailer + kPath + "}\ndeformation: {time_budget: null}\n" +
+                                   "simulation: {max_wall_time: null}\n");
+  EXPECT_TRUE(std::isinf(s.settings.time_budget) && std::isinf(s.simulation.max_wall_time));
+  const std::string written = scenarioYaml(s);
+  EXPECT_NE(written.find("time_budget: null"), std::string::npos);
+  EXPECT_NE(written.find("max_wall_time: null"), std::string::npos);
+  EXPECT_TRUE(settingsJson(s.settings)["time_budget"].is_null());
+  EXPECT_TRUE(settingsJson(s.simulation)["max_wall_time"].is_null());
+}
+
+// --- the declared ranges are the enforced ones -----------------------------------------------
+
+/// `key: value` in its section of an otherwise valid scenario.
+template <class S>
+std::string withSetting(const std::string& key, const std::string& value) {
+  const std::string section = schema<S>().path, entry = key + ": " + value;
+  if (section == "path.planner") return kTrailer + kPath + kGoal + ", planner: {" + entry + "}}\n";
+  return kTrailer + kPath + "}\n" + section + ": {" + entry + "}\n";
+}
+
+template <class S>
+void expectRangesEnforced() {
+  forEachMember<S>([&](const Field<S>& field, auto member) {
+    using T = std::remove_reference_t<decltype(S{}.*member)>;
+    const Range& r = field.range;
+    if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+      const std::string name = std::string(schema<S>().path) + "." + field.key + ": ";
+      auto refused = [&](double value) {
+        const std::string v =
+            std::is_integral_v<T> ? std::to_string(static_cast<long long>(value)) : shortest(value);
+        const std::string error = errorOf(withSetting<S>(field.key, v));
+        EXPECT_EQ(error.rfind(name, 0), 0u) << field.key << " = " << v << ": " << error;
+      };
+      if (std::isfinite(r.hi)) refused(std::is_integral_v<T> ? r.hi + 1 : 2 * r.hi);
+      if (std::isfinite(r.lo)) refused(std::is_integral_v<T> ? r.lo - 1 : r.lo > 0 ? r.lo / 2 : -1);
+      if (r.sign == Sign::Positive) refused(0);
+      if (r.sign == Sign::NonNegative) refused(-1e-9);
+    }
+  });
+}
+
+TEST(SettingsSchema, EveryDeclaredRangeIsEnforced) {
+  expectRangesEnforced<DeformationSettings>();
+  expectRangesEnforced<planning::PlannerSettings>();
+  expectRangesEnforced<sim::SimulationSettings>();
+  expectRangesEnforced<reactive::ReactiveSettings>();
+  expectRangesEnforced<reactive::FollowerSettings>();
+  expectRangesEnforced<sim::LaserSettings>();
+}
+
+TEST(SettingsSchema, DeformationRangesAreValidates) {
+  // The deformation's ranges are DeformationSettings::validate()'s (the core's, which every
+  // caller meets): the table must say the same, to the last bit of each bound.
+  forEachMember<DeformationSettings>([&](const Field<DeformationSettings>& field, auto member) {
+    using T = std::remove_reference_t<decltype(DeformationSettings{}.*member)>;
+    if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+      if (!field.range.validated) return;
+      const Range& r = field.range;
+      auto problem = [&](double value) {
+        DeformationSettings s;
+        s.*member = static_cast<T>(value);
+        return s.validate();
+      };
+      auto accepted = [&](double value) {  // another field's check between keys may still fail
+        EXPECT_NE(problem(value).rfind(std::string(field.key) + ":", 0), 0u)
+            << field.key << " = " << value << ": " << problem(value);
+      };
+      auto refused = [&](double value) {
+        EXPECT_EQ(problem(value).rfind(std::string(field.key) + ":", 0), 0u)
+            << field.key << " = " << value << " accepted";
+      };
+      constexpr double kInf = std::numeric_limits<double>::infinity();
+      const bool integer = std::is_integral_v<T>;
+      if (std::isfinite(r.lo)) {
+        accepted(r.lo);
+        refused(integer ? r.lo - 1 : std::nextafter(r.lo, -kInf));
+      }
+      if (r.sign == Sign::Positive) refused(0.0);
+      if (r.sign == Sign::NonNegative) refused(std::nextafter(0.0, -kInf));
+      if (std::isfinite(r.hi) && r.hi_limit) accepted(r.hi);  // the reader's own limit is lower
+      if (std::isfinite(r.hi) && !r.hi_limit) {
+        if (r.hi_open) {
+          refused(r.hi);
+          accepted(std::nextafter(r.hi, -kInf));
+        } else {
+          accepted(r.hi);
+          refused(std::nextafter(r.hi, kInf));
+        }
+      }
+    }
+  });
+}
+
+}  // namespace
+}  // namespace pathdeform::io
