@@ -12,11 +12,12 @@
 #include <pybind11/stl.h>
 
 #include <cstring>
-#include <initializer_list>
+#include <deque>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "pathdeform/io/settings_schema.hpp"
 #include "pathdeform/types.hpp"
 
 namespace py = pybind11;
@@ -83,8 +84,7 @@ void checkSize(const Eigen::Ref<const Vec>& v, int n, const char* what);
 /// Settings structs: keyword constructor (defaults from the C++ struct), __repr__ listing
 /// every field, __copy__/__deepcopy__, and _fields (the names, in declaration order).
 template <class T, class Cls>
-void addStructProtocol(Cls& cls, std::initializer_list<const char*> fields) {
-  std::vector<std::string> names(fields.begin(), fields.end());
+void addStructProtocol(Cls& cls, const std::vector<std::string>& names) {
   const std::string type_name = py::str(cls.attr("__name__"));
   cls.def(py::init([names, type_name](const py::kwargs& kwargs) {
             py::object obj = py::cast(T{});
@@ -116,6 +116,30 @@ void addStructProtocol(Cls& cls, std::initializer_list<const char*> fields) {
   py::list list;
   for (const std::string& n : names) list.append(n);
   cls.attr("_fields") = py::tuple(list);
+}
+
+/// Binds every setting of a settings struct from its table (io/settings_schema.hpp), with the
+/// docstring "meaning [unit]; default D; valid V", and returns their names in order (the keys
+/// of the scenario file) for addStructProtocol; fields the table leaves out are bound by hand.
+template <class S, class Cls>
+std::vector<std::string> bindSettings(Cls& cls) {
+  static std::deque<std::string> docstrings;  // pybind11 keeps the pointers
+  std::vector<std::string> names;
+  const std::vector<io::SettingDoc> docs = io::documentation<S>();
+  std::size_t row = 0;
+  for (const io::Field<S>& field : io::schema<S>().fields) {
+    const io::SettingDoc& doc = docs[row++];
+    std::visit(
+        [&](auto member) {
+          if constexpr (!std::is_same_v<decltype(member), std::monostate>) {
+            cls.def_readwrite(field.key, member,
+                              docstrings.emplace_back(io::docstring(doc)).c_str());
+            names.push_back(field.key);
+          }
+        },
+        field.member);
+  }
+  return names;
 }
 
 /// Replaces __str__ of a bound enum by the C++ to_string spelling ("collision_free").

@@ -655,42 +655,9 @@ void bindCore(py::module_& m) {
 
   py::class_<DeformationSettings> settings(m, "DeformationSettings",
                                            "Every parameter of the deformation (docs/scenario.md).");
-  settings
-      .def_readwrite("fourier_order", &DeformationSettings::fourier_order,
-                     "q: p = k (2q+1) basis functions (3)")
-      .def_readwrite("d0", &DeformationSettings::d0, "force bound at contact [m] (0.1)")
-      .def_readwrite("d1", &DeformationSettings::d1, "range of influence [m] (0.6)")
-      .def_readwrite("eta_max", &DeformationSettings::eta_max,
-                     "largest displacement per iteration [m, rad] (0.03)")
-      .def_readwrite("alpha", &DeformationSettings::alpha,
-                     "nonholonomic correction gain in [0, 1] (1.0)")
-      .def_readwrite("clearance", &DeformationSettings::clearance,
-                     "stop-test margin [m] (0.05)")
-      .def_readwrite("admissibility_tolerance", &DeformationSettings::admissibility_tolerance,
-                     "success needs max |u_perp| at most this [per unit of s] (0.01)")
-      .def_readwrite("max_iterations", &DeformationSettings::max_iterations, "(500)")
-      .def_readwrite("time_budget", &DeformationSettings::time_budget,
-                     "wall-clock budget [s] (inf)")
-      .def_readwrite("stall_iterations", &DeformationSettings::stall_iterations, "(100)")
-      .def_readwrite("direction", &DeformationSettings::direction, "(Direction.Optimal)")
-      .def_readwrite("inside", &DeformationSettings::inside, "(InsideMode.Penetration)")
-      .def_readwrite("decoupled_correction", &DeformationSettings::decoupled_correction,
-                     "separate step for the correction, spec §7.3 (True)")
-      .def_readwrite("tangential_gradient", &DeformationSettings::tangential_gradient,
-                     "(TangentialGradient.Remove)")
-      .def_readwrite("rank_tolerance", &DeformationSettings::rank_tolerance,
-                     "min sigma_min / sigma_max of LP (1e-10)")
-      .def_readwrite("bound_d0", &DeformationSettings::bound_d0,
-                     "coordinate-bound potential d_0 [rad] (0.05)")
-      .def_readwrite("bound_d1", &DeformationSettings::bound_d1,
-                     "coordinate-bound potential range [rad] (0.25)")
-      .def("validate", &DeformationSettings::validate,
-           "Empty when valid, otherwise 'field: reason'.");
-  addStructProtocol<DeformationSettings>(
-      settings, {"fourier_order", "d0", "d1", "eta_max", "alpha", "clearance",
-                 "admissibility_tolerance", "max_iterations",
-                 "time_budget", "stall_iterations", "direction", "inside", "decoupled_correction",
-                 "tangential_gradient", "rank_tolerance", "bound_d0", "bound_d1"});
+  settings.def("validate", &DeformationSettings::validate,
+               "Empty when valid, otherwise 'field: reason'.");
+  addStructProtocol<DeformationSettings>(settings, bindSettings<DeformationSettings>(settings));
 
   py::class_<IterationReport> report(m, "IterationReport",
                                      "Diagnostics of one iteration (spec §17).");

@@ -103,16 +103,7 @@ void bindMapsPlanningSim(py::module_& root) {
   // --- planning -----------------------------------------------------------------------------
   py::module_ plan_m = root.def_submodule("planning", "Initial paths with OMPL (Reeds-Shepp / Dubins).");
   py::class_<planning::PlannerSettings> ps(plan_m, "PlannerSettings", "Every planner parameter.");
-  ps.def_readwrite("time_limit", &planning::PlannerSettings::time_limit, "wall-clock budget [s] (2)")
-      .def_readwrite("turning_radius", &planning::PlannerSettings::turning_radius,
-                     "minimum turning radius [m] (0.8)")
-      .def_readwrite("reverse", &planning::PlannerSettings::reverse,
-                     "Reeds-Shepp (True) or Dubins (False)")
-      .def_readwrite("clearance", &planning::PlannerSettings::clearance, "[m] (0.05)")
-      .def_readwrite("step", &planning::PlannerSettings::step, "output sampling step [m] (0.04)")
-      .def_readwrite("seed", &planning::PlannerSettings::seed, "OMPL random seed (1)");
-  addStructProtocol<planning::PlannerSettings>(
-      ps, {"time_limit", "turning_radius", "reverse", "clearance", "step", "seed"});
+  addStructProtocol<planning::PlannerSettings>(ps, bindSettings<planning::PlannerSettings>(ps));
 
   py::enum_<planning::PlanStatus> pstatus(plan_m, "PlanStatus");
   pstatus.value("Planned", planning::PlanStatus::Planned)
@@ -181,14 +172,13 @@ void bindMapsPlanningSim(py::module_& root) {
   py::module_ sim_m = root.def_submodule("sim", "The reactive simulation (spec §13).");
 
   py::class_<sim::LaserSettings> ls(sim_m, "LaserSettings");
-  ls.def_readwrite("frame", &sim::LaserSettings::frame, "body frame it is mounted on")
-      .def_readwrite("mount", &sim::LaserSettings::mount, "pose in that frame [m, m, rad]")
-      .def_readwrite("fov", &sim::LaserSettings::fov, "field of view [rad]")
-      .def_readwrite("beams", &sim::LaserSettings::beams)
-      .def_readwrite("range", &sim::LaserSettings::range, "maximum range [m]")
-      .def_readwrite("noise", &sim::LaserSettings::noise, "range standard deviation [m]")
-      .def_readwrite("rate", &sim::LaserSettings::rate, "scans per second [Hz]");
-  addStructProtocol<sim::LaserSettings>(ls, {"frame", "mount", "fov", "beams", "range", "noise", "rate"});
+  ls.def_readwrite("frame", &sim::LaserSettings::frame,
+                   "body frame it is mounted on (0 robot, 1 trailer); `body` in the scenario file")
+      .def_readwrite("mount", &sim::LaserSettings::mount,
+                     "pose in that frame [m, m, rad]; `pose` in the scenario file");
+  std::vector<std::string> laser_fields{"frame", "mount"};
+  for (const std::string& name : bindSettings<sim::LaserSettings>(ls)) laser_fields.push_back(name);
+  addStructProtocol<sim::LaserSettings>(ls, laser_fields);
 
   py::class_<sim::Localization> loc(sim_m, "Localization",
                                     "q_est = q_true + offset + drift * distance travelled on (x, y, theta).");
@@ -198,56 +188,20 @@ void bindMapsPlanningSim(py::module_& root) {
   addStructProtocol<sim::Localization>(loc, {"offset", "drift"});
 
   py::class_<sim::SimulationSettings> ss(sim_m, "SimulationSettings");
-  ss.def_readwrite("dt", &sim::SimulationSettings::dt, "simulation step [s]")
-      .def_readwrite("timeout", &sim::SimulationSettings::timeout, "[s]")
-      .def_readwrite("speed", &sim::SimulationSettings::speed, "nominal speed [m/s]")
-      .def_readwrite("goal_tolerance", &sim::SimulationSettings::goal_tolerance, "[m]")
-      .def_readwrite("blocked_timeout", &sim::SimulationSettings::blocked_timeout, "[s]")
-      .def_readwrite("stop_margin", &sim::SimulationSettings::stop_margin, "[units of s]")
-      .def_readwrite("slow_down", &sim::SimulationSettings::slow_down, "[units of s]")
-      .def_readwrite("safety_distance", &sim::SimulationSettings::safety_distance,
-                     "collision monitor: the robot is held when its next step comes closer than "
-                     "this to a point it knows [m]; 0: off")
-      .def_readwrite("max_tracking_error", &sim::SimulationSettings::max_tracking_error,
-                     "the robot is held when it is farther than this from its reference [m]; "
-                     "0: off")
-      .def_readwrite("max_wall_time", &sim::SimulationSettings::max_wall_time,
-                     "wall-clock budget of the run [s] (3600; inf: none)")
-      .def_readwrite("seed", &sim::SimulationSettings::seed, "sensor noise seed")
-      .def_readwrite("snapshot_count", &sim::SimulationSettings::snapshot_count);
-  addStructProtocol<sim::SimulationSettings>(
-      ss, {"dt", "timeout", "speed", "goal_tolerance", "blocked_timeout", "stop_margin",
-           "slow_down", "safety_distance", "max_tracking_error", "max_wall_time", "seed",
-           "snapshot_count"});
+  std::vector<std::string> simulation_fields = bindSettings<sim::SimulationSettings>(ss);
+  ss.def_readwrite("snapshot_count", &sim::SimulationSettings::snapshot_count,
+                   "paths kept at several moments for the figures (not a scenario setting)");
+  simulation_fields.push_back("snapshot_count");
+  addStructProtocol<sim::SimulationSettings>(ss, simulation_fields);
 
   // --- reactive: the controller's parts (C++ pathdeform::reactive) --------------------------
   py::module_ reactive_m =
       root.def_submodule("reactive", "The reactive controller's parts (spec §13).");
   py::class_<reactive::ReactiveSettings> rs(reactive_m, "ReactiveSettings");
-  rs.def_readwrite("half_width", &reactive::ReactiveSettings::half_width, "W [units of s]")
-      .def_readwrite("stop_distance", &reactive::ReactiveSettings::stop_distance, "[units of s]")
-      .def_readwrite("min_length", &reactive::ReactiveSettings::min_length, "[units of s]")
-      .def_readwrite("iterations_per_cycle", &reactive::ReactiveSettings::iterations_per_cycle)
-      .def_readwrite("memory", &reactive::ReactiveSettings::memory, "scan point lifetime [s]")
-      .def_readwrite("point_spacing", &reactive::ReactiveSettings::point_spacing, "[m]")
-      .def_readwrite("headroom", &reactive::ReactiveSettings::headroom, "[m]")
-      .def_readwrite("stall_cycles", &reactive::ReactiveSettings::stall_cycles);
-  addStructProtocol<reactive::ReactiveSettings>(
-      rs, {"half_width", "stop_distance", "min_length", "iterations_per_cycle", "memory",
-           "point_spacing", "headroom", "stall_cycles"});
+  addStructProtocol<reactive::ReactiveSettings>(rs, bindSettings<reactive::ReactiveSettings>(rs));
 
   py::class_<reactive::FollowerSettings> fs(reactive_m, "FollowerSettings");
-  fs.def_readwrite("turn_rate", &reactive::FollowerSettings::turn_rate, "[rad/s]")
-      .def_readwrite("horizon", &reactive::FollowerSettings::horizon, "LQR horizon [s]")
-      .def_readwrite("lqr_step", &reactive::FollowerSettings::lqr_step, "[s]")
-      .def_readwrite("position_weight", &reactive::FollowerSettings::position_weight, "[1/m^2]")
-      .def_readwrite("angle_weight", &reactive::FollowerSettings::angle_weight, "[1/rad^2]")
-      .def_readwrite("input_weight", &reactive::FollowerSettings::input_weight)
-      .def_readwrite("max_speed_factor", &reactive::FollowerSettings::max_speed_factor)
-      .def_readwrite("max_rate", &reactive::FollowerSettings::max_rate, "[rad/s]");
-  addStructProtocol<reactive::FollowerSettings>(
-      fs, {"turn_rate", "horizon", "lqr_step", "position_weight", "angle_weight",
-           "input_weight", "max_speed_factor", "max_rate"});
+  addStructProtocol<reactive::FollowerSettings>(fs, bindSettings<reactive::FollowerSettings>(fs));
 
   py::enum_<sim::SimStatus> sstatus(sim_m, "SimStatus");
   sstatus.value("GoalReached", sim::SimStatus::GoalReached)
