@@ -99,6 +99,11 @@ if(PATHDEFORM_BUILD_CLI)
     nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
   target_compile_options(pathdeform_io PRIVATE ${PATHDEFORM_WARNINGS})
   set_target_properties(pathdeform_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # The parameter tables of docs/scenario.md and the README, generated from the settings
+  # tables (ctest settings_tables_current checks them).
+  add_executable(pathdeform_settings_tables src/io/settings_tables_main.cpp)
+  target_link_libraries(pathdeform_settings_tables PRIVATE pathdeform_io)
+  target_compile_options(pathdeform_settings_tables PRIVATE ${PATHDEFORM_WARNINGS})
 
   # --- render: figures with Cairo ---------------------------------------------------------
   add_library(pathdeform_render src/render/figures.cpp src/render/plot.cpp src/render/scene.cpp

@@ -67,6 +67,9 @@ if(PATHDEFORM_BUILD_CLI)
     -DPATHDEFORM=$<TARGET_FILE:pathdeform_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_bad
     -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR} -DSANITIZED=${PATHDEFORM_SANITIZE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.cmake)
+  # The parameter tables of docs/scenario.md and the README are those the settings tables give.
+  add_test(NAME settings_tables_current COMMAND pathdeform_settings_tables --check
+    ${CMAKE_SOURCE_DIR}/docs/scenario.md ${CMAKE_SOURCE_DIR}/README.md)
   # The README's and the docs' snippets that show what they print, run and compared.
   # With the Python module, the interpreter it is built for also runs the Python snippet.
   set(_docs_python "")

@@ -1,6 +1,7 @@
 // The settings tables (io/settings_schema.hpp): every member of every settings struct is in
-// its table, every setting reads and writes back bit for bit, and every declared range is
-// what the reader (or DeformationSettings::validate) enforces.
+// its table, every setting reads and writes back bit for bit, every declared range is what
+// the reader (or DeformationSettings::validate) enforces, and every key the docs' tables
+// name is accepted.
 
 #include <gtest/gtest.h>
 
@@ -8,12 +9,18 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
 
 #include "pathdeform/io/scenario.hpp"
 #include "pathdeform/io/settings_schema.hpp"
 
 namespace pathdeform::io {
 namespace {
+
+namespace fs = std::filesystem;
 
 const std::string kTrailer = "robot: {model: trailer}\n";
 const std::string kPath = "path: {start: [0, 0, 0, 0], segments: [{inputs: [1, 0], length: 2}]";
@@ -267,6 +274,136 @@ TEST(SettingsSchema, DeformationRangesAreValidates) {
       }
     }
   });
+}
+
+// --- the docs ---------------------------------------------------------------------------------
+
+std::string readText(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+struct DocumentedKey {
+  std::string section, key, default_cell;
+};
+
+/// Every row of the scenario file's tables in docs/scenario.md (up to the result file), with
+/// the section its heading names.
+std::vector<DocumentedKey> documentedKeys() {
+  std::istringstream in(readText(fs::path(PATHDEFORM_SOURCE_DIR) / "docs" / "scenario.md"));
+  const std::regex heading(R"(^### (?:Top level|`([a-z_]+)`))"),
+      planner(R"(^\*\*`path\.planner`\*\*)");
+  const std::regex row(R"(^\| `([a-z_0-9]+)` \|[^|]*\| *([^|]*?) *\|)");
+  std::vector<DocumentedKey> keys;
+  std::string section, line;
+  bool in_file = false;
+  std::smatch m;
+  while (std::getline(in, line)) {
+    if (line.rfind("## Scenario file", 0) == 0) in_file = true;
+    if (line.rfind("## Result file", 0) == 0) break;
+    if (!in_file) continue;
+    if (std::regex_search(line, m, heading)) section = m[1];
+    if (std::regex_search(line, planner)) section = "path.planner";
+    if (line.rfind("### Errors", 0) == 0) section = "?";
+    if (std::regex_search(line, m, row) && section != "?") keys.push_back({section, m[1], m[2]});
+  }
+  return keys;
+}
+
+/// The scenario with `key: value` in `section`, for each model.
+std::vector<std::string> scenariosWith(const std::string& section, const std::string& key,
+                                       const std::string& value) {
+  std::vector<std::string> out;
+  for (const std::string model : {"unicycle", "trailer", "car"}) {
+    const std::string start = model == "unicycle" ? "[0, 0, 0]" : "[0, 0, 0, 0]";
+    const std::string goal = model == "unicycle" ? "[2, 0, 0]" : "[2, 0, 0, 0]";
+    std::string robot = "robot: {model: " + model + "}\n";
+    std::string path = "path: {start: " + start + ", segments: [{inputs: [1, 0], length: 2}]";
+    const std::string entry = key + ": " + value;
+    std::string rest;
+    if (section.empty()) {
+      if (key == "robot" || key == "path")
+        rest = "";
+      else
+        rest = entry + "\n";
+    } else if (section == "robot") {
+      robot = key == "model" ? "robot: {model: " + value + "}\n"
+                             : "robot: {model: " + model + ", " + entry + "}\n";
+    } else if (section == "path") {
+      path += ", " + entry;
+    } else if (section == "path.planner") {
+      path += ", goal: " + goal + ", planner: {" + entry + "}";
+    } else {
+      rest = section + ": {" + entry + "}\n";
+    }
+    out.push_back(robot + path + "}\n" + rest);
+  }
+  return out;
+}
+
+TEST(SettingsDocs, EveryDocumentedKeyIsAccepted) {
+  const std::vector<DocumentedKey> keys = documentedKeys();
+  ASSERT_GT(keys.size(), 80u);
+  // A default cell that is a value as written in a file: it must read without error.
+  const std::regex literal(R"(^(-?[0-9][0-9.e+-]*|true|false|`[a-z_]+`|\[[0-9, .-]*\])$)");
+  int with_default = 0;
+  for (const DocumentedKey& k : keys) {
+    std::string cell = k.default_cell;
+    const bool is_literal = std::regex_match(cell, literal);
+    if (is_literal && cell.front() == '`') cell = cell.substr(1, cell.size() - 2);
+    bool known = false, valid = false;
+    std::string errors;
+    for (const std::string& text : scenariosWith(k.section, k.key, is_literal ? cell : "0")) {
+      const std::string error = errorOf(text);
+      known = known || error.find("unknown key") == std::string::npos;
+      valid = valid || error.empty();
+      errors += "\n  " + error;
+    }
+    EXPECT_TRUE(known) << k.section << "." << k.key << ": documented but refused" << errors;
+    if (is_literal) {
+      ++with_default;
+      EXPECT_TRUE(valid) << k.section << "." << k.key << ": the documented default " << cell
+                         << " is refused" << errors;
+    }
+  }
+  EXPECT_GT(with_default, 50);
+  // And the tables of the settings list every key of their tables.
+  auto documented = [&](const std::string& section, const std::string& key) {
+    for (const DocumentedKey& k : keys)
+      if (k.section == section && k.key == key) return true;
+    return false;
+  };
+  auto all = [&]<class S>(const Section<S>& s) {
+    for (const Field<S>& field : s.fields)
+      EXPECT_TRUE(documented(s.path, field.key)) << s.path << "." << field.key << " undocumented";
+  };
+  all(schema<DeformationSettings>());
+  all(schema<planning::PlannerSettings>());
+  all(schema<sim::SimulationSettings>());
+  all(schema<reactive::ReactiveSettings>());
+  all(schema<reactive::FollowerSettings>());
+  all(schema<sim::LaserSettings>());
+}
+
+TEST(SettingsDocs, TablesComeFromTheSchema) {
+  const std::string table = markdownTable("reactive");
+  EXPECT_EQ(table.substr(0, table.find('\n')), "| key | unit | default | valid | meaning |");
+  EXPECT_NE(table.find("| `half_width` | s | 2.5 | [0.001, 10⁴] | half the length"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("| `stall_cycles` |  | 10 | integer 1 … 10⁶ |"), std::string::npos) << table;
+  const std::string docs =
+      "intro\n<!-- settings: reactive -->\nold\n<!-- end settings -->\nafter\n";
+  EXPECT_EQ(updateSettingsTables(docs),
+            "intro\n<!-- settings: reactive -->\n" + table + "<!-- end settings -->\nafter\n");
+  EXPECT_THROW(updateSettingsTables("<!-- settings: nothing -->\n<!-- end settings -->\n"),
+               std::invalid_argument);
+  EXPECT_THROW(updateSettingsTables("<!-- settings: reactive -->\n"), std::invalid_argument);
+  EXPECT_EQ(docstring(documentation<reactive::ReactiveSettings>().front()),
+            "half the length of the deformation interval, centred on the first collision "
+            "[units of s]; default 2.5; valid [0.001, 10⁴]");
 }
 
 }  // namespace
