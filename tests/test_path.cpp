@@ -83,5 +83,29 @@ TEST(Basis, FourierIndexMapOfThePaper) {
   EXPECT_EQ(FourierBasis(3, 2).size(), 15);      // p = k (2q + 1)
 }
 
+TEST(PathMotion, CountsCuspsReversedLengthTurnsInPlaceAndCurvature) {
+  const Unicycle model;
+  const auto seg = [](double v, double w, double length) {
+    return InputSegment{(Vec(2) << v, w).finished(), length};
+  };
+  // Forward 1 m on an arc of radius 2, back 0.5 m straight, a turn on the spot, back 0.3 m,
+  // forward 0.2 m: cusps between forward and backward only, across the turn none.
+  const Path path = integrateInputs(model, Vec::Zero(3),
+                                    {seg(1, 0.5, 1.0), seg(-1, 0, 0.5), seg(0, 1, 0.7),
+                                     seg(-1, 0, 0.3), seg(1, 0, 0.2)},
+                                    0.01);
+  const PathMotion m = pathMotion(model, path);
+  EXPECT_EQ(m.cusps, 2);
+  EXPECT_EQ(m.turns_in_place, 1);
+  EXPECT_NEAR(m.length, 2.0, 1e-9);
+  EXPECT_NEAR(m.reversed_length, 0.8, 1e-9);
+  EXPECT_NEAR(m.max_curvature, 0.5, 1e-3);  // a chord of the arc turns a little faster
+  const PathMotion forward = pathMotion(model, integrateInputs(model, Vec::Zero(3),
+                                                               {seg(1, 0, 1.0)}, 0.05));
+  EXPECT_EQ(forward.cusps, 0);
+  EXPECT_EQ(forward.reversed_length, 0.0);
+  EXPECT_EQ(forward.max_curvature, 0.0);
+}
+
 }  // namespace
 }  // namespace pathdeform

@@ -69,6 +69,21 @@ void recoverInputs(const KinematicModel& model, const Path& path, Mat& u);
 double maxNonholonomicDeviation(const KinematicModel& model, const Path& path,
                                 int* worst_cell = nullptr);
 
+/// How a path moves the robot's frame (frame 0): forward and reversed length, cusps, curvature.
+struct PathMotion {
+  double length = 0.0;           ///< distance travelled by frame 0's origin [m]
+  double reversed_length = 0.0;  ///< the part of it driven backward (along -x of frame 0) [m]
+  int cusps = 0;                 ///< changes of the direction of travel (forward <-> backward)
+  int turns_in_place = 0;        ///< runs of cells that turn frame 0 without moving its origin
+  double max_curvature = 0.0;    ///< largest |d heading / d distance| over moving cells [1/m]
+};
+
+/// The motion of frame 0 along the path, cell by cell. A cell moves forward or backward by
+/// the sign of its displacement along frame 0's heading at the cell's start; a cell whose
+/// origin moves less than `still` [m] (a turn on the spot, a stop) carries no direction, so a
+/// cusp is counted between two moving cells of opposite directions, whatever lies between.
+PathMotion pathMotion(const KinematicModel& model, const Path& path, double still = 1e-9);
+
 /// Replaces every angle coordinate by its unwrapped value along the samples.
 void unwrapAngles(const KinematicModel& model, Mat& samples);
 

@@ -167,4 +167,34 @@ void unwrapAngles(const KinematicModel& model, Mat& samples) {
   }
 }
 
+PathMotion pathMotion(const KinematicModel& model, const Path& path, double still) {
+  PathMotion m;
+  const int N = path.cells();
+  if (N < 1) return m;
+  Mat3X J(3, model.n());
+  Pose2 a = model.framePose(0, path.sample(0), J);
+  int direction = 0;      // of the last moving cell: +1 forward, -1 backward, 0 none yet
+  bool turning = false;   // the previous cell turned on the spot
+  for (int j = 0; j < N; ++j) {
+    const Pose2 b = model.framePose(0, path.sample(j + 1), J);
+    const Vec2 d = b.origin - a.origin;
+    const double dist = d.norm(), turn = std::abs(b.heading - a.heading);
+    if (dist < still) {
+      if (turn > 1e-12 && !turning) ++m.turns_in_place;
+      turning = turn > 1e-12;
+    } else {
+      turning = false;
+      const double along = d.dot(Vec2(std::cos(a.heading), std::sin(a.heading)));
+      const int dir = along >= 0.0 ? 1 : -1;
+      if (direction != 0 && dir != direction) ++m.cusps;
+      direction = dir;
+      m.length += dist;
+      if (dir < 0) m.reversed_length += dist;
+      m.max_curvature = std::max(m.max_curvature, turn / dist);
+    }
+    a = b;
+  }
+  return m;
+}
+
 }  // namespace pathdeform

@@ -181,6 +181,11 @@ const Section<PlannerSettings>& schema<PlannerSettings>() {
           {{.key = "reverse",
             .meaning = "Reeds-Shepp (forward and backward) or Dubins (forward only)"},
            &S::reverse},
+          {{.key = "reverse_penalty",
+            .range = {.lo = 1, .hi = 1000, .sign = Sign::AtLeast},
+            .meaning = "reversing costs this many times its length: the planner returns the "
+                       "cheapest path it finds (Nav2 Smac's reverse penalty)"},
+           &S::reverse_penalty},
           {{.key = "clearance",
             .unit = "m",
             .range = {.lo = 0, .hi = 10, .sign = Sign::NonNegative},
@@ -331,6 +336,11 @@ const Section<ReactiveSettings>& schema<ReactiveSettings>() {
             .meaning = "[I] cycles without fewer colliding samples before the interval is widened, "
                        "then (when it cannot grow) called blocked"},
            &S::stall_cycles},
+          {{.key = "max_replans",
+            .range = {.lo = 0, .hi = 1000},
+            .meaning = "replans from where the robot stands, on what it knows, before it is "
+                       "called blocked (0: none, the paper's behaviour)"},
+           &S::max_replans},
       }};
   return section;
 }

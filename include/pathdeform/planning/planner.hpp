@@ -23,6 +23,9 @@ struct PlannerSettings {
   /// invalid_input: turningRadiusLowerBound().
   double turning_radius = 0.8;
   bool reverse = true;      ///< Reeds-Shepp (true) or Dubins, forward only (false)
+  /// Reversing costs this many times its length (>= 1; Nav2 Smac's default 2): the planner
+  /// returns the cheapest path it finds, not its first one.
+  double reverse_penalty = 2.0;
   double clearance = 0.05;  ///< required distance from every body to every obstacle [m]
   double step = 0.04;       ///< sampling step of the output path in s [m]
   unsigned seed = 1;        ///< OMPL random seed: same seed, same path

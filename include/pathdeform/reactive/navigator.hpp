@@ -26,6 +26,7 @@ struct ReactiveSettings {
                                   ///< tracking errors keep the robot above the clearance [m]
   int stall_cycles = 10;          ///< cycles without fewer colliding samples before the interval
                                   ///< is widened, then (when it cannot grow) called blocked
+  int max_replans = 3;            ///< replans from where the robot stands before it is blocked
 };
 
 /// What one perception cycle did.
