@@ -54,6 +54,7 @@ set_target_properties(pathdeform PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # --- reactive: the controller a robot calls every cycle (spec §13; Eigen only) ------------
 add_library(pathdeform_reactive src/reactive/navigator.cpp src/reactive/follower.cpp
+  src/reactive/free_space.cpp
   src/reactive/controller.cpp)
 add_library(pathdeform::reactive ALIAS pathdeform_reactive)
 target_link_libraries(pathdeform_reactive PUBLIC pathdeform)

@@ -45,7 +45,7 @@ if(PATHDEFORM_BUILD_CLI)
   gtest_discover_tests(pathdeform_sim_tests DISCOVERY_TIMEOUT 60)
 
   # The controller; its allocation test replaces malloc, which the sanitizers replace too.
-  add_executable(pathdeform_controller_tests test_controller.cpp)
+  add_executable(pathdeform_controller_tests test_controller.cpp test_free_space.cpp)
   target_link_libraries(pathdeform_controller_tests PRIVATE pathdeform_sim GTest::gtest_main)
   target_include_directories(pathdeform_controller_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   if(NOT PATHDEFORM_SANITIZE)

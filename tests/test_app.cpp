@@ -149,10 +149,10 @@ deformation: {fourier_order: 5}
   EXPECT_TRUE(pointInPolygon(in.world.obstacles()[1], Vec2(2, 1)));
   EXPECT_EQ(in.world.obstacles()[2], s.world_obstacles[0]);
   EXPECT_EQ(in.world.grid(), nullptr);
-  EXPECT_EQ(in.laser.frame, 1);
-  EXPECT_DOUBLE_EQ(in.laser.mount.heading, 3.14159);
-  EXPECT_EQ(in.laser.beams, 11);
-  EXPECT_DOUBLE_EQ(in.laser.rate, 8);
+  EXPECT_EQ(in.lasers[0].frame, 1);
+  EXPECT_DOUBLE_EQ(in.lasers[0].mount.heading, 3.14159);
+  EXPECT_EQ(in.lasers[0].beams, 11);
+  EXPECT_DOUBLE_EQ(in.lasers[0].rate, 8);
   EXPECT_EQ(in.localization.offset, s.localization.offset);
   EXPECT_EQ(in.localization.drift, s.localization.drift);
   EXPECT_EQ(in.deformation.fourier_order, 5);
@@ -277,6 +277,92 @@ TEST(App, TheReferenceDoesNotRunAwayFromTheRobot) {
   EXPECT_EQ(tr.status, sim::SimStatus::GoalReached) << tr.message;
   EXPECT_GT(tr.min_clearance, 0.0);
   EXPECT_LT(tr.max_tracking_error, 0.1);
+}
+
+}  // namespace
+}  // namespace pathdeform
+
+namespace pathdeform {
+namespace {
+
+// Issue 12: a path that starts by backing 5 m straight into a box no sensor has seen (the
+// laser looks forward). The paper's robot (reactive.require_seen false) drives into it; the
+// robot that never moves blind stops, waits, replans forward only, and reaches the goal.
+const char* kBlindReverse = R"(
+robot:
+  model: unicycle
+  bodies: [{frame: robot, polygon: [[-0.25, -0.2], [0.25, -0.2], [0.25, 0.2], [-0.25, 0.2]]}]
+path:
+  start: [0.0, 0.0, 0.0]
+  segments: [{inputs: [-1.0, 0.0], length: 5.0}]
+world:
+  obstacles: [[[-3.2, -0.5], [-2.8, -0.5], [-2.8, 0.5], [-3.2, 0.5]]]
+sensor: {body: robot, pose: [0.2, 0.0, 0.0], fov: 4.71239, beams: 271, range: 8.0, noise: 0.01, rate: 10.0}
+simulation: {dt: 0.02, timeout: 60.0, speed: 0.5}
+)";
+
+TEST(SafeNavigation, NeverBacksBlindIntoABoxItHasNotSeen) {
+  io::Scenario blind = io::parseScenario(kBlindReverse);
+  blind.reactive.require_seen = false;
+  const sim::Trace paper = app::simulateScenario(blind).trace;
+  EXPECT_EQ(paper.status, sim::SimStatus::Collision) << "the test must be able to fail";
+
+  io::Scenario scenario = io::parseScenario(kBlindReverse);
+  const sim::Trace tr = app::simulateScenario(scenario).trace;
+  EXPECT_EQ(tr.status, sim::SimStatus::GoalReached) << tr.message;
+  EXPECT_GT(tr.min_clearance, 0.0);
+  ASSERT_FALSE(tr.replans.empty());
+  EXPECT_EQ(tr.replans.front().reason, reactive::ReplanReason::Unseen);
+  EXPECT_TRUE(tr.replans.front().planned) << tr.replans.front().message;
+  ASSERT_FALSE(tr.holds.empty());
+  EXPECT_EQ(tr.holds.front().reason, reactive::Hold::Unseen);
+  // Before the replan the robot backed up no farther than the space taken as seen at the start
+  // (to within a cell).
+  for (std::size_t i = 0; i < tr.t.size() && tr.t[i] <= tr.replans.front().t; ++i)
+    EXPECT_GT(tr.q(0, static_cast<Eigen::Index>(i)),
+              -(scenario.reactive.start_margin + scenario.reactive.seen_cell))
+        << "t = " << tr.t[i];
+  // Per step: the true clearance and the tracking error.
+  ASSERT_EQ(tr.clearance.size(), tr.t.size());
+  ASSERT_EQ(tr.tracking_error.size(), tr.t.size());
+  EXPECT_DOUBLE_EQ(*std::min_element(tr.clearance.begin(), tr.clearance.end()), tr.min_clearance);
+}
+
+// A U-shaped trap across the path, not on the map: the deformation cannot leave it (a local
+// minimum), so the robot stops before it, replans on the scan points it remembers, and goes
+// around. With no replan allowed it ends stopped_blocked, without touching anything.
+const char* kTrap = R"(
+robot:
+  model: unicycle
+  bodies: [{frame: robot, polygon: [[-0.25, -0.2], [0.25, -0.2], [0.25, 0.2], [-0.25, 0.2]]}]
+path:
+  start: [0.0, 0.0, 0.0]
+  segments: [{inputs: [1.0, 0.0], length: 10.0}]
+world:
+  obstacles:
+    - [[5.0, -1.6], [5.2, -1.6], [5.2, 1.6], [5.0, 1.6]]
+    - [[3.0, 1.4], [5.0, 1.4], [5.0, 1.6], [3.0, 1.6]]
+    - [[3.0, -1.6], [5.0, -1.6], [5.0, -1.4], [3.0, -1.4]]
+sensor: {body: robot, pose: [0.2, 0.0, 0.0], fov: 4.71239, beams: 271, range: 8.0, noise: 0.01, rate: 10.0}
+simulation: {dt: 0.02, timeout: 90.0, speed: 0.5, blocked_timeout: 3.0}
+)";
+
+TEST(SafeNavigation, ReplansOutOfATrapTheDeformationCannotLeave) {
+  io::Scenario scenario = io::parseScenario(kTrap);
+  const sim::Trace tr = app::simulateScenario(scenario).trace;
+  EXPECT_EQ(tr.status, sim::SimStatus::GoalReached) << tr.message;
+  EXPECT_GT(tr.min_clearance, 0.0);
+  ASSERT_FALSE(tr.replans.empty());
+  EXPECT_EQ(tr.replans.front().reason, reactive::ReplanReason::IntervalBlocked);
+  EXPECT_TRUE(tr.replans.front().planned) << tr.replans.front().message;
+  EXPECT_LE(tr.replans.size(), 3u);
+
+  io::Scenario none = io::parseScenario(kTrap);
+  none.reactive.max_replans = 0;
+  const sim::Trace stuck = app::simulateScenario(none).trace;
+  EXPECT_EQ(stuck.status, sim::SimStatus::StoppedBlocked) << stuck.message;
+  EXPECT_TRUE(stuck.replans.empty());
+  EXPECT_GT(stuck.min_clearance, 0.0);
 }
 
 }  // namespace

@@ -63,10 +63,12 @@ struct Corridor {
 template <class Inspect>
 ControllerStatus drive(Corridor& c, Controller& controller, int cycles, int scan_every,
                        Inspect&& inspect) {
-  const sim::Laser laser(c.model, c.laser_settings);
+  sim::LaserSettings laser = c.laser_settings;
+  laser.rate = 1.0 / (scan_every * controller.period());  // a scan every scan_every cycles
+  sim::SensorRig sensors(c.model, {laser});
   std::mt19937 rng(1);
-  std::vector<double> ranges;
   std::vector<Vec2> scan;
+  std::vector<LaserScan> scans;
   ControllerInput in;
   ControllerOutput out;
   Vec q = c.path.front();
@@ -76,13 +78,9 @@ ControllerStatus drive(Corridor& c, Controller& controller, int cycles, int scan
   for (int i = 0; i < cycles; ++i) {
     in.t = i * controller.period();
     in.q = q;
-    in.has_scan = i % scan_every == 0;
-    if (in.has_scan) {
-      laser.scan(c.world, q, rng, ranges);
-      scan.clear();
-      laser.points(ranges, q, scan);
-      in.scan = scan;
-    }
+    in.has_scan = sensors.take(in.t, c.world, q, q, rng, scan, scans);
+    in.scan = scan;
+    in.scans = scans;
     status = controller.update(in, out);
     inspect(i, out);
     if (status == ControllerStatus::GoalReached || status == ControllerStatus::Blocked) break;
@@ -194,10 +192,10 @@ TEST(ControllerAllocation, UpdateAllocatesNothingAfterWarmUp) {
   Controller controller(c.model, c.bodies, c.config, c.path, c.known(), 0.05);
   const int warm_up = 100;         // 5 s: the memory's queue reaches its steady capacity
   const int box_appears = 120;     // then a box is put 3 m ahead of the robot
-  const sim::Laser laser(c.model, c.laser_settings);
+  sim::SensorRig sensors(c.model, {c.laser_settings});
   std::mt19937 rng(1);
-  std::vector<double> ranges;
   std::vector<Vec2> scan;
+  std::vector<LaserScan> scans;
   ControllerInput in;
   ControllerOutput out;
   Vec q = c.path.front();
@@ -213,12 +211,10 @@ TEST(ControllerAllocation, UpdateAllocatesNothingAfterWarmUp) {
     }
     in.t = i * controller.period();
     in.q = q;
-    in.has_scan = i % 2 == 0;
+    in.has_scan = sensors.take(in.t, c.world, q, q, rng, scan, scans);  // every 2 cycles
     if (in.has_scan) {
-      laser.scan(c.world, q, rng, ranges);
-      scan.clear();
-      laser.points(ranges, q, scan);
       in.scan = scan;
+      in.scans = scans;
       if (i == 0) scan_size = scan.size();
       ASSERT_EQ(scan.size(), scan_size) << "the corridor is closed: every beam hits";
     }

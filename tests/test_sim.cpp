@@ -39,8 +39,8 @@ SimulationInput corridor() {
   in.world = World(truth);
   in.static_points = sampled(walls);
   in.planned = integrateInputs(*in.model, Vec::Zero(4), {{Vec2(1.0, 0.0), 12.0}}, 0.04);
-  in.laser.mount = Pose2{Vec2(0.4, 0.0), 0.0};
-  in.laser.range = 6.0;
+  in.lasers[0].mount = Pose2{Vec2(0.4, 0.0), 0.0};
+  in.lasers[0].range = 6.0;
   in.simulation.timeout = 90.0;
   return in;
 }
@@ -108,8 +108,8 @@ TEST(Simulation, ReversingTrailerIsTrackedWithoutJackknifing) {
   // A forward path from the goal, played backward: the stable way to write a reversal.
   in.planned = integrateInputs(*in.model, Vec::Zero(4), {{Vec2(1.0, 0.0), 11.0}}, 0.04).reversed();
   for (int j = 0; j < in.planned.sampleCount(); ++j) in.planned.samples()(0, j) -= 11.0;
-  in.laser.frame = 1;
-  in.laser.mount = Pose2{Vec2(-1.3, 0.0), M_PI};
+  in.lasers[0].frame = 1;
+  in.lasers[0].mount = Pose2{Vec2(-1.3, 0.0), M_PI};
   const Trace tr = simulate(in);
   expectSafeArrival(tr, in);
   EXPECT_LT(tr.max_abs_bound_ratio, 0.9);  // |phi| well within 70 degrees
@@ -127,8 +127,8 @@ TEST(Simulation, CarAroundTwoObstacles) {
   in.world = World(truth);
   in.static_points = sampled(walls);
   in.planned = integrateInputs(*in.model, Vec::Zero(4), {{Vec2(1.0, 0.0), 10.0}}, 0.04);
-  in.laser.mount = Pose2{Vec2(0.3, 0.0), 0.0};
-  in.laser.range = 5.0;
+  in.lasers[0].mount = Pose2{Vec2(0.3, 0.0), 0.0};
+  in.lasers[0].range = 5.0;
   in.deformation.d1 = 0.4;
   in.simulation.timeout = 90.0;
   const Trace tr = simulate(in);
@@ -185,8 +185,8 @@ SimulationInput pastAPost(double safety_distance) {
   in.world = World(post);
   in.static_points = sampled(post);
   in.planned = integrateInputs(*in.model, Vec::Zero(3), {{Vec2(1.0, 0.0), 4.0}}, 0.04);
-  in.laser.mount = Pose2{Vec2(0.3, 0.0), 0.0};
-  in.laser.noise = 0.0;
+  in.lasers[0].mount = Pose2{Vec2(0.3, 0.0), 0.0};
+  in.lasers[0].noise = 0.0;
   in.deformation.clearance = 0.0;
   in.reactive.headroom = 0.0;
   in.simulation.timeout = 30.0;
@@ -235,8 +235,8 @@ TEST(Simulation, AJackknifingTrailerIsHeldAtItsHitchStop) {
   in.world = World(std::vector<Polygon>{});
   in.static_points.clear();
   in.planned = integrateInputs(*in.model, Vec::Zero(4), {{Vec2(1.0, 0.0), 8.0}}, 0.04).reversed();
-  in.laser.frame = 1;
-  in.laser.mount = Pose2{Vec2(-1.3, 0.0), M_PI};
+  in.lasers[0].frame = 1;
+  in.lasers[0].mount = Pose2{Vec2(-1.3, 0.0), M_PI};
   in.localization.offset = Eigen::Vector3d(0.0, 0.1, 0.1);
   in.follower.position_weight = 1e-4;
   in.follower.angle_weight = 1e-4;

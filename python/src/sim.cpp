@@ -357,12 +357,33 @@ void bindMapsPlanningSim(py::module_& root) {
             in.world = sim::World(w.obstacles(), sharedGrid(world));
           },
           "the true obstacles")
-      .def_readwrite("laser", &sim::SimulationInput::laser)
+      .def_readwrite("lasers", &sim::SimulationInput::lasers, "every sensor (LaserSettings)")
+      .def_property(
+          "laser", [](const sim::SimulationInput& in) { return in.lasers.at(0); },
+          [](sim::SimulationInput& in, const sim::LaserSettings& s) { in.lasers = {s}; },
+          "the first sensor; setting it leaves only that one")
       .def_readwrite("localization", &sim::SimulationInput::localization)
       .def_readwrite("deformation", &sim::SimulationInput::deformation)
       .def_readwrite("reactive", &sim::SimulationInput::reactive)
       .def_readwrite("follower", &sim::SimulationInput::follower)
       .def_readwrite("simulation", &sim::SimulationInput::simulation);
+
+  py::class_<sim::HoldEvent>(sim_m, "HoldEvent", "A stretch of time the robot was held or waited.")
+      .def_readonly("start", &sim::HoldEvent::start, "[s]")
+      .def_readonly("end", &sim::HoldEvent::end, "[s]")
+      .def_property_readonly(
+          "reason", [](const sim::HoldEvent& h) { return std::string(reactive::to_string(h.reason)); },
+          "'interval_ahead', 'tracking_error', 'collision_monitor', 'coordinate_bound', 'unseen'");
+  py::class_<sim::ReplanEvent>(sim_m, "ReplanEvent", "A replan during the run.")
+      .def_readonly("t", &sim::ReplanEvent::t, "[s]")
+      .def_property_readonly(
+          "reason",
+          [](const sim::ReplanEvent& r) { return std::string(reactive::to_string(r.reason)); },
+          "'unseen', 'interval_blocked' or 'held'")
+      .def_readonly("planned", &sim::ReplanEvent::planned)
+      .def_readonly("planning_time", &sim::ReplanEvent::planning_time, "[s] wall-clock")
+      .def_readonly("message", &sim::ReplanEvent::message)
+      .def_readonly("position", &sim::ReplanEvent::position, "the robot's true position [m]");
 
   py::class_<sim::Trace>(sim_m, "Trace",
                          "The record of a closed-loop run. Arrays are read-only views (no copy).")
@@ -382,6 +403,16 @@ void bindMapsPlanningSim(py::module_& root) {
           "speed_scale",
           [](py::object self) { return valuesView(self.cast<sim::Trace&>().speed_scale, self); },
           "(T,), 0 while stopped")
+      .def_property_readonly(
+          "clearance",
+          [](py::object self) { return valuesView(self.cast<sim::Trace&>().clearance, self); },
+          "(T,) true footprints to the true world [m]")
+      .def_property_readonly(
+          "tracking_error",
+          [](py::object self) { return valuesView(self.cast<sim::Trace&>().tracking_error, self); },
+          "(T,) estimated position to the reference [m]")
+      .def_readonly("holds", &sim::Trace::holds, "every hold or wait, with its reason")
+      .def_readonly("replans", &sim::Trace::replans, "every replan")
       .def_readonly("planned", &sim::Trace::planned)
       .def_readonly("final_path", &sim::Trace::final_path)
       .def_readonly("deformations", &sim::Trace::deformations)

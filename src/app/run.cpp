@@ -133,13 +133,50 @@ sim::SimulationInput simulationInput(const io::Scenario& scenario) {
   }
   in.world = sim::World(std::move(truth), std::move(grid));
 
-  in.laser = scenario.sensor;
+  in.lasers = {scenario.sensor};
+  in.replanner = replanner(scenario);
   in.localization = scenario.localization;
   in.deformation = scenario.settings;
   in.reactive = scenario.reactive;
   in.follower = scenario.follower;
   in.simulation = scenario.simulation;
   return in;
+}
+
+reactive::Replanner replanner(const io::Scenario& scenario) {
+  const auto known = std::make_shared<const io::Scenario>(scenario);
+  return [known](const reactive::ReplanRequest& request) {
+    reactive::ReplanResult result;
+    const ObstaclePoints points(
+        std::vector<Vec2>(request.known_points.begin(), request.known_points.end()));
+    planning::PlanningWorld world = planningWorld(*known, points);
+    if (!known->map) {  // the world is what the robot knows, around its start and goal
+      const auto grow = [&world](const Vec2& p) {
+        world.bounds.head<2>() = world.bounds.head<2>().cwiseMin(p - Vec2::Constant(kBoundsMargin));
+        world.bounds.tail<2>() = world.bounds.tail<2>().cwiseMax(p + Vec2::Constant(kBoundsMargin));
+      };
+      grow(request.start.head<2>());
+      grow(request.goal.head<2>());
+      for (const Vec2& p : request.known_points) grow(p);
+    }
+    planning::PlannerSettings settings = known->planner;
+    if (request.forward_only) settings.reverse = false;
+    // Another seed for each replan, the same in every run.
+    settings.seed += static_cast<unsigned>(std::lround(request.t * 100.0)) + 1u;
+    planning::PlanResult plan = planning::plan(*known->model, known->bodies, world, request.start,
+                                               request.goal, settings);
+    if (plan.status == planning::PlanStatus::StartInvalid) {
+      settings.clearance *= 0.25;
+      plan = planning::plan(*known->model, known->bodies, world, request.start, request.goal,
+                            settings);
+    }
+    result.planned = plan.status == planning::PlanStatus::Planned;
+    if (result.planned)
+      result.path = std::move(plan.path);
+    else
+      result.message = planning::to_string(plan.status) + ": " + plan.message;
+    return result;
+  };
 }
 
 SimulateOutcome simulateScenario(io::Scenario& scenario,

@@ -498,13 +498,14 @@ ControllerEntry timeController(const std::string& name, const io::Scenario& scen
   reactive::Controller controller(
       model, in.bodies, {in.deformation, in.reactive, in.follower, cfg}, in.planned,
       {in.static_points, in.static_solids, in.static_point_extent}, cfg.dt);
-  const sim::Laser laser(model, in.laser);
+  if (in.replanner) controller.setReplanner(in.replanner);
+  sim::SensorRig sensors(model, in.lasers);
   std::mt19937 rng(cfg.seed);
   Vec q = in.planned.front();
   Mat B(model.n(), model.n());
-  double t = 0.0, travelled = 0.0, next_scan = 0.0;
-  std::vector<double> ranges;
+  double t = 0.0, travelled = 0.0;
   std::vector<Vec2> scan;
+  std::vector<reactive::LaserScan> scans;
   reactive::ControllerInput input;
   reactive::ControllerOutput output;
   const int steps = static_cast<int>(std::ceil(cfg.timeout / cfg.dt));
@@ -515,14 +516,9 @@ ControllerEntry timeController(const std::string& name, const io::Scenario& scen
   for (int step = 0; step < steps; ++step) {
     input.t = t;
     input.q = in.localization.estimate(q, travelled);
-    input.has_scan = t >= next_scan - 1e-9;
-    if (input.has_scan) {
-      next_scan += 1.0 / in.laser.rate;
-      laser.scan(in.world, q, rng, ranges);
-      scan.clear();
-      laser.points(ranges, input.q, scan);
-      input.scan = scan;
-    }
+    input.has_scan = sensors.take(t, in.world, q, input.q, rng, scan, scans);
+    input.scan = scan;
+    input.scans = scans;
     const double c0 = threadCpuMs();
     const auto t0 = Clock::now();
     const reactive::ControllerStatus status = controller.update(input, output);

@@ -341,6 +341,34 @@ const Section<ReactiveSettings>& schema<ReactiveSettings>() {
             .meaning = "replans from where the robot stands, on what it knows, before it is "
                        "called blocked (0: none, the paper's behaviour)"},
            &S::max_replans},
+          {{.key = "require_seen",
+            .meaning = "[I] never blind: the robot moves only where every footprint it sweeps lies "
+                       "in cells a sensor observed within `memory` (or its own body filled); "
+                       "false: the paper's robot, which trusts what it does not see"},
+           &S::require_seen},
+          {{.key = "seen_cell",
+            .unit = "m",
+            .range = {.lo = 0.01, .hi = 1, .sign = Sign::Positive},
+            .meaning = "cell of the observed-space grid, ray-traced from every scan"},
+           &S::seen_cell},
+          {{.key = "seen_range",
+            .unit = "m",
+            .range = {.lo = 0.1, .hi = 50, .sign = Sign::Positive},
+            .meaning = "beams mark space observed up to this far from the sensor"},
+           &S::seen_range},
+          {{.key = "start_margin",
+            .unit = "m",
+            .range = {.lo = 0, .hi = 2, .sign = Sign::NonNegative},
+            .meaning = "at the start, the space within this of the robot's bodies counts as "
+                       "observed (whoever put the robot there saw it; a turn on the spot sweeps "
+                       "a little of it)"},
+           &S::start_margin},
+          {{.key = "unseen_wait",
+            .unit = "s",
+            .range = {.lo = 0, .hi = 1e4, .sign = Sign::NonNegative},
+            .meaning = "waiting this long before space no sensor has observed starts a replan "
+                       "that drives forward only"},
+           &S::unseen_wait},
       }};
   return section;
 }

@@ -129,8 +129,26 @@ json traceJson(const Scenario& scenario, const sim::Trace& trace,
   json speed = json::array();
   for (double v : trace.speed_scale) speed.push_back(fine(v));
 
+  json clearance = json::array(), error = json::array();
+  for (double v : trace.clearance) clearance.push_back(fine(v));
+  for (double v : trace.tracking_error) error.push_back(fine(v));
+  json holds = json::array();
+  for (const auto& h : trace.holds)
+    holds.push_back(
+        {{"start", fine(h.start)}, {"end", fine(h.end)}, {"reason", reactive::to_string(h.reason)}});
+  json replans = json::array();
+  for (const auto& r : trace.replans)
+    replans.push_back({{"t", fine(r.t)},
+                       {"reason", reactive::to_string(r.reason)},
+                       {"planned", r.planned},
+                       {"planning_time", number(r.planning_time)},
+                       {"message", r.message},
+                       {"position", {fine(r.position.x()), fine(r.position.y())}}});
+
   json trajectory = trajectoryJson(trace.t, trace.q);
   trajectory["speed_scale"] = std::move(speed);
+  trajectory["clearance"] = std::move(clearance);
+  trajectory["tracking_error"] = std::move(error);
   const bool reached = trace.status == sim::SimStatus::GoalReached;
   json out = {
       {"status", sim::to_string(trace.status)},
@@ -144,12 +162,15 @@ json traceJson(const Scenario& scenario, const sim::Trace& trace,
       {"planned_path", pathJson(trace.planned)},
       {"final_path", pathJson(trace.final_path)},
       {"deformations", std::move(deformations)},
+      {"holds", std::move(holds)},
+      {"replans", std::move(replans)},
       {"metrics",
        {{"min_clearance", number(trace.min_clearance)},
         {"time_to_goal", reached ? fine(trace.time_to_goal) : json(nullptr)},
         {"end_time", fine(trace.t.empty() ? 0.0 : trace.t.back())},
         {"max_tracking_error", number(trace.max_tracking_error)},
         {"stops", trace.stops},
+        {"replans", static_cast<int>(trace.replans.size())},
         {"max_bound_ratio", number(trace.max_abs_bound_ratio)},
         {"compute_time", number(trace.compute_time)}}},
       {"snapshots", std::move(snapshots)},

@@ -1,6 +1,7 @@
 #include "pathdeform/reactive/controller.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -36,10 +37,44 @@ const char* describe(Hold hold) {
     case Hold::CoordinateBound:
       return "the next step takes a coordinate past its bound (held at its stop, the wheels "
              "would slip)";
+    case Hold::Unseen:
+      return "waiting: the path ahead sweeps space no sensor has observed (reactive.require_seen)";
     case Hold::AtGoal:
       return "at the goal";
   }
   return "";
+}
+
+const char* to_string(Hold hold) {
+  switch (hold) {
+    case Hold::None:
+      return "none";
+    case Hold::IntervalAhead:
+      return "interval_ahead";
+    case Hold::TrackingError:
+      return "tracking_error";
+    case Hold::CollisionMonitor:
+      return "collision_monitor";
+    case Hold::CoordinateBound:
+      return "coordinate_bound";
+    case Hold::Unseen:
+      return "unseen";
+    case Hold::AtGoal:
+      return "at_goal";
+  }
+  return "unknown";
+}
+
+const char* to_string(ReplanReason reason) {
+  switch (reason) {
+    case ReplanReason::Unseen:
+      return "unseen";
+    case ReplanReason::IntervalBlocked:
+      return "interval_blocked";
+    case ReplanReason::Held:
+      return "held";
+  }
+  return "unknown";
 }
 
 namespace {
@@ -71,12 +106,18 @@ Controller::Controller(const KinematicModel& model, std::vector<Body> bodies,
                        double period)
     : model_(model),
       settings_(config.controller),
+      reactive_(config.reactive),
       period_(period),
       nav_((checkSettings(config.controller, period), model), std::move(bodies),
            config.deformation, config.reactive, std::move(global), std::move(known.points)),
-      follower_(model, config.follower, config.controller.speed) {
+      follower_(model, config.follower, config.controller.speed),
+      seen_(config.reactive.seen_cell,
+            // Beams are traced this far; footprints are asked up to the look-ahead beyond.
+            config.reactive.seen_range + 4.0 + config.controller.slow_down +
+                config.controller.stop_margin) {
   if (nav_.path().sampleCount() < 2 || nav_.path().n() != model.n())
     throw std::invalid_argument("controller: the path needs at least two samples of size n");
+  goal_ = nav_.path().back();
   nav_.setKnownShapes(std::move(known.solids), known.point_extent);
   recoverInputs(model_, nav_.path(), inputs_);
   // A bounded coordinate that no control field drives alone (the trailer's hitch angle, unlike
@@ -94,6 +135,84 @@ Controller::Controller(const KinematicModel& model, std::vector<Body> bodies,
   bounds_ = model_.bounds();
   ahead_.resize(n), k1_.resize(n), k2_.resize(n), k3_.resize(n), k4_.resize(n), x_.resize(n);
   B_.resize(n, n);
+  J_.resize(3, n);
+  std::size_t most = 0;
+  for (const Body& b : nav_.bodies()) most = std::max(most, b.polygon.size());
+  corners_.reserve(most);
+}
+
+// Whether every body's footprint at q lies in space observed at or after `since`.
+bool Controller::observed(ConstVecRef q, double since) {
+  for (const Body& b : nav_.bodies()) {
+    const Pose2 X = model_.framePose(b.frame, q, J_);
+    corners_.clear();
+    for (const Vec2& v : b.polygon) corners_.push_back(X.apply(v));
+    if (!seen_.covers(corners_, since)) return false;
+  }
+  return true;
+}
+
+// The robot's own bodies fill their footprints: observed free (grown by margin at the start).
+void Controller::markBody(double t, ConstVecRef q, double margin) {
+  for (const Body& b : nav_.bodies()) {
+    const Pose2 X = model_.framePose(b.frame, q, J_);
+    corners_.clear();
+    for (const Vec2& v : b.polygon) corners_.push_back(X.apply(v));
+    seen_.addPolygon(t, corners_, margin);
+  }
+}
+
+// How far along the path the reference may go with every footprint up to there observed:
+// the sample before the first unobserved one within the look-ahead (the distance over which
+// the reference slows down, and the stop margin), or infinity when all are observed.
+double Controller::observedUntil(double since) {
+  const Path& path = nav_.path();
+  const double h = path.step();
+  const double look = settings_.slow_down + settings_.stop_margin;
+  const int N = path.cells();
+  const int j0 = std::clamp(static_cast<int>(std::floor(sigma_ / h)), 0, N);
+  const int j1 = std::clamp(static_cast<int>(std::ceil((sigma_ + look) / h)), j0, N);
+  for (int j = j0 + 1; j <= j1; ++j)
+    if (!observed(path.sample(j), since)) return std::max(sigma_, (j - 1) * h);
+  return std::numeric_limits<double>::infinity();
+}
+
+void Controller::resetPath() {
+  recoverInputs(model_, nav_.path(), inputs_);
+  sigma_ = 0.0;
+  blocked_ = stopped_ = false;
+  stopped_since_ = held_since_ = unseen_since_ = -1.0;
+  last_hold_ = Hold::None;
+  last_hold_coordinate_ = -1;
+}
+
+// Asks the replanner for a path from q_est to the goal on what the robot knows; installs it.
+bool Controller::replan(double t, const Vec& q_est, ReplanReason reason, ControllerOutput& out) {
+  if (!replanner_ || replans_ >= reactive_.max_replans) return false;
+  ++replans_;
+  ReplanRequest request;
+  request.t = t;
+  request.start = q_est;
+  request.goal = goal_;
+  request.reason = reason;
+  request.forward_only = reason == ReplanReason::Unseen;
+  request.known_points = nav_.points();
+  const auto t0 = std::chrono::steady_clock::now();
+  ReplanResult result = replanner_(request);
+  out.replan.ran = true;
+  out.replan.reason = reason;
+  out.replan.planning_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const bool usable = result.planned && result.path.sampleCount() >= 2 &&
+                      result.path.n() == model_.n() && result.path.samples().allFinite();
+  out.replan.planned = usable;
+  if (!usable) {
+    out.replan.message = result.planned ? "the replanner's path is not usable" : result.message;
+    return false;
+  }
+  nav_.setPath(std::move(result.path));
+  resetPath();
+  return true;
 }
 
 // One RK4 step of q' = sum_{i<k} u_i X_i(q) with the inputs held over dt, into out.
@@ -139,8 +258,6 @@ bool Controller::atGoal(ConstVecRef q_est) const {
 
 ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput& out) {
   const int n = model_.n(), k = model_.k();
-  const Path& path = nav_.path();
-  const double S = path.length();
   if (out.u.size() != k) out.u.resize(k);
   if (out.reference.size() != n) out.reference.resize(n);
   out.u.setZero();
@@ -148,12 +265,15 @@ ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput&
   out.hold = Hold::None;
   out.hold_coordinate = -1;
   out.cycle = CycleReport{};
+  out.replan.ran = out.replan.planned = false;
+  out.replan.planning_time = 0.0;
+  out.replan.message.clear();
   out.message = "";
   const auto refuse = [&](const char* why) {
     out.status = ControllerStatus::InvalidInput;
     out.message = why;
     out.progress = sigma_;
-    interpolate(path, sigma_, out.reference);
+    interpolate(nav_.path(), sigma_, out.reference);
     return out.status;
   };
   // A robot in doubt holds still: bad input gives zero inputs and changes nothing.
@@ -161,33 +281,79 @@ ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput&
   if (in.t < last_t_) return refuse("t: earlier than the previous call's");
   if (in.q.size() != n) return refuse("q: not of the model's size n");
   if (!in.q.allFinite()) return refuse("q: not finite");
-  if (in.has_scan)
+  if (in.has_scan) {
     for (const Vec2& p : in.scan)
       if (!p.allFinite()) return refuse("scan: a point is not finite");
+    for (const LaserScan& scan : in.scans)
+      if (!scan.pose.origin.allFinite() || !std::isfinite(scan.pose.heading) ||
+          !std::isfinite(scan.angle_min) || !std::isfinite(scan.angle_increment) ||
+          !(scan.range_max >= 0.0))
+        return refuse("scans: a scan's pose, angles or range_max is not finite");
+  }
   last_t_ = in.t;
   const double t = in.t;
   const Vec& q_est = in.q;
+  const double since = t - reactive_.memory;  // observed space older than this is forgotten
 
-  // The ends of the previous cycle's wait or hold (stopped_since_ and held_since_ are set by
-  // that cycle): the goal, then the timeouts.
+  // The ends of the previous cycle's wait or hold (stopped_since_, held_since_ and
+  // unseen_since_ are set by that cycle): the goal, then the timeouts.
   out.progress = sigma_;
-  interpolate(path, sigma_, out.reference);
+  interpolate(nav_.path(), sigma_, out.reference);
   if (atGoal(q_est)) {
     out.status = ControllerStatus::GoalReached;
     out.hold = Hold::AtGoal;
     return out.status;
   }
-  // Held, or waiting before a blocked interval, longer than blocked_timeout: the controller
-  // holds the robot still from now on; the path needs replanning (a new controller).
-  if ((last_hold_ != Hold::None && t - held_since_ > settings_.blocked_timeout) ||
-      (stopped_ && blocked_ && t - stopped_since_ > settings_.blocked_timeout)) {
-    if (last_hold_ == Hold::None) last_hold_ = Hold::IntervalAhead;
+  const auto blocked = [&](Hold hold, double since_when) {
+    terminal_ = true;
+    last_hold_ = hold;
     out.status = ControllerStatus::Blocked;
-    out.hold = last_hold_;
-    out.hold_coordinate = last_hold_coordinate_;
-    out.held_since = last_hold_ == Hold::IntervalAhead ? stopped_since_ : held_since_;
+    out.hold = hold;
+    out.hold_coordinate = hold == Hold::CoordinateBound ? last_hold_coordinate_ : -1;
+    out.held_since = since_when;
     return out.status;
+  };
+  if (terminal_) return blocked(last_hold_, out.held_since);
+  // Stuck: held, or waiting before a blocked interval, longer than blocked_timeout, or
+  // waiting before unobserved space longer than unseen_wait. The robot replans from where it
+  // stands; with no replan left (or none found) it is blocked for good.
+  {
+    bool stuck = true;
+    ReplanReason reason = ReplanReason::Held;
+    Hold hold = last_hold_;
+    double since_when = held_since_;
+    if (last_hold_ != Hold::None && last_hold_ != Hold::Unseen &&
+        t - held_since_ > settings_.blocked_timeout) {
+      reason = ReplanReason::Held;
+    } else if (stopped_ && blocked_ && t - stopped_since_ > settings_.blocked_timeout) {
+      reason = ReplanReason::IntervalBlocked, hold = Hold::IntervalAhead;
+      since_when = stopped_since_;
+    } else if (unseen_since_ >= 0.0 && t - unseen_since_ > reactive_.unseen_wait) {
+      reason = ReplanReason::Unseen, hold = Hold::Unseen;
+      since_when = unseen_since_;
+    } else {
+      stuck = false;
+    }
+    if (stuck) {
+      if (!replan(t, q_est, reason, out)) return blocked(hold, since_when);
+      out.progress = sigma_;
+      interpolate(nav_.path(), sigma_, out.reference);
+      out.status = ControllerStatus::Held;  // this cycle; the new path from the next one
+      out.hold = hold;
+      return out.status;
+    }
   }
+  const Path& path = nav_.path();
+  const double S = path.length();
+
+  // What the sensors observe: the space their beams crossed, and the robot's own bodies (at
+  // the start grown by start_margin).
+  if (reactive_.require_seen) {
+    if (in.has_scan)
+      for (const LaserScan& scan : in.scans) seen_.addScan(t, scan, reactive_.seen_range);
+    markBody(t, q_est, started_ ? 0.0 : reactive_.start_margin);
+  }
+  started_ = true;
 
   // Perception and deformation when a scan came.
   if (in.has_scan) {
@@ -199,8 +365,13 @@ ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput&
     }
   }
 
-  // The reference advances unless an interval still in collision lies ahead.
-  const double allowed = nav_.intervalActive() ? nav_.intervalStart() - settings_.stop_margin : S;
+  // The reference advances unless an interval still in collision lies ahead, or space no
+  // sensor has observed.
+  const double before_interval =
+      nav_.intervalActive() ? nav_.intervalStart() - settings_.stop_margin : S;
+  const double before_unseen =
+      reactive_.require_seen ? observedUntil(since) : std::numeric_limits<double>::infinity();
+  const double allowed = std::min(before_interval, before_unseen);
   // v ~ sqrt(distance left): a constant deceleration that stops exactly at `allowed`.
   double scale = std::sqrt(std::clamp((allowed - sigma_) / settings_.slow_down, 0.0, 1.0));
   if (sigma_ >= S) scale = 0.0;
@@ -209,8 +380,8 @@ ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput&
 
   // [I] Protective stops, checked before the inputs are applied: the robot is held still
   // (inputs zero, reference waiting) when it has left its path, when the commanded step would
-  // bring it closer than safety_distance to a point it knows, or when it would take an
-  // unactuated coordinate past its bound.
+  // bring it closer than safety_distance to a point it knows or sweep space no sensor has
+  // observed, or when it would take an unactuated coordinate past its bound.
   Hold hold = Hold::None;
   const bool moving = out.u.cwiseAbs().maxCoeff() > 0.0;
   if (moving) step(q_est, out.u, period_, ahead_);
@@ -220,11 +391,13 @@ ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput&
     hold = Hold::TrackingError;
   else if (moving && settings_.safety_distance > 0.0 && approaches(q_est, ahead_))
     hold = Hold::CollisionMonitor;
+  else if (moving && reactive_.require_seen && !observed(ahead_, since))
+    hold = Hold::Unseen;
   else if (bound >= 0)
     hold = Hold::CoordinateBound;
   if (hold != Hold::None) {
     out.u.setZero();
-    if (held_since_ < 0.0) held_since_ = t;
+    if (hold != Hold::Unseen && held_since_ < 0.0) held_since_ = t;
     out.hold_coordinate = hold == Hold::CoordinateBound ? bound : -1;
   } else {
     held_since_ = -1.0;
@@ -233,6 +406,7 @@ ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput&
                                                                      scale * period_),
                                                    allowed)));
   }
+  if (hold == Hold::Unseen || hold == Hold::None) held_since_ = -1.0;
   last_hold_ = hold;
   last_hold_coordinate_ = out.hold_coordinate;
   out.speed_scale = scale;
@@ -244,9 +418,22 @@ ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput&
     stopped_since_ = t + period_;
   }
   stopped_ = now_stopped;
+  // Waiting before unobserved space (the limit that binds), or held by it.
+  const bool unseen = hold == Hold::Unseen ||
+                      (hold == Hold::None && scale == 0.0 && sigma_ < S &&
+                       before_unseen < before_interval);
+  if (!unseen)
+    unseen_since_ = -1.0;
+  else if (unseen_since_ < 0.0)
+    unseen_since_ = t;
 
   if (hold != Hold::None) {
     out.hold = hold;
+    out.status = ControllerStatus::Held;
+    if (hold == Hold::Unseen) out.held_since = unseen_since_;
+  } else if (scale == 0.0 && sigma_ < S && unseen) {
+    out.hold = Hold::Unseen;
+    out.held_since = unseen_since_;
     out.status = ControllerStatus::Held;
   } else if (scale == 0.0 && sigma_ < S && nav_.intervalActive()) {
     out.hold = Hold::IntervalAhead;

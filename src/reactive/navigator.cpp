@@ -38,6 +38,15 @@ void ReactiveNavigator::setKnownShapes(std::vector<Polygon> solids, double point
   index_ = std::make_unique<ObstaclePoints>(*static_index_, std::vector<Vec2>{});
 }
 
+void ReactiveNavigator::setPath(Path path) {
+  path_ = std::move(path);
+  active_ = false;
+  ja_ = jb_ = 0;
+  sigma_a_ = 0.0;
+  stall_cycles_ = 0;
+  best_colliding_ = 0;
+}
+
 std::size_t CellSet::slot(long long key) const {
   // splitmix64's finaliser: neighbouring cells spread over the table.
   auto z = static_cast<std::uint64_t>(key) + 0x9e3779b97f4a7c15ULL;

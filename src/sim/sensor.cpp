@@ -1,5 +1,7 @@
 #include "pathdeform/sim/sensor.hpp"
 
+#include <stdexcept>
+
 #include <cmath>
 
 namespace pathdeform::sim {
@@ -39,6 +41,35 @@ void Laser::points(const std::vector<double>& ranges, ConstVecRef q_est,
     const double a = X.heading + beamAngle(settings_, i);
     out.push_back(X.origin + ranges[i] * Vec2(std::cos(a), std::sin(a)));
   }
+}
+
+SensorRig::SensorRig(const KinematicModel& model, const std::vector<LaserSettings>& lasers) {
+  if (lasers.empty()) throw std::invalid_argument("simulation: no sensor");
+  for (const LaserSettings& s : lasers) lasers_.emplace_back(model, s);
+  next_.assign(lasers.size(), 0.0);
+  ranges_.resize(lasers.size());
+}
+
+bool SensorRig::take(double t, const World& world, ConstVecRef q_true, ConstVecRef q_est,
+                     std::mt19937& rng, std::vector<Vec2>& points,
+                     std::vector<reactive::LaserScan>& scans) {
+  points.clear();
+  scans.clear();
+  for (std::size_t i = 0; i < lasers_.size(); ++i) {
+    if (t < next_[i] - 1e-9) continue;
+    const LaserSettings& s = lasers_[i].settings();
+    next_[i] += 1.0 / s.rate;
+    lasers_[i].scan(world, q_true, rng, ranges_[i]);
+    lasers_[i].points(ranges_[i], q_est, points);
+    reactive::LaserScan scan;
+    scan.pose = lasers_[i].pose(q_est);
+    scan.angle_min = s.beams == 1 ? 0.0 : -0.5 * s.fov;
+    scan.angle_increment = s.beams == 1 ? 0.0 : s.fov / (s.beams - 1);
+    scan.range_max = s.range;
+    scan.ranges = ranges_[i];
+    scans.push_back(scan);
+  }
+  return !scans.empty();
 }
 
 Vec Localization::estimate(ConstVecRef q_true, double distance_travelled) const {

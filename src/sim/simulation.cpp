@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 #include <unordered_set>
 
 namespace pathdeform::sim {
@@ -36,7 +37,8 @@ namespace {
 
 // Why a run that the controller calls blocked ends, naming the check.
 std::string blockedMessage(const KinematicModel& model, const reactive::ControllerOutput& out) {
-  if (out.hold == reactive::Hold::IntervalAhead) return reactive::describe(out.hold);
+  if (out.hold == reactive::Hold::IntervalAhead || out.hold == reactive::Hold::Unseen)
+    return reactive::describe(out.hold);
   std::string what = reactive::describe(out.hold);
   if (out.hold == reactive::Hold::CoordinateBound && out.hold_coordinate >= 0)
     what = "the next step takes " +
@@ -55,14 +57,15 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
   reactive::Controller controller(
       model, in.bodies, {in.deformation, in.reactive, in.follower, cfg}, in.planned,
       {in.static_points, in.static_solids, in.static_point_extent}, cfg.dt);
-  const Laser laser(model, in.laser);
+  if (in.replanner) controller.setReplanner(in.replanner);
+  SensorRig sensors(model, in.lasers);
   std::mt19937 rng(cfg.seed);
 
   Vec q = in.planned.front();
   Mat B(model.n(), model.n());
-  double t = 0.0, travelled = 0.0, next_scan = 0.0, next_progress = 0.0;
-  std::vector<double> ranges;
+  double t = 0.0, travelled = 0.0, next_progress = 0.0;
   std::vector<Vec2> scan;
+  std::vector<reactive::LaserScan> scans;
   std::unordered_set<long long> seen;
   std::vector<std::pair<double, Path>> kept;
   const double S = in.planned.length();
@@ -71,11 +74,13 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
   reactive::ControllerInput input;
   reactive::ControllerOutput output;
 
-  auto record = [&](const Vec& q_est, double scale) {
+  auto record = [&](const Vec& q_est, double scale, double clearance, double error) {
     tr.t.push_back(t);
     qs.push_back(q);
     qes.push_back(q_est);
     tr.speed_scale.push_back(scale);
+    tr.clearance.push_back(clearance);
+    tr.tracking_error.push_back(error);
   };
   auto clearanceNow = [&]() {
     double c = 10.0;
@@ -83,11 +88,20 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
       c = std::min(c, in.world.clearance(fp, c));
     return c;
   };
+  // Holds: a new one starts when the reason changes; each ends with the step after it.
+  auto noteHold = [&](reactive::Hold hold) {
+    const bool open = !tr.holds.empty() && tr.holds.back().end >= t - 1e-12;
+    if (hold == reactive::Hold::None || hold == reactive::Hold::AtGoal) return;
+    if (open && tr.holds.back().reason == hold)
+      tr.holds.back().end = t + cfg.dt;
+    else
+      tr.holds.push_back({t, t + cfg.dt, hold});
+  };
 
   tr.status = SimStatus::Timeout;
   tr.message = "the goal was not reached within the timeout";
   tr.min_clearance = clearanceNow();
-  record(in.localization.estimate(q, 0.0), 0.0);
+  record(in.localization.estimate(q, 0.0), 0.0, tr.min_clearance, 0.0);
   const auto started = std::chrono::steady_clock::now();
   bool ran_out = true;  // of simulated time
   for (int step = 0; step < steps; ++step) {
@@ -105,16 +119,18 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
     }
     input.t = t;
     input.q = in.localization.estimate(q, travelled);
-    // The laser at its rate, seen from the estimated pose.
-    input.has_scan = t >= next_scan - 1e-9;
-    if (input.has_scan) {
-      next_scan += 1.0 / in.laser.rate;
-      laser.scan(in.world, q, rng, ranges);
-      scan.clear();
-      laser.points(ranges, input.q, scan);
-      input.scan = scan;
-    }
+    // Each laser at its rate, seen from the estimated pose.
+    input.has_scan = sensors.take(t, in.world, q, input.q, rng, scan, scans);
+    input.scan = scan;
+    input.scans = scans;
     const reactive::ControllerStatus status = controller.update(input, output);
+    if (output.replan.ran) {
+      tr.replans.push_back({t, output.replan.reason, output.replan.planned,
+                            output.replan.planning_time, output.replan.message, q.head<2>()});
+      tr.compute_time += output.replan.planning_time;
+      if (output.replan.planned) kept.emplace_back(t, controller.path());
+    }
+    if (status == reactive::ControllerStatus::Held) noteHold(output.hold);
     if (status == reactive::ControllerStatus::GoalReached) {
       tr.status = SimStatus::GoalReached;
       tr.message.clear();
@@ -123,6 +139,11 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
     if (status == reactive::ControllerStatus::Blocked) {
       tr.status = SimStatus::StoppedBlocked;
       tr.message = blockedMessage(model, output);
+      if (!tr.replans.empty() && !tr.replans.back().planned)
+        tr.message += "; replan " + std::to_string(tr.replans.size()) +
+                      " found no path: " + tr.replans.back().message;
+      else if (controller.replans() > 0)
+        tr.message += "; after " + std::to_string(controller.replans()) + " replans";
       break;
     }
     if (status == reactive::ControllerStatus::InvalidInput) {  // a bug of this driver
@@ -152,13 +173,12 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
     travelled += (q.head<2>() - before).norm();
     t += cfg.dt;
     const Vec q_est_after = in.localization.estimate(q, travelled);
-    record(q_est_after, output.speed_scale);
-
     const double c = clearanceNow();
     tr.min_clearance = std::min(tr.min_clearance, c);
     const Vec ref = controller.path().at(controller.progress());
-    tr.max_tracking_error =
-        std::max(tr.max_tracking_error, (q_est_after.head<2>() - ref.head<2>()).norm());
+    const double error = (q_est_after.head<2>() - ref.head<2>()).norm();
+    tr.max_tracking_error = std::max(tr.max_tracking_error, error);
+    record(q_est_after, output.speed_scale, c, error);
     for (const auto& b : model.bounds())
       tr.max_abs_bound_ratio = std::max(tr.max_abs_bound_ratio, std::abs(q[b.index]) / b.max_abs);
     if (c <= 0.0) {

@@ -43,6 +43,13 @@ DeformOutcome deformScenario(io::Scenario& scenario, int snapshot_count = 6);
 /// than the simulated laser can ray-cast in reasonable time (20,000).
 sim::SimulationInput simulationInput(const io::Scenario& scenario);
 
+/// The replanner of a closed-loop run (issue 12): plans with the scenario's planner from where
+/// the robot stands to the goal on what it knows (the scenario's map and polygons plus the
+/// remembered scan points); Dubins (forward only) when the request says so. A start closer to
+/// a point than planner.clearance (the robot stopped near an obstacle) is retried with a
+/// quarter of it.
+reactive::Replanner replanner(const io::Scenario& scenario);
+
 struct SimulateOutcome {
   std::optional<planning::PlanResult> plan;
   sim::Trace trace;

@@ -12,11 +12,13 @@
 ///
 /// After warm-up, update allocates nothing for a scan of a given size (tests/test_controller).
 
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "pathdeform/reactive/follower.hpp"
+#include "pathdeform/reactive/free_space.hpp"
 #include "pathdeform/reactive/navigator.hpp"
 
 namespace pathdeform::reactive {
@@ -58,8 +60,8 @@ enum class ControllerStatus {
   Working,      ///< following the path (perhaps slowing before an interval)
   GoalReached,  ///< at the end of the path within goal_tolerance: inputs zero
   Held,         ///< held still this cycle: see `hold`
-  Blocked,      ///< held longer than blocked_timeout: inputs zero from then on; the path
-                ///< needs replanning (a new Controller)
+  Blocked,      ///< stopped for good: no replan left (reactive.max_replans) or none found
+                ///< when held longer than blocked_timeout; inputs zero from then on
   InvalidInput  ///< the input was refused (see `message`): inputs zero
 };
 /// "working", "goal_reached", "held", "blocked", "invalid_input".
@@ -72,16 +74,60 @@ enum class Hold {
   TrackingError,     ///< the estimate is farther than max_tracking_error from the reference
   CollisionMonitor,  ///< the next step would come within safety_distance of a known point
   CoordinateBound,   ///< the next step would take an unactuated coordinate past its bound
+  Unseen,            ///< the path ahead, or the next step, sweeps space no sensor observed
   AtGoal
 };
 /// A short sentence naming the setting concerned.
 const char* describe(Hold hold);
+/// "none", "interval_ahead", "tracking_error", "collision_monitor", "coordinate_bound",
+/// "unseen", "at_goal".
+const char* to_string(Hold hold);
 
 struct ControllerInput {
   double t = 0.0;               ///< time [s], non-decreasing from one call to the next
   Vec q;                        ///< estimated configuration (n)
   bool has_scan = false;        ///< `scan` is a new scan: run a perception cycle
   std::span<const Vec2> scan;   ///< its points in the world frame [m] (finite)
+  /// The laser scans the points came from (with has_scan): their beams mark the space they
+  /// crossed as observed (FreeSpace). Points without a scan here (another kind of sensor)
+  /// are obstacles but observe nothing.
+  std::span<const LaserScan> scans;
+};
+
+/// Why the controller asked for a new path.
+enum class ReplanReason {
+  Unseen,           ///< waited reactive.unseen_wait before unobserved space: forward only
+  IntervalBlocked,  ///< the deformation could not clear the interval within blocked_timeout
+  Held              ///< a protective stop lasted blocked_timeout
+};
+/// "unseen", "interval_blocked", "held".
+const char* to_string(ReplanReason reason);
+
+/// What the controller asks of a replanner: a path from where the robot stands to the goal,
+/// on what it knows.
+struct ReplanRequest {
+  double t = 0.0;
+  Vec start;                  ///< the robot's estimated configuration (n)
+  Vec goal;                   ///< the end of the global path (n)
+  ReplanReason reason = ReplanReason::IntervalBlocked;
+  bool forward_only = false;  ///< the sensors look forward only: no reversing
+  std::span<const Vec2> known_points;  ///< the known and the remembered scan points [m]
+};
+struct ReplanResult {
+  bool planned = false;
+  Path path;            ///< from start to goal, admissible, when planned
+  std::string message;  ///< why not, when not planned
+};
+/// Called from update while the robot holds still (it may take the planner's time budget).
+using Replanner = std::function<ReplanResult(const ReplanRequest&)>;
+
+/// A replan made during an update.
+struct ReplanReport {
+  bool ran = false;
+  ReplanReason reason = ReplanReason::IntervalBlocked;
+  bool planned = false;
+  double planning_time = 0.0;  ///< [s] wall-clock
+  std::string message;         ///< the replanner's message when it found nothing
 };
 
 struct ControllerOutput {
@@ -94,6 +140,7 @@ struct ControllerOutput {
   int hold_coordinate = -1;   ///< for CoordinateBound: the coordinate's index
   double held_since = -1.0;   ///< [s] while held, else -1
   CycleReport cycle;          ///< this call's perception cycle (`ran` false without a scan)
+  ReplanReport replan;        ///< a replan made this call (`ran` false otherwise)
   const char* message = "";   ///< for InvalidInput: the field and the reason
 };
 
@@ -106,6 +153,14 @@ class Controller {
 
   /// One control cycle. Returns output.status.
   ControllerStatus update(const ControllerInput& input, ControllerOutput& output);
+
+  /// The replanner called when the robot is stuck (at most reactive.max_replans times); none:
+  /// a stuck robot is Blocked at once.
+  void setReplanner(Replanner replanner) { replanner_ = std::move(replanner); }
+  /// Replans made so far.
+  int replans() const { return replans_; }
+  /// The space the sensors observed.
+  const FreeSpace& observedSpace() const { return seen_; }
 
   /// The current path (the global path with its deformed intervals).
   const Path& path() const { return nav_.path(); }
@@ -121,11 +176,17 @@ class Controller {
 
  private:
   bool approaches(ConstVecRef q_est, ConstVecRef ahead) const;
+  bool observed(ConstVecRef q, double since);
+  double observedUntil(double since);
+  void markBody(double t, ConstVecRef q, double margin);
+  bool replan(double t, const Vec& q_est, ReplanReason reason, ControllerOutput& out);
+  void resetPath();
   int pastABound(ConstVecRef q_est, ConstVecRef ahead) const;
   void step(ConstVecRef q, const Vec& u, double dt, Vec& out);
 
   const KinematicModel& model_;
   ControllerSettings settings_;
+  ReactiveSettings reactive_;
   double period_;
   ReactiveNavigator nav_;
   PathFollower follower_;
@@ -139,9 +200,18 @@ class Controller {
   Hold last_hold_ = Hold::None;
   int last_hold_coordinate_ = -1;
   int stops_ = 0;
+  // Never blind: the observed space, and how long the robot has waited before unseen space.
+  FreeSpace seen_;
+  bool started_ = false, terminal_ = false;
+  double unseen_since_ = -1.0;
+  Replanner replanner_;
+  int replans_ = 0;
+  Vec goal_;
   // Workspace, sized once.
   Vec ahead_, k1_, k2_, k3_, k4_, x_;
   Mat B_;
+  Mat3X J_;
+  std::vector<Vec2> corners_;
 };
 
 }  // namespace pathdeform::reactive

@@ -27,6 +27,16 @@ struct ReactiveSettings {
   int stall_cycles = 10;          ///< cycles without fewer colliding samples before the interval
                                   ///< is widened, then (when it cannot grow) called blocked
   int max_replans = 3;            ///< replans from where the robot stands before it is blocked
+  /// [I] Never blind: the robot moves only where every footprint it sweeps lies in cells a
+  /// sensor observed within `memory` (or its own body filled); false: the paper's robot,
+  /// which trusts what it does not see.
+  bool require_seen = true;
+  double seen_cell = 0.05;     ///< cell of the observed-space grid [m]
+  double seen_range = 5.0;     ///< beams mark space observed up to this far from the sensor [m]
+  double start_margin = 0.3;   ///< at the start, the space within this of the robot's bodies
+                               ///< counts as observed (whoever put the robot there saw it) [m]
+  double unseen_wait = 1.0;    ///< waiting before unobserved space this long starts a replan,
+                               ///< forward only [s]
 };
 
 /// What one perception cycle did.
@@ -83,6 +93,10 @@ class ReactiveNavigator {
   CycleReport cycle(double t, double sigma_robot, std::span<const Vec2> scan_points);
 
   const Path& path() const { return path_; }
+  const std::vector<Body>& bodies() const { return bodies_; }
+  /// Replaces the path (a replan from where the robot stands): the interval is dropped, the
+  /// remembered scan points are kept.
+  void setPath(Path path);
   /// True while an interval in collision lies ahead: the robot must not pass sigma_a.
   bool intervalActive() const { return active_; }
   double intervalStart() const { return sigma_a_; }

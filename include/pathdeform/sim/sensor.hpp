@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "pathdeform/model.hpp"
+#include "pathdeform/reactive/free_space.hpp"
 #include "pathdeform/sim/world.hpp"
 
 namespace pathdeform::sim {
@@ -36,6 +37,24 @@ class Laser {
  private:
   const KinematicModel& model_;
   LaserSettings settings_;
+};
+
+/// Every laser of the robot, each scanning at its own rate from t = 0.
+class SensorRig {
+ public:
+  SensorRig(const KinematicModel& model, const std::vector<LaserSettings>& lasers);
+  /// The scans due at time t (each laser's first at t = 0, then every 1 / rate): ranges from
+  /// q_true, points and scans (reactive::LaserScan, the ranges held here until the next
+  /// call) through q_est. Returns whether any laser scanned.
+  bool take(double t, const World& world, ConstVecRef q_true, ConstVecRef q_est,
+            std::mt19937& rng, std::vector<Vec2>& points,
+            std::vector<reactive::LaserScan>& scans);
+  const std::vector<Laser>& lasers() const { return lasers_; }
+
+ private:
+  std::vector<Laser> lasers_;
+  std::vector<double> next_;
+  std::vector<std::vector<double>> ranges_;
 };
 
 /// The robot's estimate of its pose: q_est = q_true + offset + drift * distance travelled,

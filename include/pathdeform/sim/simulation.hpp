@@ -37,6 +37,22 @@ struct DeformationEvent {
   double compute_time = 0.0;  ///< [s]
 };
 
+/// A replan during the run (reactive::ReplanReport, with its time).
+struct ReplanEvent {
+  double t = 0.0;  ///< [s]
+  reactive::ReplanReason reason = reactive::ReplanReason::IntervalBlocked;
+  bool planned = false;
+  double planning_time = 0.0;  ///< [s] wall-clock
+  std::string message;         ///< why nothing was found
+  Vec2 position = Vec2::Zero();  ///< the robot's true position then [m]
+};
+
+/// A stretch of time the robot was held or waited, and why.
+struct HoldEvent {
+  double start = 0.0, end = 0.0;  ///< [s]
+  reactive::Hold reason = reactive::Hold::None;
+};
+
 struct SimulationInput {
   std::shared_ptr<const KinematicModel> model;
   std::vector<Body> bodies;
@@ -45,7 +61,9 @@ struct SimulationInput {
   std::vector<Polygon> static_solids;  ///< known polygons, solid (ObstaclePoints::setSolids)
   double static_point_extent = 0.0;    ///< what a known point stands for [m] (setPointExtent)
   World world;                      ///< the true obstacles
-  LaserSettings laser;
+  std::vector<LaserSettings> lasers = {LaserSettings{}};  ///< every sensor, each at its rate
+  /// Asked for a new path when the robot is stuck (Controller::setReplanner); empty: none.
+  reactive::Replanner replanner;
   Localization localization;
   DeformationSettings deformation;
   reactive::ReactiveSettings reactive;
@@ -60,6 +78,10 @@ struct Trace {
   Mat q;                            ///< true configurations, n x t.size()
   Mat q_estimated;                  ///< the robot's estimates, n x t.size()
   std::vector<double> speed_scale;  ///< 0 while stopped
+  std::vector<double> clearance;       ///< per step: true footprints to the true world [m]
+  std::vector<double> tracking_error;  ///< per step: estimated position to the reference [m]
+  std::vector<HoldEvent> holds;        ///< every hold or wait, with its reason
+  std::vector<ReplanEvent> replans;    ///< every replan
   Path planned;
   Path final_path;
   std::vector<DeformationEvent> deformations;

@@ -1,0 +1,65 @@
+#pragma once
+/// What the robot's sensors have looked at: a grid of cells with the time each was last
+/// observed, ray-traced from every laser scan (a cell crossed by a beam, or holding its hit,
+/// is observed). "Never blind" (issue 12) asks that every footprint the robot sweeps lie in
+/// cells observed within the scan memory: the map's free cells do not count, and neither
+/// does space behind the robot that no sensor covers.
+///
+/// The grid is a fixed torus of cells addressed by their integer coordinates modulo its side,
+/// each slot keeping the coordinates it holds: it follows the robot anywhere without being
+/// moved or reallocated, and a slot overwritten by a far cell simply reads as unobserved.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "pathdeform/geometry.hpp"
+#include "pathdeform/types.hpp"
+
+namespace pathdeform::reactive {
+
+/// One laser scan as the sensor took it (sensor_msgs/LaserScan's fields), in the world frame
+/// through the robot's estimate.
+struct LaserScan {
+  Pose2 pose;                    ///< the sensor's pose in the world [m, rad]
+  double angle_min = 0.0;        ///< angle of the first beam in the sensor's frame [rad]
+  double angle_increment = 0.0;  ///< between beams [rad]
+  double range_max = 0.0;        ///< a range at or beyond this, or not finite: no return [m]
+  std::span<const double> ranges;  ///< one per beam [m]
+};
+
+class FreeSpace {
+ public:
+  /// cell: side of a cell [m]; reach: the farthest a query or a traced beam lies from the
+  /// robot [m]. The torus is at least 2 reach across, so that no two cells within reach of
+  /// the robot share a slot.
+  FreeSpace(double cell, double reach);
+
+  double cell() const { return cell_; }
+  double reach() const { return reach_; }
+
+  /// Forgets everything.
+  void clear();
+  /// Every cell a beam crosses up to its hit (or to range_max, or to `range` from the sensor
+  /// when shorter) is observed at t; so is the cell of the hit.
+  void addScan(double t, const LaserScan& scan, double range);
+  /// Every cell whose centre lies within `margin` of the convex counter-clockwise polygon is
+  /// observed at t (the space the robot's own body fills is free).
+  void addPolygon(double t, std::span<const Vec2> convex_ccw, double margin = 0.0);
+  /// The time the cell of p was last observed; -infinity when never (or overwritten).
+  double observed(const Vec2& p) const;
+  /// Whether every cell whose centre lies inside the convex counter-clockwise polygon was
+  /// observed at or after `since` (a polygon smaller than a cell asks for its centre's cell).
+  bool covers(std::span<const Vec2> convex_ccw, double since) const;
+
+ private:
+  std::size_t slot(std::int64_t ix, std::int64_t iy) const;
+  void mark(std::int64_t ix, std::int64_t iy, double t);
+  std::int64_t index(double x) const;
+  double cell_, reach_;
+  std::int64_t side_ = 0;             // slots across
+  std::vector<std::uint64_t> keys_;   // the packed (ix, iy) a slot holds
+  std::vector<double> times_;         // -infinity: the slot holds nothing
+};
+
+}  // namespace pathdeform::reactive
