@@ -727,7 +727,26 @@ double maxCellMotion(const KinematicModel& model, const std::vector<Body>& bodie
 }
 
 void readPlanner(const YAML::Node& node, Scenario& scenario) {
-  const Fields fields = readSettings(node, scenario.planner);
+  // turning_radius by hand: 0 means turning on the spot, which only the unicycle can.
+  const auto by_hand = [&scenario](const Setting& setting, const YAML::Node& value,
+                                   const std::string& field) {
+    if (std::string_view(setting.key) != "turning_radius") return;
+    const double radius = toNumber(value, field);
+    if (!(radius >= 0.0))
+      fail(field, "must be positive, or 0 for a unicycle turning on the spot (got " +
+                      value.Scalar() + ")");
+    const KinematicModel& model = *scenario.model;
+    if (radius == 0.0 && !dynamic_cast<const Unicycle*>(&model)) {
+      std::string why = "0 (turning on the spot) is for the unicycle only; the " + model.name() +
+                        " needs a positive radius";
+      if (dynamic_cast<const Car*>(&model))
+        why += " of at least wheelbase / tan(max_steering) = " +
+               formatNumber(planning::defaultTurningRadius(model)) + " m";
+      fail(field, why);
+    }
+    scenario.planner.turning_radius = radius;
+  };
+  const Fields fields = readSettings(node, scenario.planner, by_hand);
   if (scenario.planner.step < kMinPlannedStep)
     fail(fields.has("step") ? fields.field("step") : "path.step",
          "at least " + formatNumber(kMinPlannedStep) + " for a planned path (got " +
@@ -784,9 +803,11 @@ void readPath(const YAML::Node& node, Scenario& scenario) {
     readPlanner(*planner, scenario);
   }
   // The lower bounds of planning::turningRadiusLowerBound that need no world: 1 cm, and at
-  // most a full turn per planner.step (the world's own bound is checked by the planner).
-  if (has_goal && scenario.planner.turning_radius <
-                      planning::turningRadiusLowerBound(Eigen::Vector4d::Zero(), scenario.planner.step))
+  // most a full turn per planner.step (the world's own bound is checked by the planner); 0 is
+  // the unicycle turning on the spot (readPlanner).
+  if (has_goal && scenario.planner.turning_radius != 0.0 &&
+      scenario.planner.turning_radius <
+          planning::turningRadiusLowerBound(Eigen::Vector4d::Zero(), scenario.planner.step))
     fail(fields.field("planner") + ".turning_radius",
          "at least max(" + formatNumber(planning::kMinTurningRadius) +
              " m, planner.step / 2 pi) = " +
@@ -794,7 +815,8 @@ void readPath(const YAML::Node& node, Scenario& scenario) {
                                                             scenario.planner.step)) +
              " m (got " + formatNumber(scenario.planner.turning_radius) +
              "): below 1 cm only the motion checks multiply, and a path turning more than a "
-             "full turn per step is not followed by its samples");
+             "full turn per step is not followed by its samples (0: a unicycle turning on the "
+             "spot)");
   if (has_goal && !has_segments && !has_samples && scenario.planner.step < kMinPlannedStep)
     fail(fields.field("step"), "at least " + formatNumber(kMinPlannedStep) +
                                    " for a planned path (got " +

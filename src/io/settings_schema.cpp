@@ -167,8 +167,9 @@ const Section<PlannerSettings>& schema<PlannerSettings>() {
            &S::time_limit},
           {{.key = "turning_radius",
             .unit = "m",
-            .range = {.sign = Sign::Positive},
-            .meaning = "minimum turning radius of the reference point (Reeds-Shepp / Dubins). "
+            .range = {.lo = 0, .sign = Sign::NonNegative},
+            .meaning = "minimum turning radius of the reference point (Reeds-Shepp / Dubins); 0: "
+                       "the unicycle turns on the spot (turn, drive, turn). "
                        "Below 1 cm only the motion checks multiply (their number grows as 1 / "
                        "radius); a path turning more than a full turn per `step` is not followed "
                        "by its samples; beyond 10⁶ radii across the world OMPL's Reeds-Shepp "
@@ -176,7 +177,9 @@ const Section<PlannerSettings>& schema<PlannerSettings>() {
                        "reading, the last by the planner (`invalid_input`)",
             .default_text = "car: its own minimum, `wheelbase / tan(max_steering)` (0.742 for the "
                             "F1TENTH defaults); others: 0.8",
-            .valid_text = "≥ max(0.01, `step` / 2π, world diagonal / 10⁶); car: ≥ its minimum"},
+            .valid_text = "unicycle: 0, or ≥ max(0.01, `step` / 2π, world diagonal / 10⁶); "
+                          "trailer: the same bound, not 0; car: ≥ its minimum",
+            .by_hand = true},
            &S::turning_radius},
           {{.key = "reverse",
             .meaning = "Reeds-Shepp (forward and backward) or Dubins (forward only)"},
