@@ -513,7 +513,7 @@ sim::Trace runSimulation(const io::Scenario& sc) {
   std::vector<Polygon> truth = sc.polygons;
   truth.insert(truth.end(), sc.world_obstacles.begin(), sc.world_obstacles.end());
   in.world = sim::World(truth);
-  in.lasers = {sc.sensor};
+  in.lasers = sc.sensors;
   in.deformation = sc.settings;
   in.reactive = sc.reactive;
   in.follower = sc.follower;

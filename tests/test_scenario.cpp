@@ -490,10 +490,10 @@ TEST(Scenario, DemoParses) {
   EXPECT_NEAR(s.initial_path.back()(0), 12.0, 1e-9);
   EXPECT_EQ(s.polygons.size(), 2u);         // the walls: the known map
   EXPECT_GE(s.world_obstacles.size(), 3u);  // the furniture: only the laser sees it
-  EXPECT_EQ(s.sensor.frame, 0);
-  EXPECT_EQ(s.sensor.beams, 181);
-  EXPECT_DOUBLE_EQ(s.sensor.mount.origin.x(), 0.4);
-  EXPECT_DOUBLE_EQ(s.sensor.range, 6.0);
+  EXPECT_EQ(s.sensors[0].frame, 0);
+  EXPECT_EQ(s.sensors[0].beams, 181);
+  EXPECT_DOUBLE_EQ(s.sensors[0].mount.origin.x(), 0.4);
+  EXPECT_DOUBLE_EQ(s.sensors[0].range, 6.0);
   EXPECT_DOUBLE_EQ(s.simulation.speed, 0.5);
   // With the furniture known, the endpoints must be clear and the straight path collide, or
   // neither the offline nor the reactive deformation has anything to show.
@@ -619,14 +619,14 @@ follower: {horizon: 4, lqr_step: 0.05, position_weight: 10, angle_weight: 3, inp
   ASSERT_EQ(s.world_obstacles.size(), 2u);
   EXPECT_EQ(s.world_obstacles[1].size(), 3u);
   EXPECT_TRUE(s.obstaclePoints().empty());  // the world is not what the plan knows
-  EXPECT_EQ(s.sensor.frame, 1);
-  EXPECT_DOUBLE_EQ(s.sensor.mount.origin.x(), -1.3);
-  EXPECT_DOUBLE_EQ(s.sensor.mount.heading, 3.14159);
-  EXPECT_DOUBLE_EQ(s.sensor.fov, 3.0);
-  EXPECT_EQ(s.sensor.beams, 91);
-  EXPECT_DOUBLE_EQ(s.sensor.range, 7.5);
-  EXPECT_DOUBLE_EQ(s.sensor.noise, 0.02);
-  EXPECT_DOUBLE_EQ(s.sensor.rate, 12.5);
+  EXPECT_EQ(s.sensors[0].frame, 1);
+  EXPECT_DOUBLE_EQ(s.sensors[0].mount.origin.x(), -1.3);
+  EXPECT_DOUBLE_EQ(s.sensors[0].mount.heading, 3.14159);
+  EXPECT_DOUBLE_EQ(s.sensors[0].fov, 3.0);
+  EXPECT_EQ(s.sensors[0].beams, 91);
+  EXPECT_DOUBLE_EQ(s.sensors[0].range, 7.5);
+  EXPECT_DOUBLE_EQ(s.sensors[0].noise, 0.02);
+  EXPECT_DOUBLE_EQ(s.sensors[0].rate, 12.5);
   EXPECT_EQ(s.localization.offset, Eigen::Vector3d(0.05, -0.03, 0.02));
   EXPECT_EQ(s.localization.drift, Eigen::Vector3d(0.01, 0.0, -0.001));
   const auto& sim = s.simulation;
@@ -664,9 +664,9 @@ TEST(Scenario, SimulationKeysDefaultToTheSettingsDefaults) {
   const sim::SimulationSettings sim;
   const reactive::ReactiveSettings reactive;
   const reactive::FollowerSettings follower;
-  EXPECT_EQ(s.sensor.frame, laser.frame);
-  EXPECT_EQ(s.sensor.beams, laser.beams);
-  EXPECT_DOUBLE_EQ(s.sensor.range, laser.range);
+  EXPECT_EQ(s.sensors[0].frame, laser.frame);
+  EXPECT_EQ(s.sensors[0].beams, laser.beams);
+  EXPECT_DOUBLE_EQ(s.sensors[0].range, laser.range);
   EXPECT_DOUBLE_EQ(s.simulation.dt, sim.dt);
   EXPECT_DOUBLE_EQ(s.simulation.timeout, sim.timeout);
   EXPECT_DOUBLE_EQ(s.reactive.half_width, reactive.half_width);
@@ -677,7 +677,7 @@ TEST(Scenario, SimulationKeysDefaultToTheSettingsDefaults) {
   EXPECT_FALSE(s.goal);
   EXPECT_FALSE(s.needsPlanning());
   // 2 pi written with five decimals is a full turn.
-  EXPECT_DOUBLE_EQ(parseScenario(minimalWith("sensor: {fov: 6.28319}\n")).sensor.fov,
+  EXPECT_DOUBLE_EQ(parseScenario(minimalWith("sensor: {fov: 6.28319}\n")).sensors[0].fov,
                    2 * std::numbers::pi);
 }
 
@@ -1136,6 +1136,50 @@ TEST(ScenarioFiles, AFifoADirectoryOrADeviceIsRefusedAtOnce) {
     }
   }
   fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace pathdeform::io
+
+namespace pathdeform::io {
+namespace {
+
+TEST(Scenario, SensorsAreAListAndSensorIsAListOfOne) {
+  const std::string robot = R"(
+robot: {model: trailer}
+path: {start: [0, 0, 0, 0], segments: [{inputs: [1, 0], length: 2}]}
+)";
+  const Scenario one = parseScenario(robot + "sensor: {body: robot, beams: 91}\n");
+  ASSERT_EQ(one.sensors.size(), 1u);
+  EXPECT_EQ(one.sensors[0].beams, 91);
+  const Scenario two = parseScenario(robot + R"(sensors:
+  - {body: robot, pose: [0.4, 0, 0], fov: 4.71239}
+  - {body: trailer, pose: [-1.3, 0, 3.14159], fov: 3.14159, rate: 5}
+)");
+  ASSERT_EQ(two.sensors.size(), 2u);
+  EXPECT_EQ(two.sensors[0].frame, 0);
+  EXPECT_EQ(two.sensors[1].frame, 1);
+  EXPECT_DOUBLE_EQ(two.sensors[1].rate, 5.0);
+  // Written back: a list again, read back the same.
+  const Scenario again = parseScenario(scenarioYaml(two));
+  ASSERT_EQ(again.sensors.size(), 2u);
+  EXPECT_EQ(again.sensors[1].frame, 1);
+  EXPECT_DOUBLE_EQ(again.sensors[1].mount.heading, 3.14159);
+  EXPECT_EQ(parseScenario(scenarioYaml(one)).sensors.size(), 1u);
+  // Errors name the field.
+  const auto message = [&](const std::string& tail) {
+    try {
+      parseScenario(robot + tail);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message("sensors: []\n").find("sensors"), std::string::npos);
+  EXPECT_NE(message("sensor: {}\nsensors: [{}]\n").find("not both"), std::string::npos);
+  EXPECT_NE(message("sensors: [{}, {fov: 7}]\n").find("sensors[1].fov"), std::string::npos)
+      << message("sensors: [{}, {fov: 7}]\n");
+  EXPECT_NE(message("sensors: [{body: wheel}]\n").find("sensors[0].body"), std::string::npos);
 }
 
 }  // namespace

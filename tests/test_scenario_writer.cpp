@@ -49,7 +49,7 @@ void expectSameScenario(const Scenario& a, const Scenario& b, const std::string&
   EXPECT_EQ(a.simulation.max_wall_time, b.simulation.max_wall_time);
   EXPECT_EQ(a.planner.seed, b.planner.seed);
   EXPECT_EQ(a.planner.turning_radius, b.planner.turning_radius);
-  EXPECT_EQ(a.sensor.beams, b.sensor.beams);
+  EXPECT_EQ(a.sensors[0].beams, b.sensors[0].beams);
   EXPECT_EQ(a.simulation.dt, b.simulation.dt);
   EXPECT_EQ(a.reactive.half_width, b.reactive.half_width);
   EXPECT_EQ(a.follower.horizon, b.follower.horizon);

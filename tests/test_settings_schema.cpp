@@ -160,9 +160,9 @@ TEST(SettingsSchema, EveryFieldRoundTripsBitForBit) {
   expectSame(read.simulation, simulation, "read");
   expectSame(read.reactive, reactive, "read");
   expectSame(read.follower, follower, "read");
-  expectSame(read.sensor, sensor, "read");
-  EXPECT_EQ(read.sensor.frame, 1);
-  EXPECT_TRUE(read.sensor.mount.origin == Vec2(-1.3, 0.1) && read.sensor.mount.heading == 3.0);
+  expectSame(read.sensors[0], sensor, "read");
+  EXPECT_EQ(read.sensors[0].frame, 1);
+  EXPECT_TRUE(read.sensors[0].mount.origin == Vec2(-1.3, 0.1) && read.sensors[0].mount.heading == 3.0);
 
   const std::string written = scenarioYaml(read);
   const Scenario reread = parseScenario(written, "every_setting.yaml");
@@ -171,10 +171,10 @@ TEST(SettingsSchema, EveryFieldRoundTripsBitForBit) {
   expectSame(reread.simulation, simulation, "written");
   expectSame(reread.reactive, reactive, "written");
   expectSame(reread.follower, follower, "written");
-  expectSame(reread.sensor, sensor, "written");
-  EXPECT_EQ(reread.sensor.frame, 1);
-  EXPECT_TRUE(reread.sensor.mount.origin == read.sensor.mount.origin &&
-              reread.sensor.mount.heading == read.sensor.mount.heading);
+  expectSame(reread.sensors[0], sensor, "written");
+  EXPECT_EQ(reread.sensors[0].frame, 1);
+  EXPECT_TRUE(reread.sensors[0].mount.origin == read.sensors[0].mount.origin &&
+              reread.sensors[0].mount.heading == read.sensors[0].mount.heading);
   EXPECT_EQ(scenarioYaml(reread), written);
   // Each value is written as it was given (the shortest text that reads back to it).
   for (const std::string entry : {"headroom: 0.06666666666666667", "stall_cycles: 11",

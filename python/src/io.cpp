@@ -77,7 +77,11 @@ void bindIoAppRender(py::module_& root) {
            "A goal and neither segments nor samples: deform and simulate plan first.")
       .def_readwrite("world_obstacles", &io::Scenario::world_obstacles,
                      "world.obstacles: true polygons the plan ignores [m]")
-      .def_readwrite("sensor", &io::Scenario::sensor, "sim.LaserSettings")
+      .def_readwrite("sensors", &io::Scenario::sensors, "[sim.LaserSettings], every sensor")
+      .def_property(
+          "sensor", [](const io::Scenario& s) { return s.sensors.at(0); },
+          [](io::Scenario& s, const sim::LaserSettings& laser) { s.sensors = {laser}; },
+          "sim.LaserSettings: the first sensor; setting it leaves only that one")
       .def_readwrite("localization", &io::Scenario::localization, "sim.Localization")
       .def_readwrite("simulation", &io::Scenario::simulation, "sim.SimulationSettings")
       .def_readwrite("reactive", &io::Scenario::reactive, "sim.ReactiveSettings")

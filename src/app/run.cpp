@@ -133,7 +133,7 @@ sim::SimulationInput simulationInput(const io::Scenario& scenario) {
   }
   in.world = sim::World(std::move(truth), std::move(grid));
 
-  in.lasers = {scenario.sensor};
+  in.lasers = scenario.sensors;
   in.replanner = replanner(scenario);
   in.localization = scenario.localization;
   in.deformation = scenario.settings;

@@ -548,17 +548,17 @@ const char* generateClosedLoop(const std::string& model, Rng& rng, GeneratedCase
   }
 
   if (reverse) {
-    sc.sensor.frame = 1;
-    sc.sensor.mount = Pose2{Vec2(rd.rear, 0.0), M_PI};
+    sc.sensors[0].frame = 1;
+    sc.sensors[0].mount = Pose2{Vec2(rd.rear, 0.0), M_PI};
   } else {
-    sc.sensor.frame = 0;
-    sc.sensor.mount = Pose2{Vec2(rd.front, 0.0), 0.0};
+    sc.sensors[0].frame = 0;
+    sc.sensors[0].mount = Pose2{Vec2(rd.front, 0.0), 0.0};
   }
-  sc.sensor.fov = M_PI;
-  sc.sensor.beams = 91;
-  sc.sensor.range = 5.0;
-  sc.sensor.noise = 0.01;
-  sc.sensor.rate = 10.0;
+  sc.sensors[0].fov = M_PI;
+  sc.sensors[0].beams = 91;
+  sc.sensors[0].range = 5.0;
+  sc.sensors[0].noise = 0.01;
+  sc.sensors[0].rate = 10.0;
   sc.simulation.dt = 0.04;
   sc.simulation.speed = 0.5;
   sc.simulation.timeout = 2.5 * L / sc.simulation.speed + 20.0;

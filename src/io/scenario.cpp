@@ -367,11 +367,12 @@ void readField(const YAML::Node& node, const std::string& field, const Field<S>&
 /// to its section (by_hand, or without a member) go to by_hand(setting, value, field).
 /// Returns the section's entries, for the checks between keys.
 template <class S, class ByHand = std::nullptr_t>
-Fields readSettings(const YAML::Node& node, S& settings, ByHand by_hand = nullptr) {
+Fields readSettings(const YAML::Node& node, S& settings, ByHand by_hand = nullptr,
+                    const std::string& path = {}) {
   const Section<S>& section = schema<S>();
   std::vector<std::string> keys;
   for (const Field<S>& field : section.fields) keys.push_back(field.key);
-  Fields fields(node, section.path, keys);
+  Fields fields(node, path.empty() ? std::string(section.path) : path, keys);
   for (const Field<S>& field : section.fields) {
     const auto value = fields.get(field.key);
     if (!value) continue;
@@ -1073,8 +1074,8 @@ void readWorld(const YAML::Node& node, Scenario& scenario) {
             });
 }
 
-void readSensor(const YAML::Node& node, Scenario& scenario) {
-  sim::LaserSettings& laser = scenario.sensor;
+void readSensor(const YAML::Node& node, const Scenario& scenario, sim::LaserSettings& laser,
+                const std::string& path = "sensor") {
   // body and pose name the model's frames; fov has a slack the table cannot say.
   readSettings(
       node, laser, [&](const Setting& setting, const YAML::Node& value, const std::string& field) {
@@ -1101,7 +1102,8 @@ void readSensor(const YAML::Node& node, Scenario& scenario) {
             fail(field, "must be in (0, 2 pi] (got " + value.Scalar() + ")");
           laser.fov = std::min(laser.fov, kFullTurn);
         }
-      });
+      },
+      path);
 }
 
 /// [dx, dy, dtheta] with |dx|, |dy| <= position and |dtheta| <= angle.
@@ -1147,6 +1149,7 @@ Scenario parseDocument(const YAML::Node& root, const std::string& source,
   const Fields fields(
       root, "",
       {"name", "robot", "path", "obstacles", "deformation", "map", "map_unknown", "world", "sensor",
+       "sensors",
        "localization_error", "localization_drift", "simulation", "reactive", "follower"});
   Scenario scenario;
   scenario.name = default_name;
@@ -1168,7 +1171,23 @@ Scenario parseDocument(const YAML::Node& root, const std::string& source,
     scenario.unknown_is_occupied = readMapUnknown(*map_unknown);
   }
   if (const auto world = fields.get("world")) readWorld(*world, scenario);
-  if (const auto sensor = fields.get("sensor")) readSensor(*sensor, scenario);
+  // One sensor (`sensor`) or several (`sensors`, e.g. a front laser on the robot and a rear
+  // one on the trailer).
+  const auto sensor = fields.get("sensor");
+  const auto sensors = fields.get("sensors");
+  if (sensor && sensors) fail("sensors", "give either sensor (one) or sensors (a list), not both");
+  if (sensor) readSensor(*sensor, scenario, scenario.sensors.front());
+  if (sensors) {
+    constexpr std::size_t kMaxSensors = 16;
+    if (!sensors->IsSequence() || sensors->size() == 0)
+      fail("sensors", "expected a non-empty list of sensors (got " + describe(*sensors) + ")");
+    if (sensors->size() > kMaxSensors)
+      fail("sensors", "too many (got " + std::to_string(sensors->size()) + ", at most " +
+                          std::to_string(kMaxSensors) + ")");
+    scenario.sensors.assign(sensors->size(), sim::LaserSettings{});
+    for (std::size_t i = 0; i < sensors->size(); ++i)
+      readSensor((*sensors)[i], scenario, scenario.sensors[i], "sensors[" + std::to_string(i) + "]");
+  }
   if (const auto offset = fields.get("localization_error"))
     scenario.localization.offset =
         toVector3(*offset, "localization_error", 100.0, std::numbers::pi, "m", "rad");

@@ -159,13 +159,18 @@ void writeSimulationParts(std::ostream& out, const Scenario& scenario) {
   for (const Polygon& polygon : scenario.world_obstacles)
     out << "    - " << flowPolygon(polygon) << "\n";
 
-  const sim::LaserSettings& laser = scenario.sensor;
-  out << "sensor: "
-      << flowSettings(laser, "body: " + scenario.model->frameName(laser.frame) + ", pose: [" +
-                                 number(laser.mount.origin.x()) + ", " +
-                                 number(laser.mount.origin.y()) + ", " +
-                                 number(laser.mount.heading) + "]")
-      << "\n";
+  const auto flowSensor = [&](const sim::LaserSettings& laser) {
+    return flowSettings(laser, "body: " + scenario.model->frameName(laser.frame) + ", pose: [" +
+                                   number(laser.mount.origin.x()) + ", " +
+                                   number(laser.mount.origin.y()) + ", " +
+                                   number(laser.mount.heading) + "]");
+  };
+  if (scenario.sensors.size() == 1) {
+    out << "sensor: " << flowSensor(scenario.sensors.front()) << "\n";
+  } else {
+    out << "sensors:\n";
+    for (const sim::LaserSettings& laser : scenario.sensors) out << "  - " << flowSensor(laser) << "\n";
+  }
   out << "localization_error: " << flowVector(scenario.localization.offset) << "\n"
       << "localization_drift: " << flowVector(scenario.localization.drift) << "\n";
   out << "simulation: " << flowSettings(scenario.simulation) << "\n"

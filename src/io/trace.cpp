@@ -63,14 +63,19 @@ std::vector<std::string> coordinates(const Scenario& scenario) {
 }
 
 json simulationSettingsJson(const Scenario& s) {
-  const sim::LaserSettings& laser = s.sensor;
-  json sensor = settingsJson(laser);
-  sensor["body"] = s.model ? s.model->frameName(laser.frame) : std::string();
-  sensor["pose"] = {number(laser.mount.origin.x()), number(laser.mount.origin.y()),
-                    number(laser.mount.heading)};
+  json sensors = json::array();
+  for (const sim::LaserSettings& laser : s.sensors) {
+    json sensor = settingsJson(laser);
+    sensor["body"] = s.model ? s.model->frameName(laser.frame) : std::string();
+    sensor["pose"] = {number(laser.mount.origin.x()), number(laser.mount.origin.y()),
+                      number(laser.mount.heading)};
+    sensors.push_back(std::move(sensor));
+  }
+  json first = sensors.empty() ? json(nullptr) : sensors.front();
   return {
       {"simulation", settingsJson(s.simulation)},
-      {"sensor", std::move(sensor)},
+      {"sensor", std::move(first)},  // the first of `sensors`
+      {"sensors", std::move(sensors)},
       {"localization_error", vectorJson(s.localization.offset)},
       {"localization_drift", vectorJson(s.localization.drift)},
       {"reactive", settingsJson(s.reactive)},

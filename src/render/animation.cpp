@@ -192,6 +192,14 @@ json animationData(const io::Scenario& scenario, const sim::Trace& trace) {
                       {"ms", r3(e.compute_time * 1e3)}});
   }
   d["events"] = events;
+  json replans = json::array();
+  for (const auto& r : trace.replans)
+    replans.push_back({{"t", r3(r.t)}, {"reason", reactive::to_string(r.reason)}, {"planned", r.planned}});
+  d["replans"] = replans;
+  json holds = json::array();
+  for (const auto& h : trace.holds)
+    holds.push_back({{"start", r3(h.start)}, {"end", r3(h.end)}, {"reason", reactive::to_string(h.reason)}});
+  d["holds"] = holds;
 
   std::vector<Body> bodies;
   json body_json = json::array();
@@ -253,7 +261,7 @@ constexpr const char* kHead = R"HTML(<!DOCTYPE html>
 <div id="head"></div>
 <canvas id="view" width="800" height="500"></canvas>
 <canvas id="strip" width="800" height="54"></canvas>
-<div class="caption">strip: speed scale over time (blue), deformation cycles (ticks), path snapshots (triangles); click it to jump</div>
+<div class="caption">strip: speed scale over time (blue), deformation cycles (ticks), replans (tall purple ticks), path snapshots (triangles); click it to jump</div>
 <div id="bar">
   <button id="play" type="button">Play</button>
   <input id="slider" type="range" min="0" max="0" step="1" value="0">
@@ -459,6 +467,19 @@ constexpr const char* kTail = R"HTML(</script>
       ctx.fillStyle = '#fff';
       ctx.fillText(text, 154, 26);
     }
+    var banner = null;
+    D.holds.forEach(function (h) { if (h.start <= t + 1e-9 && t < h.end) banner = 'held: ' + h.reason.replace(/_/g, ' '); });
+    D.replans.forEach(function (r) {
+      if (r.t <= t + 1e-9 && t - r.t < 1.5) banner = 'replanned (' + r.reason.replace(/_/g, ' ') + '): ' + (r.planned ? 'new path' : 'no path found');
+    });
+    if (banner) {
+      ctx.font = '14px sans-serif';
+      var bw = ctx.measureText(banner).width;
+      ctx.fillStyle = 'rgba(204,121,167,0.92)';
+      ctx.fillRect(8, 40, bw + 16, 26);
+      ctx.fillStyle = '#000';
+      ctx.fillText(banner, 16, 58);
+    }
     drawStrip(t);
     var done = 0;
     D.events.forEach(function (e) { if (e.t <= t + 1e-9) ++done; });
@@ -489,6 +510,11 @@ constexpr const char* kTail = R"HTML(</script>
     D.events.forEach(function (e) {
       var x = Math.round(stripX(e.t)) + 0.5;
       sctx.beginPath(); sctx.moveTo(x, 4); sctx.lineTo(x, 14); sctx.stroke();
+    });
+    sctx.strokeStyle = '#cc79a7'; sctx.lineWidth = 3;
+    D.replans.forEach(function (r) {
+      var x = Math.round(stripX(r.t)) + 0.5;
+      sctx.beginPath(); sctx.moveTo(x, 2); sctx.lineTo(x, 30); sctx.stroke();
     });
     sctx.fillStyle = C.path;
     D.snapshots.forEach(function (s) {

@@ -421,22 +421,34 @@ std::vector<double> scanRevealTimes(const io::Scenario& scenario, const sim::Tra
                          trace.q_estimated.cols() == trace.q.cols() && trace.q_estimated.allFinite()
                      ? trace.q_estimated
                      : trace.q;
-  sim::LaserSettings settings = scenario.sensor;
-  if (settings.frame < 0 || settings.frame >= model.frameCount()) settings.frame = 0;
-  const sim::Laser laser(model, settings);
+  // A point is revealed at the first step at which some sensor has it in its field of view.
+  struct View {
+    std::vector<Pose2> poses;
+    double range = 0.0, half_fov = 0.0;
+  };
+  std::vector<View> views;
   const Eigen::Index steps = q.cols();
-  std::vector<Pose2> poses(static_cast<std::size_t>(steps));
-  for (Eigen::Index j = 0; j < steps; ++j)
-    poses[static_cast<std::size_t>(j)] = laser.pose(q.col(j));
-  const double range = settings.range + 4.0 * std::abs(settings.noise) + 0.05;
-  const double half_fov = 0.5 * settings.fov + 0.02;
+  for (sim::LaserSettings settings : scenario.sensors) {
+    if (settings.frame < 0 || settings.frame >= model.frameCount()) settings.frame = 0;
+    const sim::Laser laser(model, settings);
+    View v;
+    v.poses.resize(static_cast<std::size_t>(steps));
+    for (Eigen::Index j = 0; j < steps; ++j)
+      v.poses[static_cast<std::size_t>(j)] = laser.pose(q.col(j));
+    v.range = settings.range + 4.0 * std::abs(settings.noise) + 0.05;
+    v.half_fov = 0.5 * settings.fov + 0.02;
+    views.push_back(std::move(v));
+  }
   auto visible = [&](Eigen::Index j, const Vec2& p) {
-    const Pose2& X = poses[static_cast<std::size_t>(j)];
-    const Vec2 d = p - X.origin;
-    if (d.squaredNorm() > range * range) return false;
-    if (half_fov >= M_PI) return true;
-    const double a = std::remainder(std::atan2(d.y(), d.x()) - X.heading, 2.0 * M_PI);
-    return std::abs(a) <= half_fov;
+    for (const View& v : views) {
+      const Pose2& X = v.poses[static_cast<std::size_t>(j)];
+      const Vec2 d = p - X.origin;
+      if (d.squaredNorm() > v.range * v.range) continue;
+      if (v.half_fov >= M_PI) return true;
+      const double a = std::remainder(std::atan2(d.y(), d.x()) - X.heading, 2.0 * M_PI);
+      if (std::abs(a) <= v.half_fov) return true;
+    }
+    return false;
   };
   Eigen::Index from = 0;
   for (std::size_t i = 0; i < times.size(); ++i) {

@@ -98,6 +98,18 @@ void addStartGoal(Panel& panel, const io::Scenario& scenario, const sim::Trace& 
                {plot::palette::kBlack, 1.5});
   panel.points({goal.x()}, {goal.y()}, Marker::Diamond, 15.0, plot::palette::kYellow, "goal",
                {plot::palette::kBlack, 1.5});
+  // Where the robot replanned: a triangle for a new path, a cross for a replan that found none.
+  std::vector<double> ok_x, ok_y, failed_x, failed_y;
+  for (const sim::ReplanEvent& r : trace.replans) {
+    (r.planned ? ok_x : failed_x).push_back(r.position.x());
+    (r.planned ? ok_y : failed_y).push_back(r.position.y());
+  }
+  if (!ok_x.empty())
+    panel.points(std::move(ok_x), std::move(ok_y), Marker::Triangle, 13.0,
+                 plot::palette::kPurple, "replanned here", {plot::palette::kBlack, 1.0});
+  if (!failed_x.empty())
+    panel.points(std::move(failed_x), std::move(failed_y), Marker::Cross, 13.0,
+                 plot::palette::kVermillion, "replan found no path", {plot::palette::kBlack, 1.0});
 }
 
 /// The scan points' dot cell for a view: fine enough to look continuous, coarse enough that a

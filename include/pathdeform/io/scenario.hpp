@@ -49,7 +49,8 @@ struct Scenario {
 
   // --- simulation (`world`, `sensor`, `localization_error`, `simulation`, ...) ---
   std::vector<Polygon> world_obstacles;  ///< `world.obstacles`: true polygons the plan ignores
-  sim::LaserSettings sensor;             ///< `sensor`
+  /// `sensors` (a list), or `sensor` (one); the default: one LaserSettings{}.
+  std::vector<sim::LaserSettings> sensors = {sim::LaserSettings{}};
   sim::Localization localization;        ///< `localization_error`, `localization_drift`
   sim::SimulationSettings simulation;    ///< `simulation`
   reactive::ReactiveSettings reactive;        ///< `reactive`
