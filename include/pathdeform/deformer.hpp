@@ -66,6 +66,15 @@ struct DeformationSettings {
   InsideMode inside = InsideMode::Penetration;  ///< [I] default; Zero is the paper's
   bool decoupled_correction = true;  ///< [I] separate step for the correction (spec §7.3)
   TangentialGradient tangential_gradient = TangentialGradient::Remove;  ///< [I] spec §15.1
+  /// [I] No step adds a cusp (a change of frame 0's direction of travel, pathMotion in
+  /// path.hpp) to the path deform() was given, nor reverses its first or last moving cell (a
+  /// cusp where an interval meets the rest of the path). Left alone, the minimum-norm direction
+  /// slows the cells next to the fixed ends until the robot backs up there (issue 12). Three
+  /// parts: a barrier potential on each moving cell's displacement along frame 0's heading;
+  /// the speed input's perturbations vanish on cells that do not move (turns on the spot); a
+  /// step that would still add a cusp is halved (at most 12 times), then refused (status
+  /// Stalled). false: the paper's direction and step as they come.
+  bool prevent_new_cusps = true;
   double rank_tolerance = 1e-10;  ///< min sigma_min(LP) / sigma_max(LP)
   double bound_d0 = 0.05;         ///< coordinate-bound potential: d_0 [rad]
   double bound_d1 = 0.25;         ///< coordinate-bound potential: range [rad]
@@ -94,7 +103,11 @@ struct IterationReport {
   /// (every sample and every cell); -1 when not tested.
   double end_u_perp = -1.0;
   double predicted_decrease = 0.0;  ///< mu^T lambda_obstacle (<= 0)
-  bool updated = true;  ///< false when the step was refused (rank deficiency, non-finite)
+  /// Times the step was halved because it would have added a cusp (prevent_new_cusps).
+  int cusp_halvings = 0;
+  /// The step was refused because even the smallest one would have added a cusp.
+  bool cusp_refused = false;
+  bool updated = true;  ///< false when the step was refused (rank deficiency, non-finite, cusp)
 };
 
 /// True when an iteration's path passes the whole success test: every sample clear by the
@@ -140,7 +153,8 @@ class Deformer {
 
   /// One iteration of Table I. Call prepare() first (deform does).
   IterationReport iterate(Path& path, const ObstaclePoints& obstacles);
-  /// Sizes the workspace for a path.
+  /// Sizes the workspace for a path, and takes its frame-0 motion (cusps, first and last
+  /// directions) as the one no step may add to (prevent_new_cusps).
   void prepare(const Path& path);
 
   /// Samples within `clearance` of an obstacle point or violating a bound; also sets the
@@ -178,6 +192,10 @@ class Deformer {
   // clearances (capped at d1).
   const double* evaluatePotential(const Mat& q, const ObstaclePoints& obstacles);
   bool allWithinBounds(const Path& path) const;
+  // prevent_new_cusps: the reference travel of the path (cell directions, cusps), and the
+  // barrier that keeps the moving cells' directions (its gradient into the workspace's grad).
+  void prepareTravel(const Path& path);
+  void addTravelBarrier(const Mat& q, double h);
   // The success test after the samples' clearances: the swept cells, then admissibility.
   void successTest(const Path& path, const ObstaclePoints& obstacles, const double* clear,
                    IterationReport& rep);

@@ -104,12 +104,22 @@ struct Deformer::Workspace {
   // Potential at the nodes (grad before the tangential projection), and the cache key.
   Mat grad_raw, cache_q;
   Mat within_bounds;  // n x (N+1): the last iterate whose samples all keep the bounds
+  Mat q_prev;         // n x (N+1): the path before the update, for a step that adds a cusp
+  int ref_cusps = 0, ref_first = 0, ref_last = 0;  // the reference motion (prepare)
   Vec U, U_monitor, clear;
   bool cache_valid = false;
   std::uint64_t cache_points = 0;
-  Mat basis_values;          // p x N: e_i at the cell midpoints, for basis_length
+  Mat basis_raw;             // p x N: e_i at the cell midpoints, for basis_length
+  Mat basis_values;          // p x N: basis_raw, the speed inputs' masked on still cells
   std::vector<int> basis_component;  // p: the input each e_i drives
   double basis_length = -1.0;        // S the values were computed for
+  bool mask_stale = true;            // basis_values to be rebuilt from basis_raw
+  // prevent_new_cusps, from the path prepare() saw: per cell, the direction of frame 0's
+  // travel (+1, -1; 0 for a cell that does not move: a turn on the spot, a stop); the mean
+  // |displacement along the heading| of the moving cells; which inputs move frame 0's origin.
+  std::vector<int> cell_dir;
+  double along_scale = 0.0;
+  std::vector<char> speed_input;
   Eigen::PartialPivLU<Mat> lu;
   Eigen::HouseholderQR<Mat> qr;
   Eigen::JacobiSVD<Mat> svd;
@@ -127,11 +137,15 @@ struct Deformer::Workspace {
     grad.resize(n, N + 1);
     omega.resize(N + 1);
     basis.resize(k, p);
-    basis_values.resize(p, N);
+    basis_raw.resize(p, N), basis_values.resize(p, N);
+    cell_dir.assign(static_cast<std::size_t>(N), 0);
+    speed_input.assign(static_cast<std::size_t>(k), 0);
     grad_raw.resize(n, N + 1), cache_q.resize(n, N + 1), within_bounds.resize(n, N + 1);
+    q_prev.resize(n, N + 1);
     U.resize(N + 1), U_monitor.resize(N + 1), clear.resize(N + 1);
     cache_valid = false;
     basis_length = -1.0;
+    mask_stale = true;
     B.resize(n, n), A.resize(n, n), Mlhs.resize(n, n), Mrhs.resize(n, n);
     I = Mat::Identity(n, n);
     m.resize(n), w.resize(n), gradj.resize(n);
@@ -144,6 +158,52 @@ struct Deformer::Workspace {
     svd = Eigen::JacobiSVD<Mat>(p, n, Eigen::ComputeThinU | Eigen::ComputeThinV);
   }
 };
+
+namespace {
+
+// Frame 0's displacement over a cell, from configuration a to b: along its heading at a (the
+// sign pathMotion reads, path.hpp) and in all (the origin's displacement) [m].
+struct CellMotion {
+  double along = 0.0, moved = 0.0;
+};
+
+constexpr double kStill = 1e-9;  // [m] pathMotion's default `still`
+
+template <class A, class B>
+CellMotion cellMotion(const KinematicModel& model, const A& a, const B& b, FrameJacobian& J) {
+  const Pose2 Xa = model.framePose(0, a, J);
+  const Pose2 Xb = model.framePose(0, b, J);
+  const Vec2 d = Xb.origin - Xa.origin;
+  return {d.dot(Vec2(std::cos(Xa.heading), std::sin(Xa.heading))), d.norm()};
+}
+
+// How frame 0 travels along the samples, by pathMotion's rule: a cell moves forward or
+// backward by the sign of its displacement along frame 0's heading at its start; a cell whose
+// origin moves less than 1e-9 m carries no direction. Allocates nothing.
+struct Travel {
+  int cusps = 0;
+  int first = 0, last = 0;  // directions of the first and last moving cells (0: none moves)
+};
+
+Travel travel(const KinematicModel& model, const Mat& q) {
+  Travel t;
+  FrameJacobian J(3, model.n());
+  Pose2 a = model.framePose(0, q.col(0), J);
+  for (int j = 0; j + 1 < q.cols(); ++j) {
+    const Pose2 b = model.framePose(0, q.col(j + 1), J);
+    const Vec2 d = b.origin - a.origin;
+    const double along = d.dot(Vec2(std::cos(a.heading), std::sin(a.heading)));
+    a = b;
+    if (d.norm() < kStill) continue;
+    const int dir = along >= 0.0 ? 1 : -1;
+    if (t.last != 0 && dir != t.last) ++t.cusps;
+    if (t.first == 0) t.first = dir;
+    t.last = dir;
+  }
+  return t;
+}
+
+}  // namespace
 
 Deformer::Deformer(const KinematicModel& model, std::vector<Body> bodies,
                    DeformationSettings settings)
@@ -203,6 +263,36 @@ void Deformer::prepare(const Path& path) {
   ws.cache_valid = false;
   ws.omega.setConstant(h);
   ws.omega[0] = ws.omega[ws.N] = 0.5 * h;  // trapezoid, spec §8.4
+  if (settings_.prevent_new_cusps) prepareTravel(path);
+}
+
+void Deformer::prepareTravel(const Path& path) {
+  Workspace& ws = *ws_;
+  const Mat& q = path.samples();
+  const Travel ref = travel(model_, q);
+  ws.ref_cusps = ref.cusps, ws.ref_first = ref.first, ws.ref_last = ref.last;
+  FrameJacobian J(3, ws.n);
+  double sum = 0.0;
+  int moving = 0;
+  for (int j = 0; j < ws.N; ++j) {
+    const CellMotion c = cellMotion(model_, q.col(j), q.col(j + 1), J);
+    ws.cell_dir[j] = c.moved < kStill ? 0 : (c.along >= 0.0 ? 1 : -1);
+    if (ws.cell_dir[j] != 0) sum += std::abs(c.along), ++moving;
+  }
+  ws.along_scale = moving > 0 ? sum / moving : 0.0;
+  // A cell that barely moves along the heading (below 1e-3 of the mean) counts as still: the
+  // barrier could not hold its direction, the mask of iterate() keeps it from moving.
+  for (int j = 0; j < ws.N; ++j)
+    if (ws.cell_dir[j] != 0 &&
+        std::abs(cellMotion(model_, q.col(j), q.col(j + 1), J).along) < 1e-3 * ws.along_scale)
+      ws.cell_dir[j] = 0;
+  // The inputs whose fields move frame 0's origin (u_1 of the built-in models).
+  Mat& B = ws.B;
+  model_.fields(q.col(0), B);
+  model_.framePose(0, q.col(0), J);
+  for (int i = 0; i < ws.k; ++i)
+    ws.speed_input[i] = moving > 0 && (J.topRows(2) * B.col(i)).norm() > 1e-9;
+  ws.mask_stale = true;
 }
 
 double Deformer::clearance(ConstVecRef q, const ObstaclePoints& obstacles, double cap) const {
@@ -306,8 +396,22 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
     ws.basis_component.resize(static_cast<std::size_t>(p));
     for (int i = 0; i < p; ++i) ws.basis_component[i] = basis_.component(i);
     for (int j = 0; j < N; ++j)
-      for (int i = 0; i < p; ++i) ws.basis_values(i, j) = basis_.value(i, (j + 0.5) * h, S);
+      for (int i = 0; i < p; ++i) ws.basis_raw(i, j) = basis_.value(i, (j + 0.5) * h, S);
     ws.basis_length = S;
+    ws.mask_stale = true;
+  }
+  if (ws.mask_stale) {
+    ws.basis_values = ws.basis_raw;
+    // [I] prevent_new_cusps: the speed inputs' perturbations vanish on the cells where frame 0
+    // does not move (turns on the spot, stops). There A = 0 and frame 0's origin moves only by
+    // the speed inputs, so those cells stay still to first order: a turn on the spot never
+    // creeps backward, which no smaller step could prevent (the creep is linear in the step).
+    if (settings_.prevent_new_cusps)
+      for (int j = 0; j < N; ++j)
+        if (ws.cell_dir[j] == 0)
+          for (int i = 0; i < p; ++i)
+            if (ws.speed_input[ws.basis_component[i]]) ws.basis_values(i, j) = 0.0;
+    ws.mask_stale = false;
   }
 
   // 1-3. Cell inputs and propagators, eta_1 and the E_i, with fixed-size matrices for the
@@ -343,6 +447,7 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
     rep.potential += ws.omega[j] * ws.U[j];
     rep.potential_monitor += ws.omega[j] * ws.U_monitor[j];
   }
+  if (settings_.prevent_new_cusps) addTravelBarrier(q, h);
   // mu = sum_j omega_j E(s_j)^T grad U(q_j) = E^T (omega grad), the nodes stacked: one product.
   const Eigen::Map<const Vec> weighted_grad(ws.grad.data(), ws.grad.size());
   ws.mu.noalias() = ws.E.transpose() * weighted_grad;
@@ -457,10 +562,34 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
   } else {
     step_c = step_o = norm > eta_max ? eta_max / norm : 1.0;
   }
+  // eta(0) = 0 exactly and eta(S) = 0 to round-off: the endpoints are left untouched.
+  if (settings_.prevent_new_cusps) ws.q_prev = q;
+  for (int j = 1; j < N; ++j) q.col(j) += step_c * ws.eta_c.col(j) + step_o * ws.eta_o.col(j);
+  if (settings_.prevent_new_cusps) {
+    // [I] A step that adds a cusp, or reverses the first or last moving cell (a cusp where the
+    // interval joins the rest of the path), is halved; past 12 halvings it is refused.
+    constexpr int kMaxHalvings = 12;
+    const auto addsCusp = [&]() {
+      const Travel t = travel(model_, q);
+      return t.cusps > ws.ref_cusps || (ws.ref_first != 0 && t.first != ws.ref_first) ||
+             (ws.ref_last != 0 && t.last != ws.ref_last);
+    };
+    while (addsCusp()) {
+      if (rep.cusp_halvings == kMaxHalvings) {
+        q = ws.q_prev;
+        rep.cusp_refused = true;
+        rep.updated = false;
+        return rep;
+      }
+      ++rep.cusp_halvings;
+      step_c *= 0.5;
+      step_o *= 0.5;
+      for (int j = 1; j < N; ++j)
+        q.col(j) = ws.q_prev.col(j) + step_c * ws.eta_c.col(j) + step_o * ws.eta_o.col(j);
+    }
+  }
   rep.step = step_o;
   rep.correction_step = step_c;
-  // eta(0) = 0 exactly and eta(S) = 0 to round-off: the endpoints are left untouched.
-  for (int j = 1; j < N; ++j) q.col(j) += step_c * ws.eta_c.col(j) + step_o * ws.eta_o.col(j);
 
   // Stop test: the potential's smallest signed distance is clearance(q, d1) (the same closest
   // points), so one pass gives the test and the next iteration's potential.
@@ -478,6 +607,42 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
   ws.cache_points = obstacles.version();
   ws.cache_valid = true;
   return rep;
+}
+
+void Deformer::addTravelBarrier(const Mat& q, double h) {
+  // [I] prevent_new_cusps: a barrier on frame 0's travel, F = sum_j h w(delta_j) over the cells
+  // that moved in the path prepare() saw, delta_j = dir_j a_j / a_mean (a_j: the cell's
+  // displacement along frame 0's heading at its start, a_mean: the mean |a_j| of that path).
+  // w has the shape of spec §11 (force (29)) with constants (kD0, kD1): nothing while a cell
+  // keeps a quarter of the mean motion, a force growing to 1/kD0^2 - 1/(kD0 + kD1)^2 as it
+  // stops. As the paper keeps the steering within its bounds with a potential (spec §10), this
+  // keeps the speed from falling to zero and changing sign. Without it the minimum-norm
+  // direction slows the cells next to the fixed ends (a tighter turn per metre there) until
+  // they reverse (issue 12). Its gradient joins the weighted gradient of mu (it is not part of
+  // V or V_c).
+  Workspace& ws = *ws_;
+  if (!(ws.along_scale > 0.0)) return;
+  constexpr double kGain = 10.0, kD0 = 0.05, kD1 = 0.25;
+  const double g_far = 1.0 / ((kD1 + kD0) * (kD1 + kD0));
+  FrameJacobian Ja(3, ws.n), Jb(3, ws.n);
+  for (int j = 0; j < ws.N; ++j) {
+    const int dir = ws.cell_dir[j];
+    if (dir == 0) continue;
+    const Pose2 Xa = model_.framePose(0, q.col(j), Ja);
+    const Pose2 Xb = model_.framePose(0, q.col(j + 1), Jb);
+    const Vec2 heading(std::cos(Xa.heading), std::sin(Xa.heading));
+    const Vec2 d = Xb.origin - Xa.origin;
+    const double delta = dir * d.dot(heading) / ws.along_scale;
+    if (delta >= kD1) continue;
+    const double dc = std::max(delta, 0.0);  // past zero: the largest force, as in spec §10
+    const double g = 1.0 / ((dc + kD0) * (dc + kD0)) - g_far;
+    const double dF_da = -kGain * h * g * dir / ws.along_scale;
+    // da/dq_{j+1} = heading^T dO/dq(b), da/dq_j = -heading^T dO/dq(a) + (d . normal) dpsi/dq(a)
+    const Vec2 normal(-heading.y(), heading.x());
+    ws.grad.col(j + 1).noalias() += dF_da * (Jb.topRows(2).transpose() * heading);
+    ws.grad.col(j).noalias() -= dF_da * (Ja.topRows(2).transpose() * heading);
+    ws.grad.col(j) += (dF_da * d.dot(normal)) * Ja.row(2).transpose();
+  }
 }
 
 bool passesSuccessTest(const IterationReport& report, const DeformationSettings& settings) {
@@ -718,11 +883,18 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
   for (int it = 1; it <= settings_.max_iterations; ++it) {
     IterationReport rep = iterate(path, obstacles);
     rep.iteration = it;
+    const IterationReport previous = last;  // the path as it stands when a step is refused
     last = rep;
     result.iterations = it;
     if (!rep.updated) {
       result.iterations = it - 1;
-      if (!std::isfinite(rep.sigma_min) || !std::isfinite(rep.eta_norm)) {
+      if (rep.cusp_refused) {
+        result.status = Status::Stalled;
+        if (messages_)
+          result.message =
+              "every step would add a cusp to the path (deformation.prevent_new_cusps): " +
+              unmet(previous);
+      } else if (!std::isfinite(rep.sigma_min) || !std::isfinite(rep.eta_norm)) {
         result.status = Status::NumericalFailure;
         result.message = "non-finite deformation direction";
       } else {
