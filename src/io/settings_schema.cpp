@@ -131,6 +131,16 @@ const Section<DeformationSettings>& schema<DeformationSettings>() {
                       "the path (re-parameterisation, spec §15.1) earns nothing and the path bends "
                       "instead; `keep` is the paper"},
            &S::tangential_gradient},
+          {{.key = "prevent_new_cusps",
+            .meaning = "[I] no iteration adds a cusp (a change of the robot frame's direction of "
+                       "travel) to the path it deforms: a barrier on each cell's motion along the "
+                       "heading, still cells (turns on the spot) kept still, a step that would "
+                       "still add one halved, then refused (`stalled`); false is the paper, whose "
+                       "direction leaves short reversals next to the fixed interval ends",
+            .effect = "[I] never add a cusp (a reversal of the robot's direction of travel) to "
+                      "the path; false is the paper, whose direction backs the robot up next to "
+                      "the fixed ends of an interval"},
+           &S::prevent_new_cusps},
           {{.key = "rank_tolerance",
             .range = {.lo = 0, .hi = 1, .hi_open = true, .validated = true},
             .meaning = "smallest accepted σ_min(LP)/σ_max(LP) (spec §5.5)",
