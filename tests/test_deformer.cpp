@@ -7,6 +7,7 @@
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <cstdio>
 #include <limits>
 
 #include "test_support.hpp"
@@ -168,6 +169,132 @@ TEST(Deformer, RandomScenariosKeepEndpointsAndAreReallyFree) {
   }
 }
 
+// Random paths of the three models, with reversals and (unicycle) turns on the spot, and
+// random obstacles on and near them, deformed to the end of the run. With prevent_new_cusps
+// (the default) no iteration's path has more cusps than the path given (pathMotion), none
+// when it had none, and its first and last moving cells keep their directions (no cusp where
+// an interval meets the rest of a path). The paper's direction, on the same cases, adds cusps.
+TEST(Deformer, NoIterationAddsACusp) {
+  std::mt19937 rng(test::seed());
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  const auto direction = [](const KinematicModel& model, const Path& p, bool last) {
+    FrameJacobian J(3, model.n());
+    for (int i = 0; i < p.cells(); ++i) {
+      const int j = last ? p.cells() - 1 - i : i;
+      const Pose2 a = model.framePose(0, p.sample(j), J),
+                  b = model.framePose(0, p.sample(j + 1), J);
+      const Vec2 d = b.origin - a.origin;
+      if (d.norm() >= 1e-9)
+        return d.dot(Vec2(std::cos(a.heading), std::sin(a.heading))) >= 0 ? 1 : -1;
+    }
+    return 0;
+  };
+  int paper_created = 0, paper_clean = 0, paper_successes = 0, successes = 0, runs = 0,
+      with_cusps = 0;
+  for (const RandomCase& c : randomCases()) {
+    const KinematicModel& model = *c.model;
+    for (int trial = 0; trial < 30; ++trial) {
+      // 3-5 pieces: forward and reverse turns, straight runs, turns on the spot (unicycle);
+      // the car steers through phi (steer, hold, steer back); the trailer reverses gently.
+      std::vector<InputSegment> segs;
+      const int pieces = 3 + static_cast<int>(3 * uni(rng));
+      for (int k = 0; k < pieces; ++k) {
+        const double pick = uni(rng);
+        const double u1 = pick < 0.25 ? -1.0 : 1.0;
+        if (c.name == "unicycle" && pick > 0.85) {
+          segs.push_back({Vec2(0.0, uni(rng) < 0.5 ? -1.0 : 1.0), 0.3 + 1.2 * uni(rng)});
+        } else if (c.name == "car") {
+          const double phi_rate = (uni(rng) - 0.5) * 0.6;
+          segs.push_back({Vec2(u1, phi_rate), 0.5});
+          segs.push_back({Vec2(u1, 0.0), 0.5 + uni(rng)});
+          segs.push_back({Vec2(u1, -phi_rate), 0.5});
+        } else if (c.name == "trailer") {
+          segs.push_back({Vec2(u1, (uni(rng) - 0.5) * (u1 < 0 ? 0.2 : 0.5)),
+                          u1 < 0 ? 0.5 + uni(rng) : 1.0 + 2.0 * uni(rng)});
+        } else {
+          segs.push_back({Vec2(u1, (uni(rng) - 0.5) * 1.2), 1.0 + 2.0 * uni(rng)});
+        }
+      }
+      const Path initial = integrateInputs(model, Vec::Zero(model.n()), segs, 0.04);
+      // 1-3 obstacles, boxes or laser-like lines, around random points of the path, drawn
+      // again while one of the path's ends is not clear of them (it could not move).
+      std::vector<Vec2> pts;
+      const Deformer probe(model, c.bodies, DeformationSettings{});
+      for (int draw = 0; draw < 50; ++draw) {
+        pts.clear();
+        const int count = 1 + static_cast<int>(3 * uni(rng));
+        for (int o = 0; o < count; ++o) {
+          const Vec at = initial.at(initial.length() * (0.2 + 0.6 * uni(rng)));
+          const double off = (uni(rng) - 0.5) * 0.8, size = 0.1 + 0.3 * uni(rng);
+          const Vec2 centre = at.head<2>() + off * Vec2(-std::sin(at[2]), std::cos(at[2]));
+          if (uni(rng) < 0.6) {
+            for (const Vec2& p :
+                 sampleBoundary(test::box(centre.x() - size / 2, centre.y() - size / 2,
+                                          centre.x() + size / 2, centre.y() + size / 2),
+                                0.05))
+              pts.push_back(p);
+          } else {
+            const double a = M_PI * uni(rng);
+            for (int i = 0; i <= 8; ++i)
+              pts.push_back(centre + (size * (i / 8.0 - 0.5)) * Vec2(std::cos(a), std::sin(a)));
+          }
+        }
+        const ObstaclePoints drawn(pts);
+        if (probe.clearance(initial.front(), drawn) > 0.1 &&
+            probe.clearance(initial.back(), drawn) > 0.1)
+          break;
+      }
+      const ObstaclePoints obstacles(pts);
+      DeformationSettings settings;
+      settings.max_iterations = 200;
+      settings.fourier_order = 2 + static_cast<int>(4 * uni(rng));
+      const int cusps0 = pathMotion(model, initial).cusps;
+      const int first0 = direction(model, initial, false), last0 = direction(model, initial, true);
+      with_cusps += cusps0 > 0;
+      const std::string what =
+          c.name + " trial " + std::to_string(trial) + " seed " + std::to_string(test::seed());
+      {
+        Deformer deformer(model, c.bodies, settings);
+        Path path = initial;
+        const auto r =
+            deformer.deform(path, obstacles, [&](const IterationReport& rep, const Path& p) {
+              const int cusps = pathMotion(model, p).cusps;
+              EXPECT_LE(cusps, cusps0) << what << " it " << rep.iteration;
+              EXPECT_EQ(direction(model, p, false), first0) << what << " it " << rep.iteration;
+              EXPECT_EQ(direction(model, p, true), last0) << what << " it " << rep.iteration;
+              EXPECT_LT((p.front() - initial.front()).norm(), 1e-9);
+              EXPECT_LT((p.back() - initial.back()).norm(), 1e-9);
+            });
+        EXPECT_LE(pathMotion(model, path).cusps, cusps0) << what;
+        if (cusps0 == 0) EXPECT_EQ(pathMotion(model, path).cusps, 0) << what;
+        ++runs;
+        successes += r.status == Status::CollisionFree;
+      }
+      {
+        settings.prevent_new_cusps = false;
+        Deformer paper(model, c.bodies, settings);
+        Path path = initial;
+        const auto r = paper.deform(path, obstacles);
+        const bool created = pathMotion(model, path).cusps > cusps0;
+        paper_created += created;
+        paper_clean += r.status == Status::CollisionFree && !created;
+        paper_successes += r.status == Status::CollisionFree;
+      }
+    }
+  }
+  // The cases exercise the issue: the paper's direction adds cusps to some of them.
+  EXPECT_GT(paper_created, 0);
+  EXPECT_GT(with_cusps, 0);
+  // What the paper solves without a new cusp is solved too, a case or two aside (a success of
+  // the paper that needs a reversal may not be reachable without one).
+  EXPECT_GE(successes, paper_clean - runs / 30)
+      << successes << " vs the paper's " << paper_clean << " of " << runs;
+  std::printf(
+      "no new cusps: %d/%d collision-free; the paper: %d (%d without a new cusp), %d "
+      "paths with new cusps; %d paths given with cusps\n",
+      successes, runs, paper_successes, paper_clean, paper_created, with_cusps);
+}
+
 TEST(Deformer, TypedStatuses) {
   const Unicycle model;
   const std::vector<Body> bodies = {Body(0, test::box(-0.4, -0.3, 0.4, 0.3))};
@@ -179,13 +306,28 @@ TEST(Deformer, TypedStatuses) {
     EXPECT_EQ(r.status, Status::EndpointInCollision);
     EXPECT_EQ(to_string(r.status), "endpoint_in_collision");
   }
-  {  // turning on the spot (u_1 = 0): the rotating heading still lets v_1 move x and y
-    Deformer d(model, bodies, settings);
+  {  // turning on the spot (u_1 = 0): the rotating heading still lets v_1 move x and y, the
+     // paper's way: the path it finds drives back and forth
+    DeformationSettings paper = settings;
+    paper.prevent_new_cusps = false;
+    Deformer d(model, bodies, paper);
     Path path = integrateInputs(model, Vec::Zero(3), {{Vec2(0.0, 1.0), 3.0}}, 0.04);
     const ObstaclePoints corner({Vec2(0.0, 0.45)});
     ASSERT_GT(d.collidingSamples(path, corner), 0);
     const auto r = d.deform(path, corner);
     EXPECT_EQ(r.status, Status::CollisionFree) << r.message;
+    EXPECT_GT(pathMotion(model, path).cusps, 0);
+  }
+  {  // the same with prevent_new_cusps: a path on which the robot never moves has no direction
+     // to keep, every first step gives it both: refused, typed, the path unchanged
+    Deformer d(model, bodies, settings);
+    Path path = integrateInputs(model, Vec::Zero(3), {{Vec2(0.0, 1.0), 3.0}}, 0.04);
+    const Path before = path;
+    const auto r = d.deform(path, ObstaclePoints({Vec2(0.0, 0.45)}));
+    EXPECT_EQ(r.status, Status::Stalled) << r.message;
+    EXPECT_NE(r.message.find("prevent_new_cusps"), std::string::npos) << r.message;
+    EXPECT_EQ(r.iterations, 0);
+    EXPECT_EQ((path.samples() - before.samples()).norm(), 0.0);
   }
   {  // a basis that cannot hold the endpoints within the tolerance: refused, typed (spec §5.5)
     DeformationSettings strict = settings;
