@@ -78,7 +78,8 @@ if(PATHDEFORM_BUILD_CLI)
 
   # --- planning: initial paths with OMPL (Reeds-Shepp / Dubins) ----------------------------
   find_package(ompl REQUIRED)
-  add_library(pathdeform_planning src/planning/planner.cpp src/planning/dubins.cpp)
+  add_library(pathdeform_planning src/planning/planner.cpp src/planning/dubins.cpp
+                                src/planning/steering.cpp src/planning/shortcut.cpp)
   add_library(pathdeform::planning ALIAS pathdeform_planning)
   target_include_directories(pathdeform_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
   target_link_libraries(pathdeform_planning PUBLIC pathdeform PRIVATE ${OMPL_LIBRARIES})

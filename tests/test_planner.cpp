@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/spaces/DubinsStateSpace.h>
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
 
 #include <array>
 #include <chrono>
@@ -16,8 +17,11 @@
 #include <vector>
 
 #include "../src/planning/dubins.hpp"
+#include "../src/planning/shortcut.hpp"
+#include "../src/planning/steering.hpp"
 #include "pathdeform/maps/occupancy_map.hpp"
 #include "pathdeform/planning/planner.hpp"
+#include "pathdeform/potential.hpp"
 
 namespace pathdeform::planning {
 namespace {
@@ -427,8 +431,10 @@ TEST(Planner, RejectsBadInput) {
     return s;
   };
   expectRejected(with([](auto& s) { s.time_limit = 0; }), start, goal, w, "planner.time_limit");
-  expectRejected(with([](auto& s) { s.turning_radius = 0; }), start, goal, w,
+  expectRejected(with([](auto& s) { s.turning_radius = -1; }), start, goal, w,
                  "planner.turning_radius");
+  expectRejected(with([](auto& s) { s.reverse_penalty = 0.5; }), start, goal, w,
+                 "planner.reverse_penalty");
   expectRejected(with([](auto& s) { s.step = 0; }), start, goal, w, "planner.step");
   expectRejected(with([](auto& s) { s.clearance = -0.1; }), start, goal, w, "planner.clearance");
   expectRejected(with([](auto& s) { s.step = std::numeric_limits<double>::quiet_NaN(); }), start,
@@ -813,6 +819,483 @@ TEST(Planner, InsideAKnownPolygonIsACollision) {
   ASSERT_EQ(p.status, PlanStatus::Planned) << p.message;
   EXPECT_FALSE(crossesAWall(robot, {block}, p.path, 64));
   EXPECT_GE(p.min_clearance, settings.clearance);
+}
+
+}  // namespace
+}  // namespace pathdeform::planning
+
+// --- Issue 12: planning prefers forward motion ----------------------------------------------
+
+namespace pathdeform::planning {
+namespace {
+
+/// The end of `curve` from `p`, integrated independently of the planner's own closed forms:
+/// an arc turns about the centre of its circle, a straight adds its vector, a turn on the spot
+/// adds its angle.
+SE2Pose integrateCurve(SE2Pose p, const Curve& curve) {
+  for (const Piece& piece : curve) {
+    if (piece.kappa == 0.0) {
+      p.x += piece.length * std::cos(p.theta);
+      p.y += piece.length * std::sin(p.theta);
+    } else {
+      const double r = 1.0 / piece.kappa;  // signed: left > 0
+      const double cx = p.x - r * std::sin(p.theta), cy = p.y + r * std::cos(p.theta);
+      p.theta += piece.length * piece.kappa;
+      p.x = cx + r * std::sin(p.theta);
+      p.y = cy - r * std::cos(p.theta);
+    }
+    p.theta += piece.turn;
+  }
+  return p;
+}
+
+double poseError(const SE2Pose& a, const SE2Pose& b) {
+  return std::max(std::hypot(a.x - b.x, a.y - b.y),
+                  std::abs(std::remainder(a.theta - b.theta, 2 * kPi)));
+}
+
+double curveLength(const Curve& c) {
+  double l = 0.0;
+  for (const Piece& p : c) l += std::abs(p.length);
+  return l;
+}
+
+// Every Reeds-Shepp word the planner's shortcut may use ends at the target, and the shortest
+// of them is OMPL's Reeds-Shepp distance: none of the 48 is missing where it is the shortest.
+TEST(Steering, ReedsSheppWordsEndAtTheTargetAndIncludeTheShortest) {
+  std::mt19937_64 rng(20241212);
+  std::uniform_real_distribution<double> angle(-kPi, kPi), coord(-5.0, 5.0);
+  int words = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const double r = std::array<double, 3>{0.5, 0.8, 2.0}[i % 3];
+    const SE2Pose a{coord(rng), coord(rng), angle(rng)}, b{coord(rng), coord(rng), angle(rng)};
+    const std::vector<Curve> curves = reedsSheppCurves(a, b, r);
+    ASSERT_FALSE(curves.empty()) << "pair " << i;
+    double shortest = std::numeric_limits<double>::infinity();
+    for (const Curve& c : curves) {
+      EXPECT_LT(poseError(integrateCurve(a, c), b), 1e-8) << "pair " << i;
+      for (const Piece& p : c)
+        EXPECT_TRUE(p.turn == 0.0 &&
+                    (p.kappa == 0.0 || std::abs(std::abs(p.kappa) * r - 1.0) < 1e-12));
+      shortest = std::min(shortest, curveLength(c));
+    }
+    words += static_cast<int>(curves.size());
+    auto space = std::make_shared<ompl::base::ReedsSheppStateSpace>(r);
+    ompl::base::ScopedState<ompl::base::SE2StateSpace> s1(space), s2(space);
+    s1->setXY(a.x, a.y);
+    s1->setYaw(a.theta);
+    s2->setXY(b.x, b.y);
+    s2->setYaw(b.theta);
+    EXPECT_NEAR(shortest, space->distance(s1.get(), s2.get()), 1e-9 * (1 + shortest))
+        << "pair " << i;
+  }
+  std::cout << "  " << words / 3000.0 << " Reeds-Shepp words per pair on average\n";
+}
+
+TEST(Steering, TurnDriveTurnAndBackwardDubinsEndAtTheTarget) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> angle(-kPi, kPi), coord(-5.0, 5.0);
+  for (int i = 0; i < 2000; ++i) {
+    const SE2Pose a{coord(rng), coord(rng), angle(rng)}, b{coord(rng), coord(rng), angle(rng)};
+    for (const bool backward : {false, true}) {
+      const Curve c = turnDriveTurn(a, b, backward);
+      EXPECT_LT(poseError(integrateCurve(a, c), b), 1e-12) << "pair " << i;
+      for (const Piece& p : c) {
+        EXPECT_TRUE(p.length == 0.0 ? std::abs(p.turn) <= kPi : p.turn == 0.0 && p.kappa == 0.0);
+        EXPECT_TRUE(backward ? p.length <= 0.0 : p.length >= 0.0);
+      }
+    }
+    // The least-turning curve is the same motion both ways: a symmetric distance.
+    EXPECT_NEAR(sweep(leastTurningTurnDriveTurn(a, b), 0.3),
+                sweep(leastTurningTurnDriveTurn(b, a), 0.3), 1e-12);
+    const Curve back = dubinsBackward(a, b, 0.8);
+    EXPECT_LT(poseError(integrateCurve(a, back), b), 1e-8) << "pair " << i;
+    for (const Piece& p : back) EXPECT_LE(p.length, 0.0);
+  }
+  // The same position: a pure turn on the spot.
+  const Curve spin = turnDriveTurn({1, 2, 0.5}, {1, 2, -2.0}, false);
+  ASSERT_EQ(spin.size(), 1u);
+  EXPECT_EQ(spin[0].length, 0.0);
+  EXPECT_NEAR(spin[0].turn, -2.5, 1e-15);
+}
+
+/// A square room [0, 10]^2 with three boxes, for a disc robot of radius 0.3 m: the test's own
+/// geometry (distance from a point to a box).
+bool discRoomFree(double x, double y) {
+  constexpr double kRadius = 0.3;
+  if (x < kRadius || y < kRadius || x > 10 - kRadius || y > 10 - kRadius) return false;
+  const std::array<std::array<double, 4>, 3> boxes = {
+      {{3.0, 0.0, 4.0, 6.0}, {6.0, 4.0, 7.0, 10.0}, {1.0, 7.5, 4.5, 8.0}}};
+  for (const auto& b : boxes) {
+    const double dx = std::max({b[0] - x, 0.0, x - b[2]}), dy = std::max({b[1] - y, 0.0, y - b[3]});
+    if (std::hypot(dx, dy) < kRadius) return false;
+  }
+  return true;
+}
+
+/// Poses every `ds` metres (and `dtheta` rad of turn on the spot) along a curve, integrated by
+/// the test's own arc formulas in small steps.
+std::vector<SE2Pose> denseSamples(SE2Pose p, const Curve& curve, double ds) {
+  std::vector<SE2Pose> out{p};
+  for (const Piece& piece : curve) {
+    const int n = std::max(
+        1, static_cast<int>(std::ceil((std::abs(piece.length) + std::abs(piece.turn)) / ds)));
+    const Piece step{piece.length / n, piece.kappa, piece.turn / n};
+    for (int i = 0; i < n; ++i) out.push_back(p = integrateCurve(p, {step}));
+  }
+  return out;
+}
+
+// The shortcut pass on random routes of random Reeds-Shepp words (often long and reversing):
+// the cost never increases, the end stays where it was, every pose of the result stays free
+// (checked 5 mm apart with the test's own integration), and the same seed gives the same route.
+TEST(Shortcut, NeverIncreasesTheCostAndStaysCollisionFree) {
+  const PoseTest free = [](const SE2Pose& p) { return discRoomFree(p.x, p.y); };
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> coord(0.3, 9.7), angle(-kPi, kPi);
+  auto freePose = [&] {
+    for (;;) {
+      const SE2Pose p{coord(rng), coord(rng), angle(rng)};
+      if (free(p)) return p;
+    }
+  };
+  double before_total = 0.0, after_total = 0.0;
+  int cusps_before = 0, cusps_after = 0;
+  auto cusps = [](const Curve& c) {
+    int n = 0, dir = 0;
+    for (const Piece& p : c) {
+      if (p.length == 0.0) continue;
+      const int d = p.length > 0 ? 1 : -1;
+      if (dir != 0 && d != dir) ++n;
+      dir = d;
+    }
+    return n;
+  };
+  for (int route_index = 0; route_index < 60; ++route_index) {
+    ShortcutOptions options;
+    options.radius = route_index % 3 == 2 ? 0.0 : 0.8;
+    options.reverse_penalty = route_index % 2 ? 2.0 : 1.0;
+    options.reach = 0.3;
+    options.resolution = 0.01;
+    options.seed = static_cast<std::uint64_t>(route_index);
+    // 3 to 7 free poses joined by valid curves picked at random among the candidates.
+    Route route{freePose(), {}};
+    SE2Pose at = route.start;
+    const int legs = 3 + route_index % 5;
+    for (int leg = 0; leg < legs; ++leg) {
+      for (int tries = 0; tries < 200; ++tries) {
+        const SE2Pose next = freePose();
+        if (std::hypot(next.x - at.x, next.y - at.y) > 4.0) continue;
+        std::vector<Curve> cands = candidateCurves(at, next, options);
+        const Curve& c = cands[rng() % cands.size()];
+        if (!curveValid(at, c, options.reach, options.resolution, free,
+                        std::chrono::steady_clock::time_point::max()))
+          continue;
+        route.pieces.insert(route.pieces.end(), c.begin(), c.end());
+        at = next;
+        break;
+      }
+    }
+    const ShortcutResult a = shortcut(route, options, free);
+    const double before = cost(route.pieces, options.reverse_penalty);
+    const double after = cost(a.route.pieces, options.reverse_penalty);
+    EXPECT_LE(after, before + 1e-9) << "route " << route_index;
+    EXPECT_FALSE(a.timed_out);
+    EXPECT_LT(poseError(integrateCurve(route.start, a.route.pieces),
+                        integrateCurve(route.start, route.pieces)),
+              1e-6)
+        << "route " << route_index;
+    for (const SE2Pose& p : denseSamples(a.route.start, a.route.pieces, 0.005))
+      ASSERT_TRUE(free(p)) << "route " << route_index << " at (" << p.x << ", " << p.y << ")";
+    const ShortcutResult b = shortcut(route, options, free);
+    ASSERT_EQ(a.route.pieces.size(), b.route.pieces.size());
+    for (std::size_t i = 0; i < a.route.pieces.size(); ++i) {
+      EXPECT_EQ(a.route.pieces[i].length, b.route.pieces[i].length);
+      EXPECT_EQ(a.route.pieces[i].kappa, b.route.pieces[i].kappa);
+      EXPECT_EQ(a.route.pieces[i].turn, b.route.pieces[i].turn);
+    }
+    before_total += before;
+    after_total += after;
+    cusps_before += cusps(route.pieces);
+    cusps_after += cusps(a.route.pieces);
+  }
+  std::cout << "  60 routes: cost " << before_total << " -> " << after_total << " m, cusps "
+            << cusps_before << " -> " << cusps_after << "\n";
+  EXPECT_LT(after_total, 0.8 * before_total);
+  EXPECT_LT(cusps_after, cusps_before);
+}
+
+/// A shared real map as the app plans on it: boundary points of the blocking cells, free
+/// cells, the map's bounds and the points' extent (half a cell's diagonal).
+struct MapWorld {
+  maps::OccupancyMap map;
+  ObstaclePoints points;
+  PlanningWorld world;
+  std::vector<int> reachable;  ///< cells of the largest connected region 0.3 m from any wall
+
+  explicit MapWorld(const std::string& file)
+      : map(maps::loadMap(std::string(PATHDEFORM_SHARED_DIR) + "/data/maps/" + file)),
+        points(map.boundaryPoints(true)) {
+    world.obstacles = &points;
+    world.is_free = [this](const Vec2& p) { return map.isFree(p); };
+    world.bounds = map.bounds();
+    world.point_extent = map.resolution() * std::sqrt(0.5);
+    // Cells farther than 0.3 m (a square of cells) from every non-free cell, and the largest
+    // 4-connected region of them: start and goal drawn there can usually be joined.
+    const int W = map.width(), H = map.height();
+    const int r = static_cast<int>(std::ceil(0.3 / map.resolution()));
+    std::vector<char> open(static_cast<std::size_t>(W) * H, 0);
+    std::vector<int> blocked_before(static_cast<std::size_t>(W + 1) * (H + 1),
+                                    0);  // 2-D prefix sums
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        blocked_before[(y + 1) * (W + 1) + x + 1] =
+            (map.at(x, y) != maps::Cell::Free) + blocked_before[y * (W + 1) + x + 1] +
+            blocked_before[(y + 1) * (W + 1) + x] - blocked_before[y * (W + 1) + x];
+    for (int y = r; y < H - r; ++y)
+      for (int x = r; x < W - r; ++x) {
+        const int x0 = x - r, y0 = y - r, x1 = x + r + 1, y1 = y + r + 1;
+        open[y * W + x] = blocked_before[y1 * (W + 1) + x1] - blocked_before[y0 * (W + 1) + x1] -
+                              blocked_before[y1 * (W + 1) + x0] +
+                              blocked_before[y0 * (W + 1) + x0] ==
+                          0;
+      }
+    std::vector<int> label(open.size(), -1);
+    for (std::size_t seed = 0; seed < open.size(); ++seed) {
+      if (!open[seed] || label[seed] >= 0) continue;
+      std::vector<int> region{static_cast<int>(seed)};
+      label[seed] = static_cast<int>(seed);
+      for (std::size_t k = 0; k < region.size(); ++k) {
+        const int c = region[k], cx = c % W, cy = c / W;
+        for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+          const int nx = cx + dx, ny = cy + dy;
+          if (nx < 0 || ny < 0 || nx >= W || ny >= H) continue;
+          const int nb = ny * W + nx;
+          if (open[nb] && label[nb] < 0) {
+            label[nb] = static_cast<int>(seed);
+            region.push_back(nb);
+          }
+        }
+      }
+      if (region.size() > reachable.size()) reachable = std::move(region);
+    }
+  }
+  MapWorld(const MapWorld&) = delete;
+  MapWorld& operator=(const MapWorld&) = delete;
+
+  /// A pose of the reachable region with a random heading, at most `max_distance` from
+  /// `near` when given, whose footprint keeps the clearance.
+  Vec randomPose(std::mt19937_64& rng, const Robot& robot, const Vec* near,
+                 double max_distance) const {
+    const ObstaclePotential potential(*robot.model, robot.bodies, PotentialShape{},
+                                      InsideMode::Penetration);
+    std::uniform_real_distribution<double> angle(-kPi, kPi);
+    for (;;) {
+      const int c = reachable[rng() % reachable.size()];
+      const Vec2 p = map.cellCentre(c % map.width(), c / map.width());
+      Vec q = Vec::Zero(robot.model->n());
+      q[0] = p.x();
+      q[1] = p.y();
+      q[2] = angle(rng);
+      if (near && (q.head<2>() - near->head<2>()).norm() > max_distance) continue;
+      const double need = std::max(0.05, world.point_extent) + 0.02;
+      if (potential.clearance(points, q, need) >= need) return q;
+    }
+  }
+};
+
+Robot jackal() {
+  return {
+      Kind::Unicycle, std::make_unique<Unicycle>(), {Body(0, box(-0.254, -0.215, 0.254, 0.215))}};
+}
+
+/// The motion stats reported with a plan are pathMotion of its path, field by field.
+void expectMotionOfThePath(const Robot& robot, const PlanResult& r) {
+  const PathMotion m = pathMotion(*robot.model, r.path);
+  EXPECT_EQ(r.motion.length, m.length);
+  EXPECT_EQ(r.motion.reversed_length, m.reversed_length);
+  EXPECT_EQ(r.motion.cusps, m.cusps);
+  EXPECT_EQ(r.motion.turns_in_place, m.turns_in_place);
+  EXPECT_EQ(r.motion.max_curvature, m.max_curvature);
+}
+
+/// Admissible to round-off and at the goal (the cheap parts of expectValidPlan).
+void expectAdmissibleToTheGoal(const Robot& robot, const Vec& start, const Vec& goal,
+                               const PlannerSettings& settings, const PlanResult& r) {
+  Mat u;
+  recoverInputs(*robot.model, r.path, u);
+  EXPECT_LT(u.bottomRows(robot.model->n() - robot.model->k()).cwiseAbs().maxCoeff(), 1e-9);
+  // The segments integrate to the path on its own grid (the end correction may leave it a
+  // cell finer than settings.step would give).
+  EXPECT_LE(r.path.step(), settings.step * (1 + 1e-12));
+  const Path again = integrateInputs(*robot.model, start, r.segments, r.path.step());
+  ASSERT_EQ(again.sampleCount(), r.path.sampleCount());
+  EXPECT_LT((again.samples() - r.path.samples()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((r.path.back().head<2>() - goal.head<2>()).norm(), 1e-6);
+  EXPECT_LT(std::abs(std::remainder(r.path.back()[2] - goal[2], 2 * kPi)), 1e-9);
+  EXPECT_GE(r.min_clearance, settings.clearance);
+}
+
+// Random start and goal poses with random headings on the MIT Stata basement (unicycle) and
+// the Nav2 depot (car): with reverse_penalty 2 the planner drives far less in reverse than with
+// 1 (the shortest paths), and what it reports is pathMotion of what it returns.
+TEST(Planner, ReversePenaltyReducesReversingOnRealMaps) {
+  struct Case {
+    const char* map;
+    Robot robot;
+    double radius;
+    int pairs;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"f1tenth_stata_basement/stata_basement.yaml", jackal(), 0.8, 8});
+  cases.push_back({"nav2_depot/depot.yaml", car(), defaultTurningRadius(Car(0.3302, 0.4189)), 8});
+  for (const Case& c : cases) {
+    const MapWorld m(c.map);
+    std::mt19937_64 rng(1234);
+    double reversed[2] = {0, 0}, length[2] = {0, 0};
+    int planned = 0;
+    for (int i = 0; i < c.pairs; ++i) {
+      const Vec start = m.randomPose(rng, c.robot, nullptr, 0);
+      const Vec goal = m.randomPose(rng, c.robot, &start, 15.0);
+      PlanResult r[2];
+      for (int k = 0; k < 2; ++k) {
+        PlannerSettings settings;
+        settings.time_limit = 20.0;
+        settings.turning_radius = c.radius;
+        settings.reverse_penalty = k == 0 ? 1.0 : 2.0;
+        settings.seed = static_cast<unsigned>(i + 1);
+        r[k] = plan(*c.robot.model, c.robot.bodies, m.world, start, goal, settings);
+        if (r[k].status != PlanStatus::Planned) continue;
+        expectMotionOfThePath(c.robot, r[k]);
+        expectAdmissibleToTheGoal(c.robot, start, goal, settings, r[k]);
+        // The returned path is the cheapest in the planner's own cost.
+        EXPECT_NE(r[k].message.find("the cheapest of"), std::string::npos) << r[k].message;
+      }
+      if (r[0].status != PlanStatus::Planned || r[1].status != PlanStatus::Planned) continue;
+      ++planned;
+      for (int k = 0; k < 2; ++k) {
+        reversed[k] += r[k].motion.reversed_length;
+        length[k] += r[k].motion.length;
+      }
+    }
+    std::cout << "  " << c.map << ", " << c.robot.model->name() << ": " << planned << " of "
+              << c.pairs << " pairs; reversed " << reversed[0] << " of " << length[0]
+              << " m with penalty 1, " << reversed[1] << " of " << length[1] << " m with 2\n";
+    EXPECT_GE(planned, c.pairs - 2);
+    EXPECT_LT(reversed[1], 0.3 * reversed[0]) << c.map;
+    EXPECT_LT(length[1], 1.3 * length[0]) << c.map;
+  }
+}
+
+// A unicycle with turning radius 0 turns on the spot: turn, drive, turn, never backwards when
+// forwards is possible, every segment a pure turn (0, +-w) or a straight (+-v, 0) over whole
+// cells (v, w <= 1), exactly admissible and checked independently (expectValidPlan).
+TEST(Planner, UnicycleWithRadiusZeroTurnsOnTheSpot) {
+  const auto world = walledWorld(8, 6, {box(3.8, 0.2, 4.2, 3.5)});
+  const Robot robot = unicycle();
+  auto settings = fastSettings();
+  settings.turning_radius = 0.0;
+  for (const auto& [start, goal] :
+       {std::pair{config({1.5, 1.5, 0.0}), config({6.5, 1.5, kPi})},
+        std::pair{config({1.5, 1.5, kPi}), config({6.5, 1.5, 0.0})},
+        std::pair{config({1.5, 4.5, -kPi / 2}), config({1.5, 1.5, 0.3})}}) {
+    const PlanResult r = plan(*robot.model, robot.bodies, world->world, start, goal, settings);
+    expectValidPlan(robot, world->points.points(), start, goal, settings, r);
+    if (HasFatalFailure()) return;
+    expectMotionOfThePath(robot, r);
+    EXPECT_GE(r.motion.turns_in_place, 1);
+    EXPECT_EQ(r.motion.cusps, 0) << r.message;
+    EXPECT_EQ(r.motion.reversed_length, 0.0) << r.message;
+    for (const auto& seg : r.segments) {
+      EXPECT_TRUE((seg.inputs[0] == 0.0 && seg.inputs[1] != 0.0) ||
+                  (seg.inputs[0] != 0.0 && seg.inputs[1] == 0.0))
+          << seg.inputs.transpose();
+      EXPECT_LE(seg.inputs.cwiseAbs().maxCoeff(), 1.0 + 1e-9);
+      const double cells = seg.length / r.path.step();
+      EXPECT_NEAR(cells, std::round(cells), 1e-9);
+    }
+  }
+  // Forward only (Dubins' counterpart): never backwards at all.
+  settings.reverse = false;
+  const Vec start = config({1.5, 1.5, kPi}), goal = config({6.5, 4.5, 0.0});
+  const PlanResult r = plan(*robot.model, robot.bodies, world->world, start, goal, settings);
+  expectValidPlan(robot, world->points.points(), start, goal, settings, r);
+  for (const auto& seg : r.segments) EXPECT_GE(seg.inputs[0], 0.0);
+}
+
+// On a real map with random poses and headings: radius-0 paths drive forwards, with no cusp.
+TEST(Planner, UnicycleWithRadiusZeroOnARealMap) {
+  const MapWorld m("nav2_depot/depot.yaml");
+  const Robot robot = jackal();
+  std::mt19937_64 rng(4321);
+  double length = 0.0, reversed = 0.0;
+  int cusps = 0, turns = 0, planned = 0;
+  for (int i = 0; i < 8; ++i) {
+    const Vec start = m.randomPose(rng, robot, nullptr, 0);
+    const Vec goal = m.randomPose(rng, robot, &start, 15.0);
+    PlannerSettings settings;
+    settings.time_limit = 20.0;
+    settings.turning_radius = 0.0;
+    settings.seed = static_cast<unsigned>(i + 1);
+    const PlanResult r = plan(*robot.model, robot.bodies, m.world, start, goal, settings);
+    if (r.status != PlanStatus::Planned) continue;
+    ++planned;
+    expectMotionOfThePath(robot, r);
+    expectAdmissibleToTheGoal(robot, start, goal, settings, r);
+    length += r.motion.length;
+    reversed += r.motion.reversed_length;
+    cusps += r.motion.cusps;
+    turns += r.motion.turns_in_place;
+  }
+  std::cout << "  " << planned << " plans: " << length << " m, " << reversed << " m reversed, "
+            << cusps << " cusps, " << turns << " turns on the spot\n";
+  EXPECT_EQ(planned, 8);
+  EXPECT_LT(reversed, 0.01 * length);
+  EXPECT_LE(cusps, 1);
+  EXPECT_GE(turns, planned);
+}
+
+TEST(Planner, RadiusZeroIsForTheUnicycleOnly) {
+  const auto world = wallWithGap(12, 7, 6.0, 2.5, 4.5);
+  auto settings = fastSettings();
+  settings.turning_radius = 0.0;
+  for (int k = 0; k < 2; ++k) {
+    const Robot robot = k == 0 ? car() : trailer();
+    const PlanResult r = plan(*robot.model, robot.bodies, world->world, config({3, 2, 0, 0}),
+                              config({10, 5, 0, 0}), settings);
+    EXPECT_EQ(r.status, PlanStatus::InvalidInput);
+    EXPECT_NE(
+        r.message.find("planner.turning_radius: 0 (turning on the spot) is for the unicycle only"),
+        std::string::npos)
+        << r.message;
+  }
+}
+
+// The same seed and settings give the same path on a real map, for every kind of curve (the
+// attempts, their shortcut passes and the choice between them are deterministic).
+TEST(Planner, SameSeedSamePathOnARealMap) {
+  const MapWorld m("nav2_depot/depot.yaml");
+  std::mt19937_64 rng(77);
+  for (int k = 0; k < 3; ++k) {
+    const Robot robot = k == 2 ? car() : jackal();
+    const Vec start = m.randomPose(rng, robot, nullptr, 0);
+    const Vec goal = m.randomPose(rng, robot, &start, 15.0);
+    PlannerSettings settings;
+    settings.time_limit = 20.0;
+    settings.turning_radius = k == 0 ? 0.0 : k == 1 ? 0.8 : defaultTurningRadius(*robot.model);
+    settings.seed = 3;
+    const PlanResult a = plan(*robot.model, robot.bodies, m.world, start, goal, settings);
+    const PlanResult b = plan(*robot.model, robot.bodies, m.world, start, goal, settings);
+    ASSERT_EQ(a.status, PlanStatus::Planned) << a.message;
+    ASSERT_EQ(b.status, PlanStatus::Planned) << b.message;
+    ASSERT_EQ(a.path.sampleCount(), b.path.sampleCount());
+    EXPECT_TRUE(a.path.samples() == b.path.samples()) << "case " << k;
+    ASSERT_EQ(a.segments.size(), b.segments.size());
+    for (std::size_t i = 0; i < a.segments.size(); ++i) {
+      EXPECT_EQ(a.segments[i].length, b.segments[i].length);
+      EXPECT_TRUE(a.segments[i].inputs == b.segments[i].inputs);
+    }
+  }
 }
 
 }  // namespace

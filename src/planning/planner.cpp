@@ -3,7 +3,6 @@
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/StateSampler.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
-#include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -14,12 +13,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "dubins.hpp"
+#include "shortcut.hpp"
+#include "steering.hpp"
 
 namespace pathdeform::planning {
 
@@ -55,6 +58,15 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kMinFinalResolution = 1e-3;
 /// The motion checks and the final check look at the clock every this many configurations.
 constexpr int kClockInterval = 64;
+/// Attempts whose solutions are compared (each attempt's first solution, shortened; the
+/// cheapest that passes every check is returned); when none of them passes, the attempts go
+/// on until one does, as for the trailer, whose footprint the search does not see.
+constexpr int kAttempts = 3;
+/// Turn-drive-turn distance: metres per radian of turn on the spot, at least this [m].
+constexpr double kMinTurnWeight = 0.1;
+/// The car steers to at most max_steering (1 - this): the integrated phi then never
+/// exceeds the bound by rounding (Newton's end correction absorbs the curvature change).
+constexpr double kSteeringMargin = 1e-9;
 /// Steering rate of the car's standstill steering segments [rad per unit s].
 constexpr double kSteeringRate = 1.0;
 /// Tolerances on the end reached by integrateInputs against the goal.
@@ -283,7 +295,7 @@ class Validity {
 // Seeded OMPL components. OMPL seeds every RNG from one process-wide generator whose seed
 // can be set once, before the first RNG exists (ompl::RNG::setSeed), so a second plan() in
 // the same process would draw other numbers. Instead every random stream the planner uses
-// (the state sampler, RRTConnect's own RNG, the path simplifier) gets a local seed derived
+// (the state sampler, RRTConnect's own RNG, the shortcut pass) gets a local seed derived
 // from settings.seed: same seed, same path, whatever else the process did with OMPL.
 
 /// Uniform (x, y, theta) sampler for the SE(2) spaces, on its own seeded RNG.
@@ -329,75 +341,56 @@ class Seeded : public Planner {
   }
 };
 
-class SeededPathSimplifier : public og::PathSimplifier {
- public:
-  SeededPathSimplifier(const ob::SpaceInformationPtr& si, const ob::GoalPtr& goal,
-                       std::uint_fast32_t seed)
-      : og::PathSimplifier(si, goal) {
-    rng_.setLocalSeed(seed);
-  }
-};
-
 // ---------------------------------------------------------------------------------------
 // Motion checks with a distance bound, a clock and constant memory.
 
-/// Checks the Reeds-Shepp or Dubins curve between two states at configurations at most
-/// `resolution` apart in the displacement of any body point of frame 0: along a curve of
-/// length L with turning radius rho, a point at distance r from the reference point moves at
-/// most L (1 + r / rho). OMPL's DiscreteMotionValidator takes a resolution as a fraction of
-/// the space's extent, which is no distance bound on a large map, and keeps a queue of every
-/// pending interval (memory grows with the number of checks); this one computes the count
-/// from the geometry, visits the configurations in bisection order (coarse first, so a
-/// collision shows early) without a queue, and gives up (invalid) past the deadline.
+/// The curve a state space follows between two states, as pieces.
+using Steer = std::function<Curve(const ob::State*, const ob::State*)>;
+
+SE2Pose poseOf(const ob::State* state) {
+  const auto* s = state->as<ob::SE2StateSpace::StateType>();
+  return {s->getX(), s->getY(), s->getYaw()};
+}
+
+/// Checks the space's curve (Reeds-Shepp, Dubins, turn-drive-turn) between two states at
+/// configurations at most `resolution` apart in the displacement of any body point of frame
+/// 0: along a piece of length L and curvature kappa a point at distance r from the reference
+/// point moves at most L (1 + r |kappa|), and r |turn| in a turn on the spot (sweep()).
+/// OMPL's DiscreteMotionValidator takes a resolution as a fraction of the space's extent,
+/// which is no distance bound on a large map, and keeps a queue of every pending interval
+/// (memory grows with the number of checks); this one computes the count from the geometry,
+/// visits the configurations in bisection order (coarse first, so a collision shows early)
+/// without a queue, and gives up (invalid) past the deadline.
 class BoundedMotionValidator : public ob::MotionValidator {
  public:
-  BoundedMotionValidator(const ob::SpaceInformationPtr& si, bool reeds_shepp, double rho,
-                         double per_metre, Clock::time_point deadline)
-      : ob::MotionValidator(si),
-        reeds_shepp_(reeds_shepp),
-        rho_(rho),
-        per_metre_(per_metre),
-        deadline_(deadline) {}
+  BoundedMotionValidator(const ob::SpaceInformationPtr& si, Steer steer, double reach,
+                         Clock::time_point deadline)
+      : ob::MotionValidator(si), steer_(std::move(steer)), reach_(reach), deadline_(deadline) {}
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     if (!si_->isValid(s2)) {
       ++invalid_;
       return false;
     }
-    const Curve curve(*this, s1, s2);
-    const double count = checksOf(curve.length());
-    if (!std::isfinite(count)) return fail();
-    const auto n = static_cast<std::uint64_t>(count);
-    if (n <= 1) {
-      ++valid_;
-      return true;
-    }
     ob::State* state = si_->allocState();
-    bool ok = true;
-    std::uint64_t done = 0;
-    // Bisection order without a queue: the odd multiples of every power of two below n,
-    // largest power first; every interior index 1 .. n-1 is visited exactly once.
-    std::uint64_t stride = 1;
-    while (stride * 2 < n) stride *= 2;
-    for (; stride >= 1 && ok; stride /= 2) {
-      for (std::uint64_t i = stride; i < n && ok; i += 2 * stride) {
-        if (++done % kClockInterval == 0 && Clock::now() > deadline_) ok = false;
-        curve.at(static_cast<double>(i) / static_cast<double>(n), state);
-        if (ok && !si_->isValid(state)) ok = false;
-      }
-      if (stride == 1) break;
-    }
+    const bool ok = curveValid(
+        poseOf(s1), steer_(s1, s2), reach_, kMotionResolution,
+        [&](const SE2Pose& p) {
+          set(p, state);
+          return si_->isValid(state);
+        },
+        deadline_);
     si_->freeState(state);
-    if (!ok) return fail();
-    ++valid_;
-    return true;
+    ++(ok ? valid_ : invalid_);
+    return ok;
   }
 
   bool checkMotion(const ob::State* s1, const ob::State* s2,
                    std::pair<ob::State*, double>& last_valid) const override {
-    const Curve curve(*this, s1, s2);
-    const double count = checksOf(curve.length());
-    const auto n = std::isfinite(count)
+    const SE2Pose start = poseOf(s1);
+    const Curve curve = steer_(s1, s2);
+    const double count = std::ceil(sweep(curve, reach_) / kMotionResolution);
+    const auto n = std::isfinite(count) && count <= 1e9
                        ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(count))
                        : std::uint64_t{0};
     ob::State* state = si_->allocState();
@@ -408,7 +401,8 @@ class BoundedMotionValidator : public ob::MotionValidator {
         ok = false;
         break;
       }
-      curve.at(static_cast<double>(i) / static_cast<double>(n), state);
+      set(poseAtSweep(start, curve, reach_, static_cast<double>(i) / static_cast<double>(n)),
+          state);
       if (!si_->isValid(state)) ok = false;
     }
     si_->freeState(state);
@@ -417,106 +411,52 @@ class BoundedMotionValidator : public ob::MotionValidator {
       return true;
     }
     const double t = n > 0 ? static_cast<double>(i - 1) / static_cast<double>(n) : 0.0;
-    if (last_valid.first) curve.at(t, last_valid.first);
+    if (last_valid.first) set(poseAtSweep(start, curve, reach_, t), last_valid.first);
     last_valid.second = t;
     ++invalid_;
     return false;
   }
 
  private:
-  /// One curve between two states: its length [m] and its states at fractions t in [0, 1],
-  /// the Reeds-Shepp path or Dubins word computed once.
-  class Curve {
-   public:
-    Curve(const BoundedMotionValidator& v, const ob::State* from, const ob::State* to)
-        : v_(v), from_(from), to_(to) {
-      const ob::StateSpace* space = v.si_->getStateSpace().get();
-      if (v.reeds_shepp_) {
-        rs_ = space->as<ob::ReedsSheppStateSpace>()->reedsShepp(from, to);
-        length_ = v.rho_ * rs_.length();
-      } else {
-        const auto* c = from->as<ob::SE2StateSpace::StateType>();
-        start_ = {c->getX(), c->getY(), c->getYaw()};
-        word_ = space->as<DubinsSpace>()->word(from, to);
-        length_ = v.rho_ * word_.length();
-      }
-    }
-    double length() const { return length_; }
-    void at(double t, ob::State* state) const {
-      const ob::StateSpace* space = v_.si_->getStateSpace().get();
-      if (v_.reeds_shepp_) {
-        bool first = false;  // the path is given
-        space->as<ob::ReedsSheppStateSpace>()->interpolate(from_, to_, t, first, rs_, state);
-        return;
-      }
-      const SE2Pose p = dubinsPoseAt(start_, word_, v_.rho_, t * word_.length());
-      auto* s = state->as<ob::SE2StateSpace::StateType>();
-      s->setXY(p.x, p.y);
-      s->setYaw(p.theta);
-      space->as<DubinsSpace>()->getSubspace(1)->enforceBounds(
-          s->as<ob::SO2StateSpace::StateType>(1));
-    }
-
-   private:
-    const BoundedMotionValidator& v_;
-    const ob::State* from_;
-    const ob::State* to_;
-    mutable ob::ReedsSheppStateSpace::ReedsSheppPath rs_;
-    SE2Pose start_;
-    DubinsWord word_;
-    double length_ = 0.0;
-  };
-
-  double checksOf(double length) const { return std::ceil(length * per_metre_); }
-  bool fail() const {
-    ++invalid_;
-    return false;
+  void set(const SE2Pose& p, ob::State* state) const {
+    auto* s = state->as<ob::SE2StateSpace::StateType>();
+    s->setXY(p.x, p.y);
+    s->setYaw(p.theta);
+    si_->getStateSpace()->as<ob::SE2StateSpace>()->getSubspace(1)->enforceBounds(
+        s->as<ob::SO2StateSpace::StateType>(1));
   }
 
-  bool reeds_shepp_;
-  double rho_;        ///< turning radius [m]
-  double per_metre_;  ///< checks per metre of curve: (1 + reach / rho) / resolution
+  Steer steer_;
+  double reach_;  ///< farthest body point of frame 0 from the reference point [m]
   Clock::time_point deadline_;
 };
 
 // ---------------------------------------------------------------------------------------
-// From OMPL's geometric path to inputs.
+// From curves to inputs.
 
-/// One arc or straight of a Reeds-Shepp or Dubins path.
-struct Piece {
-  double kappa = 0.0;   ///< signed curvature of the reference point [1/m]
-  double length = 0.0;  ///< signed length [m], negative backwards
-};
-
-std::vector<Piece> piecesOf(const ob::StateSpacePtr& space, bool reverse, double rho,
-                            const std::vector<ob::State*>& states) {
-  std::vector<Piece> pieces;
-  for (std::size_t i = 0; i + 1 < states.size(); ++i) {
-    if (reverse) {
-      using RS = ob::ReedsSheppStateSpace;
-      const auto path = space->as<RS>()->reedsShepp(states[i], states[i + 1]);
-      for (int j = 0; j < 5; ++j) {
-        const auto type = path.type_[j];
-        if (type == RS::RS_NOP || path.length_[j] == 0.0) continue;
-        const double kappa = type == RS::RS_LEFT    ? 1.0 / rho
-                             : type == RS::RS_RIGHT ? -1.0 / rho
-                                                    : 0.0;
-        pieces.push_back({kappa, path.length_[j] * rho});
-      }
-    } else {
-      // Forward-only: the word is never followed in reverse.
-      const DubinsWord word = space->as<DubinsSpace>()->word(states[i], states[i + 1]);
-      for (int j = 0; j < 3; ++j) {
-        if (word.lengths[j] == 0.0) continue;
-        const auto type = word.types[j];
-        const double kappa = type == DubinsTurn::Left    ? 1.0 / rho
-                             : type == DubinsTurn::Right ? -1.0 / rho
-                                                         : 0.0;
-        pieces.push_back({kappa, word.lengths[j] * rho});
-      }
-    }
+/// The pieces of OMPL's shortest Reeds-Shepp path (the curve its interpolation follows).
+Curve reedsSheppPieces(const ob::ReedsSheppStateSpace& space, double rho, const ob::State* from,
+                       const ob::State* to) {
+  using RS = ob::ReedsSheppStateSpace;
+  const RS::ReedsSheppPath path = space.reedsShepp(from, to);
+  Curve curve;
+  for (int j = 0; j < 5; ++j) {
+    const auto type = path.type_[j];
+    if (type == RS::RS_NOP || path.length_[j] == 0.0) continue;
+    const double kappa = type == RS::RS_LEFT ? 1.0 / rho : type == RS::RS_RIGHT ? -1.0 / rho : 0.0;
+    curve.push_back({path.length_[j] * rho, kappa, 0.0});
   }
-  return pieces;
+  return curve;
+}
+
+/// The pieces of a geometric path: the space's curve between consecutive states.
+Curve piecesOf(const Steer& steer, const std::vector<ob::State*>& states) {
+  Curve pieces;
+  for (std::size_t i = 0; i + 1 < states.size(); ++i) {
+    const Curve c = steer(states[i], states[i + 1]);
+    pieces.insert(pieces.end(), c.begin(), c.end());
+  }
+  return normalized(pieces);
 }
 
 void append(std::vector<InputSegment>& segments, double u1, double u2, double length) {
@@ -531,12 +471,16 @@ void append(std::vector<InputSegment>& segments, double u1, double u2, double le
   segments.push_back(std::move(seg));
 }
 
-/// Unicycle and trailer: u_1 = +-1, u_2 = u_1 kappa. Car: steering at standstill
-/// (u_1 = 0, u_2 = +-kSteeringRate) to phi = atan(wheelbase kappa) before every piece, then
-/// u_1 = +-1, u_2 = 0; from the start's phi at the beginning, to the goal's phi at the end.
-std::vector<InputSegment> segmentsOf(Kind kind, const std::vector<Piece>& pieces, const Vec& start,
+/// Unicycle and trailer: u_1 = +-1, u_2 = u_1 kappa; a unicycle's turn on the spot u_1 = 0,
+/// u_2 = +-1 over |turn|. Car: steering at standstill (u_1 = 0, u_2 = +-kSteeringRate) to
+/// phi = atan(wheelbase kappa) before every piece, then u_1 = +-1, u_2 = 0; from the start's
+/// phi at the beginning, to the goal's phi at the end.
+std::vector<InputSegment> segmentsOf(Kind kind, const Curve& pieces, const Vec& start,
                                      const Vec& goal, double wheelbase, double max_steering) {
   std::vector<InputSegment> segments;
+  // At the car's own minimum radius (the default) atan(wheelbase kappa) is max_steering, and
+  // phi integrated to it lands on either side of the bound by rounding: keep it inside.
+  const double steering_limit = max_steering * (1.0 - kSteeringMargin);
   double phi = kind == Kind::Car ? start[3] : 0.0;
   auto steerTo = [&](double target) {
     const double dphi = target - phi;
@@ -545,9 +489,13 @@ std::vector<InputSegment> segmentsOf(Kind kind, const std::vector<Piece>& pieces
     phi = target;
   };
   for (const Piece& p : pieces) {
+    if (p.length == 0.0) {  // a turn on the spot (radius 0: the unicycle only)
+      append(segments, 0.0, std::copysign(1.0, p.turn), std::abs(p.turn));
+      continue;
+    }
     const double u1 = p.length > 0.0 ? 1.0 : -1.0;
     if (kind == Kind::Car) {
-      steerTo(std::clamp(std::atan(wheelbase * p.kappa), -max_steering, max_steering));
+      steerTo(std::clamp(std::atan(wheelbase * p.kappa), -steering_limit, steering_limit));
       append(segments, u1, 0.0, std::abs(p.length));
     } else {
       append(segments, u1, u1 * p.kappa, std::abs(p.length));
@@ -557,25 +505,43 @@ std::vector<InputSegment> segmentsOf(Kind kind, const std::vector<Piece>& pieces
   return segments;
 }
 
+/// Turn-drive-turn inputs on whole cells of `step`: every segment spans n = ceil(length /
+/// step) cells, its inputs scaled by length / (n step) <= 1 (to rounding). A cell then never mixes
+/// a turn on the spot with a straight (a mixed cell is a small arc, and a path of two segments has
+/// too few lengths to correct the end with), and the midpoint scheme integrates pure turns
+/// and straights exactly: the end is the goal to rounding.
+void alignToCells(std::vector<InputSegment>& segments, double step) {
+  // A hair below the step, so that rounding never makes the total / cells exceed it (which
+  // would add a cell and misalign the grid).
+  const double cell = step * (1.0 - 1e-12);
+  for (InputSegment& seg : segments) {
+    const double cells = std::max(1.0, std::ceil(seg.length / cell - 1e-9));
+    seg.inputs *= seg.length / (cells * cell);
+    seg.length = cells * cell;
+  }
+}
+
 /// End of a path minus the goal in (x, y, theta), theta modulo 2 pi.
 Eigen::Vector3d endError(const Path& path, const Vec& goal) {
   const auto end = path.back();
   return {end[0] - goal[0], end[1] - goal[1], wrapAngle(end[2] - goal[2])};
 }
 
-/// integrateInputs, with the lengths of the motion segments (u_1 != 0) corrected so that the
-/// end reaches the goal's (x, y, theta). The midpoint integrator shortens arcs by
-/// ~ L h^2 kappa^2 / 24 and cells that straddle a switch of inputs mix them (the car's theta
-/// drifts by up to ~1e-4 rad at every steering stop), so the uncorrected end misses the goal by up
-/// to ~1e-3 m. Newton's method on relative length changes r_i (len_i (1 + r_i), least norm,
-/// finite-difference Jacobian of the discrete map on a fixed grid) removes this; the
-/// segments stay exact inputs, so the path stays exactly admissible.
+/// integrateInputs, with the lengths of the motion segments (u_1 != 0, and with
+/// `adjust_turns` the turns on the spot) corrected so that the end reaches the goal's (x, y,
+/// theta). The midpoint integrator shortens arcs by ~ L h^2 kappa^2 / 24 and cells that
+/// straddle a switch of inputs mix them (the car's theta drifts by up to ~1e-4 rad at every
+/// steering stop; a unicycle's cell between a turn on the spot and a straight becomes an arc),
+/// so the uncorrected end misses the goal by up to ~1e-3 m. Newton's method on relative length
+/// changes r_i (len_i (1 + r_i), least norm, finite-difference Jacobian of the discrete map on
+/// a fixed grid) removes this; the segments stay exact inputs, so the path stays exactly
+/// admissible. The car's steering segments are not adjusted: they set phi, not the pose.
 Path integrateToGoal(const KinematicModel& model, const Vec& start, const Vec& goal,
-                     std::vector<InputSegment>& segments, double max_step,
+                     std::vector<InputSegment>& segments, double max_step, bool adjust_turns,
                      Clock::time_point deadline) {
   std::vector<std::size_t> moving;
   for (std::size_t i = 0; i < segments.size(); ++i)
-    if (segments[i].inputs[0] != 0.0) moving.push_back(i);
+    if (segments[i].inputs[0] != 0.0 || adjust_turns) moving.push_back(i);
   auto total = [](const std::vector<InputSegment>& segs) {
     double S = 0.0;
     for (const auto& seg : segs) S += seg.length;
@@ -720,8 +686,11 @@ std::string checkInputs(const KinematicModel& model, const std::vector<Body>& bo
   if (!finitePositive(settings.time_limit))
     why << "planner.time_limit: must be a positive number of seconds (got " << settings.time_limit
         << ")";
-  else if (!finitePositive(settings.turning_radius))
-    why << "planner.turning_radius: must be positive (got " << settings.turning_radius << ")";
+  else if (!(std::isfinite(settings.turning_radius) && settings.turning_radius >= 0.0))
+    why << "planner.turning_radius: must be positive, or 0 for a unicycle turning on the spot "
+        << "(got " << settings.turning_radius << ")";
+  else if (!(std::isfinite(settings.reverse_penalty) && settings.reverse_penalty >= 1.0))
+    why << "planner.reverse_penalty: must be at least 1 (got " << settings.reverse_penalty << ")";
   else if (!finitePositive(settings.step))
     why << "planner.step: must be positive (got " << settings.step << ")";
   else if (!(std::isfinite(settings.clearance) && settings.clearance >= 0.0))
@@ -748,6 +717,16 @@ std::string checkInputs(const KinematicModel& model, const std::vector<Body>& bo
           << "polygon";
       return why.str();
     }
+  if (settings.turning_radius == 0.0) {
+    // Turn-drive-turn curves: no Reeds-Shepp arithmetic, a turn of step rad per cell at most.
+    if (dynamic_cast<const Unicycle*>(&model)) return {};
+    why << "planner.turning_radius: 0 (turning on the spot) is for the unicycle only; the "
+        << model.name() << " needs a positive radius";
+    if (const auto* car = dynamic_cast<const Car*>(&model))
+      why << " of at least wheelbase / tan(max_steering) = "
+          << car->wheelbase() / std::tan(car->maxSteering()) << " m";
+    return why.str();
+  }
   if (const auto* car = dynamic_cast<const Car*>(&model)) {
     const double r_min = car->wheelbase() / std::tan(car->maxSteering());
     if (settings.turning_radius < r_min) {
@@ -828,32 +807,40 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
 
   const int n = model.n();
   const double rho = settings.turning_radius;
-  // OMPL sees (x, y, theta); the other coordinates are 0 (car: the footprint does not
-  // depend on phi; trailer: only the robot is checked here, the trailer afterwards).
-  auto configurationOf = [n](const ob::State* state, Vec& q) {
-    const auto* s = state->as<ob::SE2StateSpace::StateType>();
+  const bool spins = rho == 0.0;  // a unicycle turning on the spot (checkInputs)
+  // OMPL and the shortcut see (x, y, theta); the other coordinates are 0 (car: the footprint
+  // does not depend on phi; trailer: only the robot is checked here, the trailer afterwards).
+  auto configurationOf = [n](const SE2Pose& p, Vec& q) {
     q.setZero(n);
-    q[0] = s->getX();
-    q[1] = s->getY();
-    q[2] = s->getYaw();
+    q[0] = p.x;
+    q[1] = p.y;
+    q[2] = p.theta;
   };
-  // Extra clearance asked by the OMPL checker, reduced when start or goal is tighter.
+  // Extra clearance asked by the OMPL checker and the shortcut, reduced when start or goal is
+  // tighter. The obstacle points ask for max(clearance, point_extent) + margin: measured from
+  // the larger of the two, so that a start the final check accepts is valid for OMPL too (from
+  // clearance alone, a replan with a clearance below the map's point extent found the start
+  // invalid: "start tree could not be initialized").
   double margin = kMotionResolution;
   {
     Vec qs = start, qg = goal;
     qs.tail(n - 3).setZero();
     qg.tail(n - 3).setZero();
     const double tightest = std::min(validity.clearance(qs, true), validity.clearance(qg, true));
-    margin = std::clamp(tightest - settings.clearance, 0.0, kMotionResolution);
+    const double asked = std::max(settings.clearance, world.point_extent);
+    margin = std::clamp(tightest - asked, 0.0, kMotionResolution);
   }
   // Farthest body point of frame 0 from the reference point: sets how far the footprint
-  // moves per unit of s (at most 1 + reach / rho).
+  // moves along a curve (sweep()).
   double reach = 0.0;
   for (const Body& b : bodies)
     if (b.frame == 0) reach = std::max(reach, b.center.norm() + b.radius);
   const CellMotion motion = cellMotionOf(kind, model, bodies);
-  // Motion checks per metre of Reeds-Shepp / Dubins curve (see BoundedMotionValidator).
-  const double checks_per_metre = (1.0 + reach / rho) / kMotionResolution;
+  const PoseTest pose_valid = [&validity, &configurationOf, margin,
+                               q = Vec(n)](const SE2Pose& p) mutable {
+    configurationOf(p, q);
+    return validity.valid(q, true, margin);
+  };
 
   // OMPL's log level is process-wide: concurrent plan() calls may leave it at LOG_ERROR.
   const ScopedOmplLogLevel quiet(ompl::msg::LOG_ERROR);
@@ -862,19 +849,99 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
   auto remaining = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
 
   const char* planner_name = settings.reverse ? "RRTConnect" : "RRT";
-  int rejected = 0;
+  const char* curve_name = spins ? "turn-drive-turn" : settings.reverse ? "Reeds-Shepp" : "Dubins";
+  const SE2Pose start_pose{start[0], start[1], start[2]};
+
+  /// A solution that passed every check, and what it cost.
+  struct Solution {
+    Path path;
+    std::vector<InputSegment> segments;
+    double min_clearance = 0.0;
+    double cost = 0.0;  ///< length + (reverse_penalty - 1) reversed length of the path [m]
+    double end_position = 0.0, end_heading = 0.0;
+    std::uint64_t attempt = 0;
+    int replaced = 0;  ///< parts the shortcut replaced; -1: its route failed, the raw one passed
+  };
+  std::optional<Solution> best;
+  int solutions = 0, rejected = 0;
   std::string last_rejection;
+  bool coincide = false;
+
+  // The checks of a route: integrated end, admissibility, then the final check of the
+  // sampled path (see kMotionResolution).
+  auto evaluate = [&](const Route& route, Solution& out) -> std::string {
+    out.segments = segmentsOf(kind, route.pieces, start, goal, wheelbase, max_steering);
+    if (out.segments.empty()) {
+      // Start and goal coincide: a single sample would not be a path.
+      coincide = true;
+      return "start and goal coincide";
+    }
+    if (spins) alignToCells(out.segments, settings.step);
+    out.path = integrateToGoal(model, start, goal, out.segments, settings.step,
+                               kind == Kind::Unicycle, deadline);
+    const Eigen::Vector3d end_error = endError(out.path, goal);
+    out.end_position = end_error.head<2>().norm();
+    out.end_heading = std::abs(end_error[2]);
+    if (!(out.end_position < kEndPositionTolerance) || !(out.end_heading < kEndHeadingTolerance)) {
+      std::ostringstream why;
+      why << "integrated end misses the goal by " << out.end_position << " m, " << out.end_heading
+          << " rad";
+      return why.str();
+    }
+    // The admissibility of the sampled path (integrated from inputs: ~1e-12).
+    int cell = -1;
+    const double deviation = maxNonholonomicDeviation(model, out.path, &cell);
+    if (!(deviation <= kAdmissibilityTolerance)) {
+      std::ostringstream why;
+      why << "max |u_perp| " << deviation << " in cell " << cell << " above the tolerance "
+          << kAdmissibilityTolerance;
+      return why.str();
+    }
+    // The final check: every body and bound, on configurations at most `resolution` apart
+    // in the displacement of any body point along the linear interpolation of the samples
+    // (the motion the deformation and the checker see), with at least max(clearance,
+    // resolution / 2) at each: between them no body point comes nearer an obstacle than
+    // that half. For the trailer this is where its footprint and hitch angle are first
+    // tested: a geometric plan for the robot with the trailer integrated along it and
+    // checked in full is fast, and the deformation repairs small residual problems later.
+    const FinalCheck check = finalCheck(out.path, validity, settings.clearance, motion, deadline);
+    if (!check.rejection.empty()) return check.rejection;
+    out.min_clearance = check.min_clearance;
+    const PathMotion m = pathMotion(model, out.path);
+    out.cost = m.length + (settings.reverse_penalty - 1.0) * m.reversed_length;
+    return {};
+  };
+
   try {
-    for (std::uint64_t attempt = 0; remaining() > 0.0; ++attempt) {
-      // Random streams of this attempt: planner, simplifier, then one per sampler.
+    // A fixed number of attempts, each RRTConnect's (RRT's) first solution on its own random
+    // streams, shortened by the cost-aware shortcut pass; the cheapest is returned. Only the
+    // time limit can end this early, so the result depends on the seed and settings alone
+    // whenever it does not bind.
+    for (std::uint64_t attempt = 0;
+         (attempt < kAttempts || !best) && !coincide && remaining() > 0.0; ++attempt) {
+      // Random streams of this attempt: planner, shortcut, then one per sampler.
       auto stream = [seed = settings.seed, attempt](std::uint64_t id) {
         return mixSeed(seed, (attempt << 20) + id);
       };
       ob::StateSpacePtr space;
-      if (settings.reverse)
-        space = std::make_shared<ob::ReedsSheppStateSpace>(rho);
-      else
+      Steer steer;
+      if (spins) {
+        auto tdt =
+            std::make_shared<TurnDriveTurnSpace>(settings.reverse, std::max(reach, kMinTurnWeight));
+        steer = [s = tdt.get()](const ob::State* a, const ob::State* b) { return s->curve(a, b); };
+        space = tdt;
+      } else if (settings.reverse) {
+        auto rs = std::make_shared<ob::ReedsSheppStateSpace>(rho);
+        steer = [s = rs.get(), rho](const ob::State* a, const ob::State* b) {
+          return reedsSheppPieces(*s, rho, a, b);
+        };
+        space = rs;
+      } else {
         space = std::make_shared<DubinsSpace>(rho);
+        steer = [rho](const ob::State* a, const ob::State* b) {
+          return dubinsForward(poseOf(a), poseOf(b), rho);
+        };
+      }
       ob::RealVectorBounds bounds(2);
       bounds.setLow(0, world.bounds[0]);
       bounds.setLow(1, world.bounds[1]);
@@ -889,12 +956,8 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
       og::SimpleSetup setup(space);
       const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
       setup.setStateValidityChecker(
-          [&validity, &configurationOf, margin, q = Vec(n)](const ob::State* state) mutable {
-            configurationOf(state, q);
-            return validity.valid(q, true, margin);
-          });
-      si->setMotionValidator(std::make_shared<BoundedMotionValidator>(si, settings.reverse, rho,
-                                                                      checks_per_metre, deadline));
+          [&pose_valid](const ob::State* state) { return pose_valid(poseOf(state)); });
+      si->setMotionValidator(std::make_shared<BoundedMotionValidator>(si, steer, reach, deadline));
 
       ob::ScopedState<ob::SE2StateSpace> s0(space), s1(space);
       s0->setXY(start[0], start[1]);
@@ -905,8 +968,8 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
       space->enforceBounds(s1.get());
       setup.setStartAndGoalStates(s0, s1);
       // RRTConnect grows its goal tree forwards from the goal, which is only right when
-      // motions are reversible; forward-only (Dubins) plans use RRT, whose goal bias connects
-      // to the goal in the direction of travel.
+      // motions are reversible; forward-only plans use RRT, whose goal bias connects to the
+      // goal in the direction of travel.
       if (settings.reverse)
         setup.setPlanner(std::make_shared<Seeded<og::RRTConnect>>(si, stream(0)));
       else
@@ -917,77 +980,62 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
           setup.solve(ob::timedPlannerTerminationCondition(std::max(remaining(), 1e-3)));
       if (solved != ob::PlannerStatus::EXACT_SOLUTION) break;
 
-      og::PathGeometric path = setup.getSolutionPath();
-      SeededPathSimplifier simplifier(si, setup.getProblemDefinition()->getGoal(), stream(1));
-      simplifier.simplify(path, ob::timedPlannerTerminationCondition(std::max(remaining(), 1e-3)));
-      // No path.interpolate(): the inputs come from the Reeds-Shepp / Dubins words between
-      // the simplified path's states, which describe the same curves exactly.
-
-      const std::vector<Piece> pieces = piecesOf(space, settings.reverse, rho, path.getStates());
-      std::vector<InputSegment> segments =
-          segmentsOf(kind, pieces, start, goal, wheelbase, max_steering);
-      if (segments.empty()) {
-        // Start and goal coincide: a single sample would not be a path.
-        ++rejected;
-        last_rejection = "start and goal coincide";
+      // The inputs come from the curves between the solution's states, which describe the
+      // motion exactly (no interpolation).
+      const Route raw{start_pose, piecesOf(steer, setup.getSolutionPath().getStates())};
+      ShortcutOptions options;
+      options.radius = rho;
+      options.reverse = settings.reverse;
+      options.reverse_penalty = settings.reverse_penalty;
+      options.reach = reach;
+      options.resolution = kMotionResolution;
+      options.seed = stream(1);
+      options.deadline = deadline;
+      const ShortcutResult shortened = shortcut(raw, options, pose_valid);
+      // The shortened route; when it fails a check (the trailer is first tested there), the
+      // raw one.
+      for (const Route* route : {&shortened.route, &raw}) {
+        if (route == &raw && shortened.replaced == 0) break;  // the same route
+        Solution candidate;
+        if (std::string why = evaluate(*route, candidate); !why.empty()) {
+          ++rejected;
+          last_rejection = why;
+          if (coincide) break;
+          continue;
+        }
+        candidate.attempt = attempt;
+        candidate.replaced = route == &raw ? -1 : shortened.replaced;
+        ++solutions;
+        if (!best || candidate.cost < best->cost) best = std::move(candidate);
         break;
       }
-      Path candidate = integrateToGoal(model, start, goal, segments, settings.step, deadline);
-      const Eigen::Vector3d end_error = endError(candidate, goal);
-      const double end_position = end_error.head<2>().norm();
-      const double end_heading = std::abs(end_error[2]);
-      std::string rejection;
-      if (!(end_position < kEndPositionTolerance) || !(end_heading < kEndHeadingTolerance)) {
-        std::ostringstream why;
-        why << "integrated end misses the goal by " << end_position << " m, " << end_heading
-            << " rad";
-        rejection = why.str();
-      }
-
-      // The admissibility of the sampled path (integrated from inputs: ~1e-12).
-      if (rejection.empty()) {
-        int cell = -1;
-        const double deviation = maxNonholonomicDeviation(model, candidate, &cell);
-        if (!(deviation <= kAdmissibilityTolerance)) {
-          std::ostringstream why;
-          why << "max |u_perp| " << deviation << " in cell " << cell << " above the tolerance "
-              << kAdmissibilityTolerance;
-          rejection = why.str();
-        }
-      }
-      // The final check: every body and bound, on configurations at most `resolution` apart
-      // in the displacement of any body point along the linear interpolation of the samples
-      // (the motion the deformation and the checker see), with at least max(clearance,
-      // resolution / 2) at each: between them no body point comes nearer an obstacle than
-      // that half. For the trailer this is where its footprint and hitch angle are first
-      // tested: a geometric plan for the robot with the trailer integrated along it and
-      // checked in full is fast, and the deformation repairs small residual problems later.
-      double min_clearance = std::numeric_limits<double>::infinity();
-      if (rejection.empty()) {
-        const FinalCheck check =
-            finalCheck(candidate, validity, settings.clearance, motion, deadline);
-        rejection = check.rejection;
-        min_clearance = check.min_clearance;
-      }
-      if (!rejection.empty()) {
-        ++rejected;
-        last_rejection = rejection;
-        continue;
-      }
-
-      result.path = std::move(candidate);
-      result.segments = segments;
-      result.min_clearance = min_clearance;
-      std::ostringstream msg;
-      msg << "planned with " << (settings.reverse ? "RRTConnect (Reeds-Shepp" : "RRT (Dubins")
-          << ", turning radius " << rho << " m) in " << attempt + 1 << " attempt"
-          << (attempt ? "s" : "") << ": length " << result.path.length() << " m, "
-          << result.segments.size() << " input segments, end off the goal by " << end_position
-          << " m, " << end_heading << " rad";
-      return finish(PlanStatus::Planned, msg.str());
     }
   } catch (const std::exception& e) {
-    return finish(PlanStatus::NoPath, std::string("planning failed: ") + e.what());
+    if (!best) return finish(PlanStatus::NoPath, std::string("planning failed: ") + e.what());
+  }
+
+  if (best) {
+    result.path = std::move(best->path);
+    result.segments = std::move(best->segments);
+    result.min_clearance = best->min_clearance;
+    result.motion = pathMotion(model, result.path);
+    std::ostringstream msg;
+    msg << "planned with " << planner_name << " (" << curve_name;
+    if (!spins) msg << ", turning radius " << rho << " m";
+    msg << "): the cheapest of " << solutions << " solution" << (solutions > 1 ? "s" : "")
+        << " (attempt " << best->attempt + 1 << "; shortcut: ";
+    if (best->replaced < 0)
+      msg << "rejected, first solution kept";
+    else
+      msg << best->replaced << " part" << (best->replaced == 1 ? "" : "s") << " replaced";
+    msg << "), cost " << best->cost << " m with reverse penalty " << settings.reverse_penalty
+        << ": length " << result.motion.length << " m, " << result.motion.reversed_length
+        << " m reversed, " << result.motion.cusps << " cusp"
+        << (result.motion.cusps == 1 ? "" : "s") << ", " << result.motion.turns_in_place << " turn"
+        << (result.motion.turns_in_place == 1 ? "" : "s") << " on the spot; "
+        << result.segments.size() << " input segments, end off the goal by " << best->end_position
+        << " m, " << best->end_heading << " rad";
+    return finish(PlanStatus::Planned, msg.str());
   }
 
   std::ostringstream msg;

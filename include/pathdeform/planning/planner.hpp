@@ -20,11 +20,14 @@ struct PlannerSettings {
   double time_limit = 2.0;  ///< wall-clock budget [s], honoured by every loop of plan()
   /// Minimum turning radius of the reference point [m]. The scenario reader's default is
   /// defaultTurningRadius(model) (the car's own minimum). Lower bounds, refused as
-  /// invalid_input: turningRadiusLowerBound().
+  /// invalid_input: turningRadiusLowerBound(). 0, for the unicycle only: it turns on the spot
+  /// (turn-drive-turn curves instead of Reeds-Shepp / Dubins); every segment, a turn (0, +-w)
+  /// or a straight (+-v, 0) with v, w <= 1, then spans whole cells of `step`.
   double turning_radius = 0.8;
   bool reverse = true;      ///< Reeds-Shepp (true) or Dubins, forward only (false)
   /// Reversing costs this many times its length (>= 1; Nav2 Smac's default 2): the planner
-  /// returns the cheapest path it finds, not its first one.
+  /// returns the cheapest path it finds, not its first one. Cost = forward length +
+  /// reverse_penalty x reversed length of the reference point; turns on the spot cost nothing.
   double reverse_penalty = 2.0;
   double clearance = 0.05;  ///< required distance from every body to every obstacle [m]
   double step = 0.04;       ///< sampling step of the output path in s [m]
@@ -114,18 +117,27 @@ struct PlanResult {
   std::vector<InputSegment> segments;  ///< the inputs that integrate to `path` from the start
   double planning_time = 0.0;          ///< [s]
   double min_clearance = 0.0;  ///< of the returned path, over its checked configurations [m]
+  /// pathMotion(model, path) when Planned: length, reversed length, cusps, turns on the spot,
+  /// largest curvature of the robot's frame.
+  PathMotion motion;
   std::string message;
 };
 
 /// Plans from `start` to `goal` (n numbers each) for `model` with `bodies`:
 /// - unicycle and car: OMPL Reeds-Shepp (or Dubins) state space for (x, y, theta) with the
 ///   turning radius; for the car the steering angle follows the curvature, with steering
-///   changes made at standstill, so the path is exactly admissible;
+///   changes made at standstill, so the path is exactly admissible; a unicycle with turning
+///   radius 0 turns on the spot (turn-drive-turn curves);
 /// - trailer: the robot's Reeds-Shepp path, the trailer angle integrated along it, its
 ///   footprint and hitch bound checked on the result (the last coordinate of the goal is not
 ///   imposed: the trailer angle at arrival is what the motion gives).
-/// The output is built with integrateInputs from the segments, so recoverInputs gives
-/// u_perp = 0 to round-off.
+/// Each of a fixed number of attempts (RRTConnect, or RRT forward only, on its own random
+/// streams) gives a first solution; a shortcut pass replaces parts of it by cheaper
+/// collision-free curves (every Reeds-Shepp word, Dubins curves forwards and backwards, or
+/// turn-drive-turn), and the cheapest path that passes every check is returned (cost: see
+/// reverse_penalty). Same seed and settings, same path, unless the time limit ends the
+/// attempts early. The output is built with integrateInputs from the segments, so
+/// recoverInputs gives u_perp = 0 to round-off.
 PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
                 const PlanningWorld& world, const Vec& start, const Vec& goal,
                 const PlannerSettings& settings);
