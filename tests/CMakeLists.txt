@@ -53,7 +53,7 @@ if(PATHDEFORM_BUILD_CLI)
   endif()
   gtest_discover_tests(pathdeform_controller_tests DISCOVERY_TIMEOUT 60)
 
-  add_executable(pathdeform_app_tests test_app.cpp)
+  add_executable(pathdeform_app_tests test_app.cpp test_demo_cusps.cpp)
   target_link_libraries(pathdeform_app_tests PRIVATE pathdeform_app GTest::gtest_main)
   target_compile_definitions(pathdeform_app_tests PRIVATE
     PATHDEFORM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
