@@ -22,6 +22,7 @@ DeformationSettings paperSettings() {
   s.inside = InsideMode::Zero;
   s.decoupled_correction = false;
   s.tangential_gradient = TangentialGradient::Keep;
+  s.prevent_new_cusps = false;
   return s;
 }
 
