@@ -266,15 +266,20 @@ int runPlan(Scenario& scenario, const RunOptions& options) {
     }
   }
   if (!options.quiet) {
-    if (planned)
+    if (planned) {
+      const pathdeform::PathMotion& m = plan.motion;
       std::cout << "planned in " << formatTime(plan.planning_time) << "; length "
-                << formatGeneral(plan.path.length()) << ", " << plan.segments.size()
-                << (plan.segments.size() == 1 ? " segment" : " segments") << "; min clearance "
-                << formatClearance(plan.min_clearance) << " -> " << result_file.string()
-                << std::endl;
-    else
+                << formatGeneral(m.length) << " m (" << formatGeneral(m.reversed_length)
+                << " m reversed, " << m.cusps << (m.cusps == 1 ? " cusp, " : " cusps, ")
+                << m.turns_in_place << (m.turns_in_place == 1 ? " turn" : " turns")
+                << " on the spot, max curvature " << formatGeneral(m.max_curvature) << " /m), "
+                << plan.segments.size() << (plan.segments.size() == 1 ? " segment" : " segments")
+                << "; min clearance " << formatClearance(plan.min_clearance) << " -> "
+                << result_file.string() << std::endl;
+    } else {
       std::cout << pathdeform::planning::to_string(plan.status) << " after "
                 << formatTime(plan.planning_time) << " -> " << result_file.string() << std::endl;
+    }
   }
   if (!planned) reportPlanFailure(plan, options);
   return planned ? kExitSuccess : kExitOtherStatus;

@@ -86,12 +86,21 @@ json simulationSettingsJson(const Scenario& s) {
 }  // namespace
 
 json planningJson(const Scenario& scenario, const planning::PlanResult& plan) {
+  const bool planned = plan.status == planning::PlanStatus::Planned;
+  // The motion of the planned path (PlanResult::motion, pathMotion); null when not planned.
+  json motion = nullptr;
+  if (planned)
+    motion = {{"length", number(plan.motion.length)},
+              {"reversed_length", number(plan.motion.reversed_length)},
+              {"cusps", plan.motion.cusps},
+              {"turns_in_place", plan.motion.turns_in_place},
+              {"max_curvature", number(plan.motion.max_curvature)}};
   return {
       {"status", planning::to_string(plan.status)},
       {"message", plan.message},
       {"planning_time", number(plan.planning_time)},
-      {"min_clearance",
-       plan.status == planning::PlanStatus::Planned ? number(plan.min_clearance) : json(nullptr)},
+      {"min_clearance", planned ? number(plan.min_clearance) : json(nullptr)},
+      {"path_motion", std::move(motion)},
       {"start", scenario.start ? vectorJson(*scenario.start) : json(nullptr)},
       {"goal", scenario.goal ? vectorJson(*scenario.goal) : json(nullptr)},
       {"segments", segmentsJson(plan.segments)},
