@@ -307,13 +307,14 @@ ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput&
   const auto blocked = [&](Hold hold, double since_when) {
     terminal_ = true;
     last_hold_ = hold;
+    blocked_since_ = since_when;
     out.status = ControllerStatus::Blocked;
     out.hold = hold;
     out.hold_coordinate = hold == Hold::CoordinateBound ? last_hold_coordinate_ : -1;
     out.held_since = since_when;
     return out.status;
   };
-  if (terminal_) return blocked(last_hold_, out.held_since);
+  if (terminal_) return blocked(last_hold_, blocked_since_);
   // Stuck: held, or waiting before a blocked interval, longer than blocked_timeout, or
   // waiting before unobserved space longer than unseen_wait. The robot replans from where it
   // stands; with no replan left (or none found) it is blocked for good.

@@ -202,7 +202,8 @@ class Controller {
   int stops_ = 0;
   // Never blind: the observed space, and how long the robot has waited before unseen space.
   FreeSpace seen_;
-  bool started_ = false, terminal_ = false;
+  bool started_ = false, terminal_ = false;  // terminal: Blocked for good
+  double blocked_since_ = -1.0;
   double unseen_since_ = -1.0;
   Replanner replanner_;
   int replans_ = 0;
