@@ -16,6 +16,7 @@
 
 #include "pathdeform/app/run.hpp"
 #include "pathdeform/deformer.hpp"
+#include "pathdeform/path.hpp"
 #include "pathdeform/sim/simulation.hpp"
 
 namespace pathdeform::campaign {
@@ -113,6 +114,60 @@ std::string hex(std::uint64_t v) {
   return buffer;
 }
 
+// --- what a closed-loop run did --------------------------------------------------------------
+
+constexpr double kStillStep = 1e-3;  // a driven step shorter than this carries no direction [m]
+
+// Configuration at time `at` of a trajectory (linear between samples, angles the short way).
+Vec configurationAt(const Mat& q, const std::vector<double>& t, double at, const KinematicModel& m) {
+  const auto T = static_cast<Eigen::Index>(t.size());
+  if (T == 0) return {};
+  Eigen::Index j = std::upper_bound(t.begin(), t.end(), at) - t.begin() - 1;
+  j = std::clamp<Eigen::Index>(j, 0, T - 1);
+  if (j + 1 >= T || t[static_cast<std::size_t>(j) + 1] <= t[static_cast<std::size_t>(j)])
+    return q.col(j);
+  const double a = std::clamp((at - t[static_cast<std::size_t>(j)]) /
+                                  (t[static_cast<std::size_t>(j) + 1] - t[static_cast<std::size_t>(j)]),
+                              0.0, 1.0);
+  Vec d = q.col(j + 1) - q.col(j);
+  for (const int i : m.angleCoordinates()) d[i] = std::remainder(d[i], 2.0 * M_PI);
+  return q.col(j) + a * d;
+}
+
+// Whether the robot was driving backward at time `at`: the sign of its last step that moved
+// frame 0 by kStillStep at least, along its heading.
+bool reversingAt(const Mat& q, const std::vector<double>& t, double at) {
+  Eigen::Index j = std::upper_bound(t.begin(), t.end(), at) - t.begin();
+  j = std::min<Eigen::Index>(j, q.cols() - 1);
+  for (; j >= 1; --j) {
+    const Vec2 step(q(0, j) - q(0, j - 1), q(1, j) - q(1, j - 1));
+    if (step.norm() < kStillStep) continue;
+    return step.dot(Vec2(std::cos(q(2, j - 1)), std::sin(q(2, j - 1)))) < 0.0;
+  }
+  return false;
+}
+
+// What a footprint at q is nearest to: "box", an obstacle the robot did not know (a true
+// polygon or point not among the scenario's known ones), or "wall", a known one (a known
+// polygon or point, or a map wall: the polygons past the first `truth_polygons`).
+std::string nearestObstacle(const check::Robot& robot, const check::World& world,
+                            std::size_t truth_polygons, const io::Scenario& sc, ConstVecRef q) {
+  double unknown = std::numeric_limits<double>::infinity(), known = unknown;
+  for (const check::Polygon2& fp : check::placeFootprints(robot, q)) {
+    for (std::size_t k = 0; k < world.polygons.size(); ++k) {
+      const check::Polygon2& p = world.polygons[k];
+      const bool is_known = k >= truth_polygons ||
+                            std::find(sc.polygons.begin(), sc.polygons.end(), p) != sc.polygons.end();
+      (is_known ? known : unknown) = std::min(is_known ? known : unknown, check::polygonDistance(fp, p));
+    }
+    for (const Vec2& p : world.points) {
+      const bool is_known = std::find(sc.points.begin(), sc.points.end(), p) != sc.points.end();
+      (is_known ? known : unknown) = std::min(is_known ? known : unknown, check::pointPolygonDistance(fp, p));
+    }
+  }
+  return unknown <= known ? "box" : "wall";
+}
+
 // --- a shard's case records (DIR/cases.jsonl), everything campaignJson needs ---------------
 
 constexpr const char* kCasesFile = "cases.jsonl";
@@ -163,6 +218,18 @@ json caseRecord(const CaseResult& r) {
           {"obstacles_on_path", r.obstacles_on_path},
           {"reference_clearance", number(r.reference_clearance)},
           {"message", r.message},
+          {"map", r.map},
+          {"collision", r.collision},
+          {"collision_with", r.collision_with},
+          {"collision_reversing", r.collision_reversing},
+          {"cusps_initial", r.cusps_initial},
+          {"cusps_final", r.cusps_final},
+          {"cusps_driven", r.cusps_driven},
+          {"driven", number(r.driven)},
+          {"driven_backward", number(r.driven_backward)},
+          {"generate_time", number(r.generate_time)},
+          {"rejected", r.rejected},
+          {"plan_time", number(r.plan_time)},
           {"scenario", r.generated != nullptr},
           {"file", r.file},
           {"reproduced", r.reproduced},
@@ -187,8 +254,11 @@ CaseResult caseFrom(const json& j, bool& has_scenario) {
   r.index = j.at("index").get<int>();
   r.seed = std::stoull(j.at("seed").get<std::string>(), nullptr, 16);
   const std::string kind = j.at("kind").get<std::string>();
-  if (kind != "deform" && kind != "closed_loop") throw MergeError("unknown kind \"" + kind + "\"");
-  r.kind = kind == "deform" ? CaseKind::Deform : CaseKind::ClosedLoop;
+  if (kind != "deform" && kind != "closed_loop" && kind != "real_map")
+    throw MergeError("unknown kind \"" + kind + "\"");
+  r.kind = kind == "deform"        ? CaseKind::Deform
+           : kind == "closed_loop" ? CaseKind::ClosedLoop
+                                   : CaseKind::RealMap;
   r.status = j.at("status").get<std::string>();
   r.success = j.at("success").get<bool>();
   r.false_success = j.at("false_success").get<bool>();
@@ -199,6 +269,18 @@ CaseResult caseFrom(const json& j, bool& has_scenario) {
   r.obstacles_on_path = j.at("obstacles_on_path").get<int>();
   r.reference_clearance = numberFrom(j.at("reference_clearance"));
   r.message = j.at("message").get<std::string>();
+  r.map = j.at("map").get<std::string>();
+  r.collision = j.at("collision").get<bool>();
+  r.collision_with = j.at("collision_with").get<std::string>();
+  r.collision_reversing = j.at("collision_reversing").get<bool>();
+  r.cusps_initial = j.at("cusps_initial").get<int>();
+  r.cusps_final = j.at("cusps_final").get<int>();
+  r.cusps_driven = j.at("cusps_driven").get<int>();
+  r.driven = numberFrom(j.at("driven"));
+  r.driven_backward = numberFrom(j.at("driven_backward"));
+  r.generate_time = numberFrom(j.at("generate_time"));
+  r.rejected = j.at("rejected").get<std::map<std::string, int>>();
+  r.plan_time = numberFrom(j.at("plan_time"));
   has_scenario = j.at("scenario").get<bool>();
   r.file = j.at("file").get<std::string>();
   r.reproduced = j.at("reproduced").get<int>();
@@ -241,6 +323,14 @@ void checkSettings(const CampaignSettings& settings) {
   if (settings.threads < 0) throw std::invalid_argument("campaign: threads must be >= 0");
   if (settings.max_failure_files < 0)
     throw std::invalid_argument("campaign: max_failure_files must be >= 0");
+  const GeneratorSettings& g = settings.generator;
+  if (g.closed_loop_every < 0 || g.real_map_every < 0)
+    throw std::invalid_argument("campaign: closed_loop_every and real_map_every must be >= 0");
+  if (!(g.real_map_plan_time > 0.0 && g.real_map_plan_time <= 3600.0))
+    throw std::invalid_argument("campaign: real_map_plan_time must be in (0, 3600] s");
+  if (g.real_map_every > 0 && g.maps.empty())
+    throw std::invalid_argument("campaign: real-map cases (real_map_every " +
+                                std::to_string(g.real_map_every) + ") need maps");
   const Shard& sh = settings.shard;
   if (sh.count < 0 || (sh.active() && (sh.index < 1 || sh.index > sh.count)))
     throw std::invalid_argument("campaign: shard " + std::to_string(sh.index) + "/" +
@@ -278,9 +368,9 @@ std::vector<int> shardCases(const CampaignSettings& settings) {
   }
   mine.reserve(static_cast<std::size_t>(total / sh.count + 2));
   // The cases of each kind are dealt out in turn, the kinds counted apart.
-  long long dealt[2] = {0, 0};
+  long long dealt[3] = {0, 0, 0};
   for (int t = 0; t < total; ++t) {
-    const int kind = caseKind(t % settings.count, settings.generator) == CaseKind::Deform ? 0 : 1;
+    const int kind = static_cast<int>(caseKind(t % settings.count, settings.generator));
     if (dealt[kind]++ % sh.count == sh.index - 1) mine.push_back(t);
   }
   return mine;
@@ -294,6 +384,9 @@ CaseResult runCase(const GeneratedCase& g, const check::CheckSettings& settings)
   r.kind = g.kind;
   r.obstacles_on_path = g.obstacles_on_path;
   r.reference_clearance = g.reference_clearance;
+  r.map = g.map;
+  r.rejected = g.rejected;
+  r.plan_time = g.plan_time;
   const io::Scenario& sc = g.scenario;
   const RunOutput out = runScenario(sc, g.kind);
   r.status = out.status;
@@ -302,18 +395,55 @@ CaseResult runCase(const GeneratedCase& g, const check::CheckSettings& settings)
   r.iterations = out.iterations;
   r.compute_time = out.compute_time;
   const check::Robot robot = check::describe(*sc.model, sc.bodies);
+  const KinematicModel& model = *sc.model;
+  if (sc.initial_path.sampleCount() >= 2)
+    r.cusps_initial = pathMotion(model, sc.initial_path).cusps;
   if (g.kind == CaseKind::Deform) {
     r.check = check::checkPath(robot, g.truth, out.path, sc.initial_path, settings);
+    if (out.path.sampleCount() >= 2) r.cusps_final = pathMotion(model, out.path).cusps;
   } else {
     const sim::Trace& tr = out.trace;
-    r.check = check::checkTrajectory(robot, g.truth, tr.q, tr.t, sc.initial_path.front(),
+    // The true world, the map's walls included (the checker knows no grid: its occupied
+    // cells are polygons).
+    const check::World world = checkedWorld(g, robot, tr.q, settings.clearance_cap);
+    r.check = check::checkTrajectory(robot, world, tr.q, tr.t, sc.initial_path.front(),
                                      sc.simulation.speed, settings);
-    // The navigator splices deformed intervals into the path: its ends never move.
-    const double moved =
-        tr.final_path.sampleCount() == 0
-            ? std::numeric_limits<double>::infinity()
-            : std::max((tr.final_path.front() - sc.initial_path.front()).lpNorm<Eigen::Infinity>(),
-                       (tr.final_path.back() - sc.initial_path.back()).lpNorm<Eigen::Infinity>());
+    if (tr.final_path.sampleCount() >= 2) r.cusps_final = pathMotion(model, tr.final_path).cusps;
+    if (tr.q.cols() >= 2 && tr.q.allFinite()) {
+      const PathMotion driven =
+          pathMotion(model, Path(static_cast<double>(tr.q.cols() - 1), tr.q), kStillStep);
+      r.cusps_driven = driven.cusps;
+      r.driven = driven.length;
+      r.driven_backward = driven.reversed_length;
+    }
+    r.collision = out.trace.status == sim::SimStatus::Collision || !r.check.collision_free;
+    if (r.collision && tr.q.cols() > 0) {
+      const double at = r.check.first_collision >= 0.0 ? r.check.first_collision : tr.t.back();
+      r.collision_with = nearestObstacle(robot, world, g.truth.polygons.size(), sc,
+                                         configurationAt(tr.q, tr.t, at, model));
+      r.collision_reversing = reversingAt(tr.q, tr.t, at);
+    }
+    // The navigator splices deformed intervals into the path: its ends never move. A replan
+    // (issue 12) starts a new path where the robot stands (its estimate, which is exact in
+    // campaign cases: no localisation error) and ends it at the goal, where the trailer's
+    // angle is what the motion gives: the final path starts at the planned start or at a
+    // driven configuration, and ends at the planned end (the trailer's angle aside).
+    double moved = std::numeric_limits<double>::infinity();
+    const Path& fp = tr.final_path;
+    if (fp.sampleCount() > 0 && fp.n() == sc.initial_path.n()) {
+      // Headings (and the trailer's angle) compared modulo 2 pi: a new path may wind them.
+      const auto apart = [&](ConstVecRef a, ConstVecRef b) {
+        Vec d = a - b;
+        for (const int i : model.angleCoordinates()) d[i] = std::remainder(d[i], 2.0 * M_PI);
+        return d;
+      };
+      double front = apart(fp.front(), sc.initial_path.front()).lpNorm<Eigen::Infinity>();
+      for (Eigen::Index k = 0; k < tr.q.cols() && !(front <= settings.endpoint_tolerance); ++k)
+        front = std::min(front, apart(fp.front(), tr.q.col(k)).lpNorm<Eigen::Infinity>());
+      Vec back = apart(fp.back(), sc.initial_path.back());
+      if (robot.kind == check::ModelKind::Trailer) back[3] = 0.0;
+      moved = std::max(front, back.lpNorm<Eigen::Infinity>());
+    }
     if (!(moved <= settings.endpoint_tolerance)) {
       r.check.endpoints.passed = false;
       r.check.endpoints.value = std::max(r.check.endpoints.value, moved);
@@ -338,6 +468,10 @@ CaseResult runCase(const GeneratedCase& g, const check::CheckSettings& settings)
 CampaignResult runCampaign(const CampaignSettings& settings,
                            const std::function<void(int, int)>& progress) {
   checkSettings(settings);
+  // Every map is read (and its data built) once, before any case: a bad map is bad input.
+  if (settings.generator.real_map_every > 0)
+    for (const std::string& name : settings.generator.maps)
+      preloadMap((fs::path(settings.generator.maps_dir) / name).string());
 
   CampaignResult result;
   result.settings = settings;
@@ -358,8 +492,11 @@ CampaignResult runCampaign(const CampaignSettings& settings,
     const int index = t % count;
     CaseResult r;
     try {
+      const auto g0 = Clock::now();
       const GeneratedCase g = generateCase(model, settings.seed, index, settings.generator);
+      const double generate_time = seconds(g0, Clock::now());
       r = runCase(g, settings.check);
+      r.generate_time = generate_time;
       if (settings.strict && r.outside_bounds) r.invariant_violation = true;
       if (r.failing()) r.generated = std::make_shared<const GeneratedCase>(g);
     } catch (const std::exception& e) {
@@ -386,6 +523,7 @@ CampaignResult runCampaign(const CampaignSettings& settings,
     result.false_successes += r.false_success;
     result.invariant_violations += r.invariant_violation;
     result.failed_outside_bounds += r.outside_bounds;
+    result.collisions += r.collision;
   }
 
   if (!settings.out.empty()) {
@@ -449,6 +587,11 @@ CampaignSettings settingsFrom(const json& j) {
   s.count = j.at("count").get<int>();
   s.seed = j.at("seed").get<std::uint64_t>();
   s.generator.closed_loop_every = j.at("closed_loop_every").get<int>();
+  // Written only for a campaign with real-map cases.
+  s.generator.real_map_every = j.value("real_map_every", 0);
+  s.generator.maps_dir = j.value("maps_dir", std::string());
+  s.generator.maps = j.value("maps", std::vector<std::string>());
+  s.generator.real_map_plan_time = j.value("real_map_plan_time", GeneratorSettings().real_map_plan_time);
   s.max_failure_files = j.at("max_failure_files").get<int>();
   s.verify_reproduction = j.at("verify_reproduction").get<bool>();
   s.strict = j.at("strict").get<bool>();
@@ -621,6 +764,7 @@ CampaignResult mergeShards(const std::vector<std::string>& shard_dirs, const std
     result.false_successes += r.false_success;
     result.invariant_violations += r.invariant_violation;
     result.failed_outside_bounds += r.outside_bounds;
+    result.collisions += r.collision;
   }
   result.failure_files = static_cast<int>(copies.size());
 
@@ -680,7 +824,7 @@ double maxOf(const std::vector<double>& v) {
 }
 
 // Statistics of one model's cases of one kind.
-json kindJson(const std::vector<const CaseResult*>& cases) {
+json kindJson(const std::vector<const CaseResult*>& cases, bool closed_loop) {
   std::map<std::string, int> statuses;
   std::vector<double> iterations, iterations_ok, clearance_ok, deviation, endpoint, bound;
   int successes = 0, false_successes = 0, violations = 0, outside = 0;
@@ -712,6 +856,80 @@ json kindJson(const std::vector<const CaseResult*>& cases) {
   j["max_deviation"] = maxOf(deviation);
   j["max_endpoint_error"] = maxOf(endpoint);
   j["max_bound_ratio"] = maxOf(bound);
+  // Cusps the deformation created: the final path against the path the case started from.
+  int with_created = 0, created = 0;
+  long long initial = 0, final_cusps = 0;
+  for (const CaseResult* r : cases) {
+    with_created += r->cuspsCreated() > 0;
+    created += r->cuspsCreated();
+    initial += std::max(0, r->cusps_initial);
+    final_cusps += std::max(0, r->cusps_final);
+  }
+  j["cusps"] = {{"cases_with_created_cusps", with_created},
+                {"created", created},
+                {"initial", initial},
+                {"final", final_cusps}};
+  if (!closed_loop) return j;
+
+  // What the runs did and why they failed.
+  int collisions = 0;
+  long long driven_cusps = 0;
+  double driven = 0.0, backward = 0.0;
+  std::map<std::string, int> causes;
+  for (const CaseResult* r : cases) {
+    collisions += r->collision;
+    driven_cusps += std::max(0, r->cusps_driven);
+    driven += r->driven;
+    backward += r->driven_backward;
+    if (!r->failing()) continue;
+    const std::string cause =
+        r->status == "error" ? "error"
+        : r->collision       ? "collision_" + std::string(r->collision_reversing ? "reversing" : "forward") +
+                               "_into_" + (r->collision_with.empty() ? "unknown" : r->collision_with)
+        : r->invariant_violation ? "invariant_violation"
+                                 : r->status;
+    ++causes[cause];
+  }
+  j["collisions"] = collisions;
+  j["failures_by_cause"] = causes;
+  j["driven"] = {{"distance", driven},
+                 {"backward", backward},
+                 {"backward_fraction", driven > 0.0 ? backward / driven : 0.0},
+                 {"cusps", driven_cusps}};
+  return j;
+}
+
+// The real-map runs of one model: the counts issue 12 asks for, in all and per map.
+json realMapJson(const std::vector<const CaseResult*>& cases, const std::vector<std::string>& maps) {
+  json j = kindJson(cases, true);
+  auto counts = [](const std::vector<const CaseResult*>& of) {
+    int goal = 0, collisions = 0, blocked = 0, timeouts = 0;
+    for (const CaseResult* r : of) {
+      goal += r->status == "goal_reached";
+      collisions += r->collision;
+      blocked += r->status == "stopped_blocked";
+      timeouts += r->status == "timeout";
+    }
+    return json{{"runs", of.size()},
+                {"goal_reached", goal},
+                {"collisions", collisions},
+                {"stopped_blocked", blocked},
+                {"timeouts", timeouts}};
+  };
+  const json all = counts(cases);
+  for (const auto& [key, value] : all.items()) j[key] = value;
+  json per_map = json::object();
+  for (const std::string& name : maps) {
+    std::vector<const CaseResult*> on;
+    for (const CaseResult* r : cases)
+      if (r->map == name) on.push_back(r);
+    per_map[name] = counts(on);
+  }
+  j["maps"] = std::move(per_map);
+  std::map<std::string, int> rejected;
+  for (const CaseResult* r : cases)
+    for (const auto& [why, n] : r->rejected) rejected[why] += n;
+  j["rejected_draws"] = rejected;
   return j;
 }
 
@@ -735,25 +953,44 @@ json campaignJson(const CampaignResult& result) {
         {"bound_tolerance", s.check.bound_tolerance}}},
       {"paths", "failure files are relative to the directory of campaign.json; run the "
                 "commands from there"}};
+  const bool real_maps = s.generator.real_map_every > 0;
+  if (real_maps) {
+    doc["settings"]["real_map_every"] = s.generator.real_map_every;
+    doc["settings"]["maps_dir"] = s.generator.maps_dir;
+    doc["settings"]["maps"] = s.generator.maps;
+    doc["settings"]["real_map_plan_time"] = s.generator.real_map_plan_time;
+  }
 
   json models = json::object();
   json timing_models = json::object();
   int all_cases = 0, all_ok = 0;
   for (const std::string& model : s.models) {
-    std::vector<const CaseResult*> deform, closed, mine;
+    std::vector<const CaseResult*> deform, closed, real, mine;
     for (const CaseResult& r : result.cases) {
       if (r.model != model) continue;
       mine.push_back(&r);
-      (r.kind == CaseKind::Deform ? deform : closed).push_back(&r);
+      (r.kind == CaseKind::Deform ? deform : r.kind == CaseKind::ClosedLoop ? closed : real)
+          .push_back(&r);
     }
     int ok = 0, fs_count = 0, viol = 0, failing = 0, files = 0;
     json failures = json::array();
-    std::vector<double> t_deform, t_closed;
+    std::vector<double> t_deform, t_closed, t_real, t_real_generate, t_plan;
+    int near_limit = 0;
+    int collisions = 0;
     for (const CaseResult* r : mine) {
       ok += r->success;
       fs_count += r->false_success;
       viol += r->invariant_violation;
-      (r->kind == CaseKind::Deform ? t_deform : t_closed).push_back(r->compute_time);
+      collisions += r->collision;
+      if (r->kind == CaseKind::RealMap) {
+        t_real_generate.push_back(r->generate_time);
+        t_plan.push_back(r->plan_time);
+        near_limit += r->plan_time >= 0.95 * s.generator.real_map_plan_time;
+      }
+      (r->kind == CaseKind::Deform       ? t_deform
+       : r->kind == CaseKind::ClosedLoop ? t_closed
+                                         : t_real)
+          .push_back(r->compute_time);
       if (!r->failing()) continue;
       ++failing;
       const std::string reason = r->false_success        ? "false_success"
@@ -766,12 +1003,17 @@ json campaignJson(const CampaignResult& result) {
                 {"seed", hex(r->seed)},
                 {"iterations", r->iterations},
                 {"violations", r->check.violations}};
+      if (r->kind == CaseKind::RealMap) f["map"] = r->map;
+      if (r->collision) {
+        f["collision_with"] = r->collision_with;
+        f["collision_reversing"] = r->collision_reversing;
+      }
       if (!r->file.empty()) {
         ++files;
         const std::string out = r->file.substr(0, r->file.size() - 5);  // drop ".yaml"
         f["file"] = r->file;
         f["command"] = std::string("pathdeform ") +
-                       (r->kind == CaseKind::Deform ? "deform " : "simulate ") + r->file +
+                       (isClosedLoop(r->kind) ? "simulate " : "deform ") + r->file +
                        " --out " + out;
         f["reproduced"] = r->reproduced < 0 ? json(nullptr) : json(r->reproduced == 1);
       } else {
@@ -784,8 +1026,10 @@ json campaignJson(const CampaignResult& result) {
     json m = rateJson(ok, static_cast<int>(mine.size()));
     m["false_successes"] = fs_count;
     m["invariant_violations"] = viol;
-    m["deform"] = kindJson(deform);
-    m["closed_loop"] = kindJson(closed);
+    m["collisions"] = collisions;
+    m["deform"] = kindJson(deform, false);
+    m["closed_loop"] = kindJson(closed, true);
+    if (real_maps) m["real_map"] = realMapJson(real, s.generator.maps);
     m["failures"] = {{"total", failing},
                      {"files_written", files},
                      {"files_limit", s.max_failure_files},
@@ -795,16 +1039,24 @@ json campaignJson(const CampaignResult& result) {
     models[model] = std::move(m);
     timing_models[model] = {{"deform_time", percentiles(t_deform)},
                             {"closed_loop_time", percentiles(t_closed)}};
+    if (real_maps) {
+      timing_models[model]["real_map_time"] = percentiles(t_real);
+      timing_models[model]["real_map_generate_time"] = percentiles(t_real_generate);
+      timing_models[model]["real_map_plan_time"] = percentiles(t_plan);
+      timing_models[model]["real_map_plans_near_time_limit"] = near_limit;
+    }
   }
   doc["models"] = std::move(models);
   json total = rateJson(all_ok, all_cases);
   total["false_successes"] = result.false_successes;
   total["invariant_violations"] = result.invariant_violations;
   total["failed_results_outside_bounds"] = result.failed_outside_bounds;
+  total["collisions"] = result.collisions;
   total["failure_files"] = result.failure_files;
   doc["total"] = std::move(total);
   doc["false_successes"] = result.false_successes;
   doc["invariant_violations"] = result.invariant_violations;
+  doc["collisions"] = result.collisions;
   doc["timing"] = {{"note", "wall-clock figures [s]: the only part of this file that depends on "
                             "the machine and the thread count"},
                    {"threads", result.threads},
@@ -836,13 +1088,16 @@ std::string summaryTable(const CampaignResult& result) {
                 "min clear");
   out << line;
   for (const std::string& model : result.settings.models) {
-    for (CaseKind kind : {CaseKind::Deform, CaseKind::ClosedLoop}) {
+    for (CaseKind kind : {CaseKind::Deform, CaseKind::ClosedLoop, CaseKind::RealMap}) {
       std::vector<double> it, clear;
-      int n = 0, ok = 0, fs = 0, viol = 0;
+      int n = 0, ok = 0, fs = 0, viol = 0, collisions = 0, reversing = 0, cusps = 0;
       std::map<std::string, int> statuses;
       for (const CaseResult& r : result.cases) {
         if (r.model != model || r.kind != kind) continue;
         ++n;
+        collisions += r.collision;
+        reversing += r.collision && r.collision_reversing;
+        cusps += r.cuspsCreated();
         ok += r.success;
         fs += r.false_success;
         viol += r.invariant_violation;
@@ -861,13 +1116,16 @@ std::string summaryTable(const CampaignResult& result) {
       out << line;
       std::string breakdown = "          ";
       for (const auto& [status, c] : statuses) breakdown += " " + status + " " + std::to_string(c);
+      if (isClosedLoop(kind))
+        breakdown += " | collisions " + std::to_string(collisions) + " (reversing " +
+                     std::to_string(reversing) + "), cusps created " + std::to_string(cusps);
       out << breakdown << "\n";
     }
   }
   std::snprintf(line, sizeof line,
-                "false successes %d, invariant violations %d, failed results outside a bound "
-                "%d, failure files %d, ",
-                result.false_successes, result.invariant_violations,
+                "false successes %d, invariant violations %d, closed-loop collisions %d, "
+                "failed results outside a bound %d, failure files %d, ",
+                result.false_successes, result.invariant_violations, result.collisions,
                 result.failed_outside_bounds, result.failure_files);
   out << line;
   const Shard& sh = result.settings.shard;

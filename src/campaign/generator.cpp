@@ -5,14 +5,25 @@
 #include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <random>
 #include <stdexcept>
+
+#include "pathdeform/app/run.hpp"
+#include "pathdeform/maps/occupancy_map.hpp"
 
 namespace pathdeform::campaign {
 
 std::string to_string(CaseKind kind) {
-  return kind == CaseKind::Deform ? "deform" : "closed_loop";
+  switch (kind) {
+    case CaseKind::Deform: return "deform";
+    case CaseKind::ClosedLoop: return "closed_loop";
+    case CaseKind::RealMap: return "real_map";
+  }
+  return "unknown";
 }
 
 const std::vector<std::string>& campaignModels() {
@@ -573,6 +584,543 @@ const char* generateClosedLoop(const std::string& model, Rng& rng, GeneratedCase
   return placed > 0 ? nullptr : "no room for an obstacle";
 }
 
+// --- real maps (issue 12) --------------------------------------------------------------------
+
+// A map and what the generator draws on it, loaded once per process.
+struct MapData {
+  std::shared_ptr<const maps::OccupancyMap> map;
+  // Per cell (row-major, row 0 at the bottom): a lower bound on the distance from any point of
+  // the cell to a blocking cell (occupied or unknown; outside the grid counts as blocking),
+  // 0 in a blocking cell [m].
+  std::vector<float> clearance;
+  std::shared_ptr<const std::vector<Polygon2>> walls;  // occupied cells, merged into rectangles
+  // Connected components of the cells whose clearance is at least a passage half-width
+  // (keyed in mm): labels per cell (-1 outside) and the cells of each component.
+  struct Components {
+    std::vector<int> label;
+    std::vector<std::vector<int>> cells;
+    std::vector<int> eligible;  // cells of the components large enough to draw from
+  };
+  std::map<int, std::shared_ptr<const Components>> components;
+};
+
+std::mutex& mapMutex() {
+  static std::mutex m;
+  return m;
+}
+std::map<std::string, std::shared_ptr<MapData>>& mapCache() {
+  static std::map<std::string, std::shared_ptr<MapData>> cache;
+  return cache;
+}
+
+// Squared Euclidean distance transform of one line (Felzenszwalb and Huttenlocher 2012): d[i]
+// = min_j (f[j] + (i - j)^2) by the lower envelope of parabolas.
+void distanceLine(const std::vector<double>& f, std::vector<double>& d, std::vector<int>& v,
+                  std::vector<double>& z) {
+  const int n = static_cast<int>(f.size());
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  d.assign(static_cast<std::size_t>(n), inf);
+  v.assign(static_cast<std::size_t>(n), 0);
+  z.assign(static_cast<std::size_t>(n) + 1, 0.0);
+  int k = -1;
+  for (int q = 0; q < n; ++q) {
+    if (!std::isfinite(f[static_cast<std::size_t>(q)])) continue;
+    double s = -inf;
+    while (k >= 0) {
+      const int p = v[static_cast<std::size_t>(k)];
+      s = ((f[static_cast<std::size_t>(q)] + double(q) * q) - (f[static_cast<std::size_t>(p)] + double(p) * p)) /
+          (2.0 * (q - p));
+      if (s > z[static_cast<std::size_t>(k)]) break;
+      --k;
+    }
+    ++k;
+    v[static_cast<std::size_t>(k)] = q;
+    z[static_cast<std::size_t>(k)] = k == 0 ? -inf : s;
+    z[static_cast<std::size_t>(k) + 1] = inf;
+  }
+  if (k < 0) return;
+  int j = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[static_cast<std::size_t>(j) + 1] < q) ++j;
+    const int p = v[static_cast<std::size_t>(j)];
+    d[static_cast<std::size_t>(q)] = double(q - p) * (q - p) + f[static_cast<std::size_t>(p)];
+  }
+}
+
+std::shared_ptr<MapData> buildMapData(const std::string& file) {
+  auto data = std::make_shared<MapData>();
+  try {
+    data->map = std::make_shared<const maps::OccupancyMap>(maps::loadMap(file));
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("campaign: map " + file + ": " + e.what());
+  }
+  const maps::OccupancyMap& m = *data->map;
+  const int W = m.width(), H = m.height();
+  const double res = m.resolution();
+  // The distance transform over the grid padded by one blocking cell on every side.
+  const int PW = W + 2, PH = H + 2;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> grid(static_cast<std::size_t>(PW) * PH, 0.0);
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c)
+      if (m.at(c, r) == maps::Cell::Free) grid[static_cast<std::size_t>(r + 1) * PW + c + 1] = inf;
+  std::vector<double> f, d, z;
+  std::vector<int> v;
+  for (int c = 0; c < PW; ++c) {  // columns
+    f.resize(static_cast<std::size_t>(PH));
+    for (int r = 0; r < PH; ++r) f[static_cast<std::size_t>(r)] = grid[static_cast<std::size_t>(r) * PW + c];
+    distanceLine(f, d, v, z);
+    for (int r = 0; r < PH; ++r) grid[static_cast<std::size_t>(r) * PW + c] = d[static_cast<std::size_t>(r)];
+  }
+  for (int r = 0; r < PH; ++r) {  // rows
+    f.assign(grid.begin() + static_cast<std::ptrdiff_t>(r) * PW,
+             grid.begin() + static_cast<std::ptrdiff_t>(r + 1) * PW);
+    distanceLine(f, d, v, z);
+    std::copy(d.begin(), d.end(), grid.begin() + static_cast<std::ptrdiff_t>(r) * PW);
+  }
+  // Centre to centre, less half a diagonal at each end: a bound for every point of the cell.
+  data->clearance.resize(static_cast<std::size_t>(W) * H);
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c) {
+      const double centres = std::sqrt(grid[static_cast<std::size_t>(r + 1) * PW + c + 1]) * res;
+      data->clearance[static_cast<std::size_t>(r) * W + c] =
+          static_cast<float>(std::max(0.0, centres - res * std::sqrt(2.0)));
+    }
+
+  // Occupied cells as rectangles: runs along each row, merged with the identical run of the
+  // row below while there is one. Only occupied cells: the simulated world's walls.
+  auto corner = [&](int c, int r) { return m.origin().apply(Vec2(c * res, r * res)); };
+  auto walls = std::make_shared<std::vector<Polygon2>>();
+  std::map<std::pair<int, int>, int> open;  // run (first, last column) -> first row
+  auto close = [&](int c0, int c1, int r0, int r1) {  // cells [c0, c1] x [r0, r1]
+    walls->push_back({corner(c0, r0), corner(c1 + 1, r0), corner(c1 + 1, r1 + 1), corner(c0, r1 + 1)});
+  };
+  for (int r = 0; r <= H; ++r) {
+    std::map<std::pair<int, int>, int> next;
+    for (int c = 0; r < H && c < W;) {
+      if (m.at(c, r) != maps::Cell::Occupied) {
+        ++c;
+        continue;
+      }
+      int e = c;
+      while (e + 1 < W && m.at(e + 1, r) == maps::Cell::Occupied) ++e;
+      const auto run = std::make_pair(c, e);
+      const auto it = open.find(run);
+      next[run] = it == open.end() ? r : it->second;
+      if (it != open.end()) open.erase(it);
+      c = e + 1;
+    }
+    for (const auto& [run, r0] : open) close(run.first, run.second, r0, r - 1);
+    open = std::move(next);
+  }
+  data->walls = std::move(walls);
+  return data;
+}
+
+std::shared_ptr<MapData> mapData(const std::string& file) {
+  const std::lock_guard<std::mutex> lock(mapMutex());
+  auto& slot = mapCache()[file];
+  if (!slot) slot = buildMapData(file);
+  return slot;
+}
+
+// The passage components of a map for a half-width (cells whose clearance is at least it,
+// 4-connected); only components of at least 2 m^2 are drawn from.
+std::shared_ptr<const MapData::Components> components(MapData& data, double half_width) {
+  const int key = static_cast<int>(std::lround(half_width * 1000.0));
+  const std::lock_guard<std::mutex> lock(mapMutex());
+  auto& slot = data.components[key];
+  if (slot) return slot;
+  const maps::OccupancyMap& m = *data.map;
+  const int W = m.width(), H = m.height();
+  auto comp = std::make_shared<MapData::Components>();
+  comp->label.assign(static_cast<std::size_t>(W) * H, -1);
+  const std::size_t min_cells =
+      static_cast<std::size_t>(std::ceil(2.0 / (m.resolution() * m.resolution())));
+  std::vector<int> stack;
+  for (int start = 0; start < W * H; ++start) {
+    if (comp->label[static_cast<std::size_t>(start)] >= 0 ||
+        data.clearance[static_cast<std::size_t>(start)] < half_width)
+      continue;
+    const int id = static_cast<int>(comp->cells.size());
+    comp->cells.emplace_back();
+    std::vector<int>& cells = comp->cells.back();
+    stack.assign(1, start);
+    comp->label[static_cast<std::size_t>(start)] = id;
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      cells.push_back(i);
+      const int c = i % W, r = i / W;
+      for (const auto& [dc, dr] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+        const int cc = c + dc, rr = r + dr;
+        if (cc < 0 || cc >= W || rr < 0 || rr >= H) continue;
+        const int j = rr * W + cc;
+        if (comp->label[static_cast<std::size_t>(j)] >= 0 ||
+            data.clearance[static_cast<std::size_t>(j)] < half_width)
+          continue;
+        comp->label[static_cast<std::size_t>(j)] = id;
+        stack.push_back(j);
+      }
+    }
+    std::sort(cells.begin(), cells.end());  // the order must not depend on the search
+    if (cells.size() >= min_cells) comp->eligible.insert(comp->eligible.end(), cells.begin(), cells.end());
+  }
+  std::sort(comp->eligible.begin(), comp->eligible.end());
+  slot = comp;
+  return slot;
+}
+
+// Lower bound on the distance from a point to a blocking cell [m] (0 outside the grid).
+double pointClearance(const MapData& data, const Vec2& p) {
+  int col = 0, row = 0;
+  if (!data.map->cellOf(p, col, row)) return 0.0;
+  return data.clearance[static_cast<std::size_t>(row) * data.map->width() + col];
+}
+
+// Lower bound on the distance from the polygon region to a blocking cell [m]: the smallest
+// clearance of the cells it overlaps (0 when it leaves the grid).
+double mapClearance(const MapData& data, const Polygon2& polygon) {
+  const maps::OccupancyMap& m = *data.map;
+  const double res = m.resolution();
+  Polygon2 cells_frame;  // the polygon in cell units of the map frame
+  for (const Vec2& p : polygon) cells_frame.push_back(m.origin().inverseApply(p) / res);
+  const check::Box b = check::boundingBox(cells_frame);
+  const int c0 = static_cast<int>(std::floor(b.x0)), c1 = static_cast<int>(std::floor(b.x1));
+  const int r0 = static_cast<int>(std::floor(b.y0)), r1 = static_cast<int>(std::floor(b.y1));
+  if (c0 < 0 || r0 < 0 || c1 >= m.width() || r1 >= m.height()) return 0.0;
+  double worst = std::numeric_limits<double>::infinity();
+  for (int r = r0; r <= r1; ++r)
+    for (int c = c0; c <= c1; ++c) {
+      const double value = data.clearance[static_cast<std::size_t>(r) * m.width() + c];
+      if (value >= worst) continue;
+      if (check::polygonsIntersect(cells_frame, box(c, r, c + 1, r + 1))) worst = value;
+    }
+  return worst;
+}
+
+struct RealRobot {
+  std::shared_ptr<const KinematicModel> model;
+  std::vector<Body> bodies;
+  double half_width = 0.0;  // largest |y| of a footprint vertex [m]
+  Pose2 laser;              // on frame 0, looking forward
+  // Start and goal origins lie this far from blocking cells at least [m]: the trailer, 1.7 m
+  // long, cannot turn in a corridor, nor the car (0.74 m turning radius) in a narrow one, and
+  // most of their draws there could not be planned (each costing the planner's budget).
+  double open_space = 0.0;
+};
+
+// The three robots of issue 12, with their dimensions from ../shared/data/robots:
+// unicycle: a Clearpath Jackal, 0.508 x 0.430 m (Clearpath's data sheet; the shared file has
+// no Jackal entry); car: F1TENTH (f1tenth_gym: wheelbase 0.3302 m, steering 0.4189 rad,
+// 0.58 x 0.31 m), the laser 0.275 m ahead of the rear axle (the MIT racecar's); trailer:
+// Hilare 2 (Move3D: l_r 0.65 m, l_t 0.90 m, +-70 deg) with the scenario format's default
+// bodies (the shared file has no body sizes).
+RealRobot realRobot(const std::string& model) {
+  RealRobot r;
+  if (model == "unicycle") {
+    r.model = std::make_shared<Unicycle>();
+    r.bodies = {Body(0, box(-0.254, -0.215, 0.254, 0.215))};
+    r.laser = Pose2{Vec2(0.2, 0.0), 0.0};
+  } else if (model == "car") {
+    r.model = std::make_shared<Car>(0.3302, 0.4189);
+    r.bodies = io::defaultBodies(*r.model);
+    r.laser = Pose2{Vec2(0.275, 0.0), 0.0};
+  } else {
+    r.model = std::make_shared<Trailer>(0.65, 0.90, 70.0 * M_PI / 180.0);
+    r.bodies = io::defaultBodies(*r.model);
+    r.laser = Pose2{Vec2(0.4, 0.0), 0.0};
+  }
+  for (const Body& b : r.bodies)
+    for (const Vec2& v : b.polygon) r.half_width = std::max(r.half_width, std::abs(v.y()));
+  r.open_space = model == "trailer" ? 0.75 : model == "car" ? 0.5 : r.half_width + 0.05;
+  return r;
+}
+
+// A random configuration whose origin lies in a cell drawn from `cells`, any heading, the
+// trailer straight.
+Vec drawPose(Rng& rng, const MapData& data, const std::vector<int>& cells, int n, double open_space) {
+  const maps::OccupancyMap& m = *data.map;
+  int i = 0;
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    i = cells[static_cast<std::size_t>(rng.integer(0, static_cast<int>(cells.size()) - 1))];
+    if (data.clearance[static_cast<std::size_t>(i)] >= open_space) break;
+  }
+  const double res = m.resolution();
+  const Vec2 p = m.origin().apply(
+      Vec2((i % m.width() + rng.uniform()) * res, (i / m.width() + rng.uniform()) * res));
+  Vec q = Vec::Zero(n);
+  q[0] = p.x();
+  q[1] = p.y();
+  q[2] = rng.uniform(-M_PI, M_PI);
+  return q;
+}
+
+// Shortest routes from one cell through its passage component (4-connected breadth-first
+// distances, in cells), and the directions in which the route to another cell leaves the
+// start and enters its end, each seen over `reach` cells: unit vectors, zero when there is
+// no route.
+struct Routes {
+  const maps::OccupancyMap* map = nullptr;
+  std::vector<int> dist;  // -1: not reached
+  int start = -1, reach = 1;
+
+  Routes(const MapData& data, const MapData::Components& comp, const Vec2& from) : map(data.map.get()) {
+    const int W = map->width(), H = map->height();
+    reach = std::max(1, static_cast<int>(std::lround(0.6 / map->resolution())));
+    dist.assign(static_cast<std::size_t>(W) * H, -1);
+    int c = 0, r = 0;
+    if (!map->cellOf(from, c, r)) return;
+    start = r * W + c;
+    const int label = comp.label[static_cast<std::size_t>(start)];
+    if (label < 0) return;
+    std::vector<int> queue = {start};
+    dist[static_cast<std::size_t>(start)] = 0;
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const int i = queue[head];
+      for (const int j : neighbours(i)) {
+        if (dist[static_cast<std::size_t>(j)] >= 0 || comp.label[static_cast<std::size_t>(j)] != label) continue;
+        dist[static_cast<std::size_t>(j)] = dist[static_cast<std::size_t>(i)] + 1;
+        queue.push_back(j);
+      }
+    }
+  }
+
+  std::vector<int> neighbours(int i) const {
+    const int W = map->width(), H = map->height(), c = i % W, r = i / W;
+    std::vector<int> out;
+    if (c + 1 < W) out.push_back(i + 1);
+    if (c > 0) out.push_back(i - 1);
+    if (r + 1 < H) out.push_back(i + W);
+    if (r > 0) out.push_back(i - W);
+    return out;
+  }
+  bool near(int a, int b) const {
+    const int W = map->width();
+    return std::max(std::abs(a % W - b % W), std::abs(a / W - b / W)) <= reach;
+  }
+  Vec2 towards(int from, int to) const {
+    const int W = map->width();
+    const Vec2 d = map->cellCentre(to % W, to / W) - map->cellCentre(from % W, from / W);
+    return d.norm() > 0.0 ? Vec2(d.normalized()) : Vec2::Zero();
+  }
+  int cellOf(const Vec2& p) const {
+    int c = 0, r = 0;
+    return map->cellOf(p, c, r) ? r * map->width() + c : -1;
+  }
+  // How the route to `to` leaves the start: back along it from `to`, to where it comes
+  // within `reach` of the start.
+  Vec2 departure(const Vec2& to) const {
+    int i = cellOf(to);
+    if (i < 0 || dist[static_cast<std::size_t>(i)] < 0) return Vec2::Zero();
+    while (!near(i, start)) {
+      for (const int j : neighbours(i))
+        if (dist[static_cast<std::size_t>(j)] == dist[static_cast<std::size_t>(i)] - 1) {
+          i = j;
+          break;
+        }
+    }
+    return towards(start, i);
+  }
+  // How the route enters `to`: from the cell within `reach` of it that is nearest the start.
+  Vec2 arrival(const Vec2& to) const {
+    const int i = cellOf(to);
+    if (i < 0 || dist[static_cast<std::size_t>(i)] < 0) return Vec2::Zero();
+    const int W = map->width(), H = map->height(), c = i % W, r = i / W;
+    int best = i;
+    for (int rr = std::max(0, r - reach); rr <= std::min(H - 1, r + reach); ++rr)
+      for (int cc = std::max(0, c - reach); cc <= std::min(W - 1, c + reach); ++cc) {
+        const int d = dist[static_cast<std::size_t>(rr) * W + cc];
+        if (d >= 0 && d < dist[static_cast<std::size_t>(best)]) best = rr * W + cc;
+      }
+    return towards(best, i);
+  }
+};
+
+double footprintMapClearance(const MapData& data, const check::Robot& robot, const Vec& q) {
+  double worst = std::numeric_limits<double>::infinity();
+  for (const Polygon2& fp : check::placeFootprints(robot, q))
+    worst = std::min(worst, mapClearance(data, fp));
+  return worst;
+}
+
+// A rectangle of sides a (along `heading`) and b, centred at c, counter-clockwise.
+Polygon2 orientedBox(const Vec2& c, double heading, double a, double b) {
+  return transformed(box(-a / 2, -b / 2, a / 2, b / 2), c, heading);
+}
+
+constexpr double kStartMargin = 0.10;      // start and goal footprints from blocking cells [m]
+constexpr double kBoxWallMargin = 0.05;    // boxes from blocking cells [m]
+constexpr double kBoxEndClearance = 0.30;  // boxes from the start and goal footprints [m]
+constexpr double kRoomMargin = 0.25;       // the room beside a box: robot width + this [m]
+constexpr double kMaxPlannedLength = 20.0; // longer plans are redrawn (the run's time) [m]
+
+const char* generateRealMap(const std::string& model, const std::string& map_name,
+                            const std::string& map_file, double plan_time, Rng& rng,
+                            GeneratedCase& out) {
+  const std::shared_ptr<MapData> data = mapData(map_file);
+  const maps::OccupancyMap& m = *data->map;
+  const RealRobot rr = realRobot(model);
+  const KinematicModel& km = *rr.model;
+  const check::Robot robot = check::describe(km, rr.bodies);
+  const bool trailer = model == "trailer";
+  const auto comp = components(*data, rr.half_width + 0.05);
+  if (comp->eligible.empty()) return "no free space wide enough for the robot";
+
+  // Start and goal: anywhere in one passage component, any heading, 4-10 m apart.
+  Vec start, goal;
+  bool found = false;
+  for (int attempt = 0; attempt < 100 && !found; ++attempt) {
+    start = drawPose(rng, *data, comp->eligible, km.n(), rr.open_space);
+    if (footprintMapClearance(*data, robot, start) < kStartMargin) continue;
+    if (!(pointClearance(*data, start.head<2>()) >= rr.open_space)) continue;
+    int col = 0, row = 0;
+    m.cellOf(start.head<2>(), col, row);
+    const int label = comp->label[static_cast<std::size_t>(row) * m.width() + col];
+    if (label < 0) continue;
+    const std::vector<int>& same = comp->cells[static_cast<std::size_t>(label)];
+    // The trailer cannot back up far (its hitch jackknifes), nor turn round in a corridor: a
+    // draw whose start faces away from its route, or whose goal faces back along it, is
+    // (nearly always) one the planner cannot solve, and costs its whole budget to find out.
+    std::optional<Routes> routes;
+    if (trailer) routes.emplace(*data, *comp, start.head<2>());
+    for (int g = 0; g < 50; ++g) {
+      goal = drawPose(rng, *data, same, km.n(), rr.open_space);
+      const double d = (goal.head<2>() - start.head<2>()).norm();
+      if (d < 4.0 || d > 10.0) continue;
+      if (!(pointClearance(*data, goal.head<2>()) >= rr.open_space)) continue;
+      if (footprintMapClearance(*data, robot, goal) < kStartMargin) continue;
+      if (routes && (routes->departure(goal.head<2>()).dot(Vec2(std::cos(start[2]), std::sin(start[2]))) < 0.0 ||
+                     routes->arrival(goal.head<2>()).dot(Vec2(std::cos(goal[2]), std::sin(goal[2]))) < 0.0))
+        continue;
+      found = true;
+      break;
+    }
+  }
+  if (!found) return "no start and goal drawn";
+  io::Scenario& sc = out.scenario;
+  sc.model = rr.model;
+  sc.bodies = rr.bodies;
+  sc.map_file = map_file;
+  sc.map = data->map;
+  sc.unknown_is_occupied = true;
+  // The planner as `pathdeform simulate` runs it for a scenario with a goal: the model's
+  // default turning radius, Reeds-Shepp; a shorter budget than the default 2 s, so that a
+  // draw the planner cannot solve is given up sooner (RRTConnect's first path on these maps
+  // takes 0.003-0.1 s), and so that each replan costs at most that.
+  sc.planner = planning::PlannerSettings();
+  // The trailer at the default 0.8 m jackknifes on every reversing turn (l_t = 0.9 m): it
+  // gets the 1.5 m of the shipped Willow example.
+  sc.planner.turning_radius = trailer ? 1.5 : planning::defaultTurningRadius(km);
+  sc.planner.time_limit = plan_time;
+  sc.planner.seed = static_cast<unsigned>(rng.bits() & 0x7fffffffU);
+  sc.start = start;
+  sc.goal = goal;
+  const planning::PlanResult plan = app::planScenario(sc);
+  out.plan_time = plan.planning_time;
+  switch (plan.status) {
+    case planning::PlanStatus::Planned: break;
+    case planning::PlanStatus::StartInvalid: return "not planned: start_invalid";
+    case planning::PlanStatus::GoalInvalid: return "not planned: goal_invalid";
+    case planning::PlanStatus::NoPath: return "not planned: no_path";
+    case planning::PlanStatus::InvalidInput: return "not planned: invalid_input";
+  }
+  const Path& planned = plan.path;
+  sc.start.reset();  // a scenario with samples has no start; the goal stays, for replanning
+  sc.initial_path = planned;
+
+  // Distance travelled by the frame origin up to each sample.
+  const int N = planned.cells();
+  std::vector<double> travelled(static_cast<std::size_t>(N) + 1, 0.0);
+  for (int j = 1; j <= N; ++j)
+    travelled[static_cast<std::size_t>(j)] =
+        travelled[static_cast<std::size_t>(j) - 1] + (position(planned, j) - position(planned, j - 1)).norm();
+  const double L = travelled.back();
+  if (L > kMaxPlannedLength) return "planned path too long";
+
+  // Unknown boxes on the planned path, clear of the map's walls and of the start and goal
+  // footprints, each with room for the robot beside it on one side at least.
+  const std::vector<Polygon2> start_fp = check::placeFootprints(robot, planned.front());
+  const std::vector<Polygon2> goal_fp = check::placeFootprints(robot, planned.back());
+  // Boxes stand 2 m (the trailer: 3 m) or more along the path from the start, as in the
+  // corridors, and 1 m (2.5 m) or more before the goal, so that the robot can come back to the
+  // path behind them.
+  const double s_lo = trailer ? 3.0 : 2.0, s_hi = L - (trailer ? 2.5 : 1.0);
+  const double room = 2.0 * rr.half_width + kRoomMargin;
+  if (s_hi <= s_lo) return "planned path too short for a box";
+  const int want = rng.chance(0.5) ? 1 : (rng.chance(0.7) ? 2 : 3);
+  std::vector<Polygon2> boxes;
+  for (int k = 0; k < want; ++k) {
+    for (int attempt = 0; attempt < 40; ++attempt) {
+      const double s = rng.uniform(s_lo, s_hi);
+      const int j = static_cast<int>(
+          std::lower_bound(travelled.begin(), travelled.end(), s) - travelled.begin());
+      const Vec2 p = position(planned, std::min(j, N));
+      const double heading = planned.samples()(2, std::min(j, N));
+      const Vec2 t(std::cos(heading), std::sin(heading)), n = leftNormal(heading);
+      const double a = rng.uniform(0.25, 0.6), b = rng.uniform(0.25, 0.6);
+      const Vec2 centre = p + rng.uniform(-0.2, 0.2) * n;
+      const Polygon2 candidate = orientedBox(centre, rng.uniform(0.0, M_PI), a, b);
+      if (mapClearance(*data, candidate) < kBoxWallMargin) continue;
+      bool clear = true;
+      for (const Polygon2& fp : start_fp) clear = clear && check::polygonDistance(candidate, fp) >= kBoxEndClearance;
+      for (const Polygon2& fp : goal_fp) clear = clear && check::polygonDistance(candidate, fp) >= kBoxEndClearance;
+      for (const Polygon2& other : boxes) clear = clear && check::polygonDistance(candidate, other) >= room;
+      if (!clear) continue;
+      check::World alone;
+      alone.polygons = {candidate};
+      if (check::pathClearance(robot, alone, planned, 1, 0.01) > 0.0) continue;  // not on the path
+      // Room beside it: a strip as wide as the robot plus a margin, along the box's extent
+      // on the path (plus 0.2 m each way), free in the map, on the left or on the right.
+      double t_lo = std::numeric_limits<double>::infinity(), t_hi = -t_lo, n_lo = t_lo, n_hi = -t_lo;
+      for (const Vec2& v : candidate) {
+        t_lo = std::min(t_lo, (v - p).dot(t));
+        t_hi = std::max(t_hi, (v - p).dot(t));
+        n_lo = std::min(n_lo, (v - p).dot(n));
+        n_hi = std::max(n_hi, (v - p).dot(n));
+      }
+      auto strip = [&](double n0, double n1) {
+        const auto at = [&](double u, double w) { return Vec2(p + u * t + w * n); };
+        Polygon2 s4 = {at(t_lo - 0.2, n0), at(t_hi + 0.2, n0), at(t_hi + 0.2, n1), at(t_lo - 0.2, n1)};
+        if (n1 < n0) std::reverse(s4.begin(), s4.end());
+        return s4;
+      };
+      bool roomy = false;
+      for (const Polygon2& side : {strip(n_hi, n_hi + room), strip(n_lo - room, n_lo)}) {
+        if (mapClearance(*data, side) <= 0.0) continue;
+        bool free_of_boxes = true;
+        for (const Polygon2& other : boxes) free_of_boxes = free_of_boxes && !check::polygonsIntersect(side, other);
+        roomy = roomy || free_of_boxes;
+      }
+      if (!roomy) continue;
+      boxes.push_back(candidate);
+      break;
+    }
+  }
+  if (boxes.empty()) return "no room for a box on the path";
+
+  sc.world_obstacles.assign(boxes.begin(), boxes.end());
+  sc.sensors[0].frame = 0;
+  sc.sensors[0].mount = rr.laser;
+  sc.sensors[0].fov = 1.5 * M_PI;
+  sc.sensors[0].beams = 181;
+  sc.sensors[0].range = 6.0;
+  sc.sensors[0].noise = 0.01;
+  sc.sensors[0].rate = 10.0;
+  sc.simulation.dt = 0.04;
+  sc.simulation.speed = 0.5;
+  sc.simulation.timeout = 2.5 * L / sc.simulation.speed + 20.0;
+  sc.simulation.seed = static_cast<unsigned>(rng.bits() & 0x7fffffffU);
+  if (model == "car") sc.settings.d1 = 0.4;
+
+  out.truth.polygons = boxes;
+  out.map = map_name;
+  out.map_walls = data->walls;
+  out.reference = planned;
+  out.obstacles_on_path = static_cast<int>(boxes.size());
+  return nullptr;
+}
+
 }  // namespace
 
 std::uint64_t caseSeed(std::uint64_t seed, const std::string& model, int index) {
@@ -582,6 +1130,7 @@ std::uint64_t caseSeed(std::uint64_t seed, const std::string& model, int index) 
 }
 
 CaseKind caseKind(int index, const GeneratorSettings& settings) {
+  if (settings.real_map_every > 0 && index % settings.real_map_every == 0) return CaseKind::RealMap;
   const int every = settings.closed_loop_every;
   return every > 0 && index % every == every - 1 ? CaseKind::ClosedLoop : CaseKind::Deform;
 }
@@ -597,16 +1146,27 @@ GeneratedCase generateCase(const std::string& model, std::uint64_t seed, int ind
   out.index = index;
   out.seed = caseSeed(seed, model, index);
   out.kind = caseKind(index, settings);
-  const bool closed = out.kind == CaseKind::ClosedLoop;
+  std::string map_name, map_file;
+  if (out.kind == CaseKind::RealMap) {
+    if (settings.maps.empty())
+      throw std::invalid_argument("campaign: real-map cases need maps (GeneratorSettings::maps)");
+    const std::size_t turn = static_cast<std::size_t>(index / settings.real_map_every);
+    map_name = settings.maps[turn % settings.maps.size()];
+    map_file = (std::filesystem::path(settings.maps_dir) / map_name).string();
+  }
   Rng rng(out.seed);
   // Draws that break a construction rule (a bound, a closure, no obstacle placed) are
   // redrawn from the same stream, so the case stays a function of its seed.
   std::map<std::string, int> rejected;
   for (int attempt = 0; attempt < 50; ++attempt) {
     GeneratedCase c = out;
-    const char* why = closed ? generateClosedLoop(model, rng, c) : generateDeform(model, rng, c);
+    const char* why = out.kind == CaseKind::RealMap
+                          ? generateRealMap(model, map_name, map_file, settings.real_map_plan_time, rng, c)
+                      : out.kind == CaseKind::ClosedLoop ? generateClosedLoop(model, rng, c)
+                                                         : generateDeform(model, rng, c);
     if (!why) {
       out = std::move(c);
+      out.rejected = rejected;
       break;
     }
     ++rejected[why];
@@ -621,6 +1181,52 @@ GeneratedCase generateCase(const std::string& model, std::uint64_t seed, int ind
   out.scenario.name = model + "_" + std::to_string(index);
   out.scenario.source = "campaign";
   return out;
+}
+
+
+std::vector<std::string> findMaps(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw std::invalid_argument("campaign: maps: " + dir + " is not a folder");
+  std::vector<std::string> found;
+  auto add = [&](const fs::path& folder) {
+    for (const auto& entry : fs::directory_iterator(folder, ec))
+      if (entry.is_regular_file(ec) && entry.path().extension() == ".yaml")
+        found.push_back(fs::relative(entry.path(), dir).generic_string());
+  };
+  add(dir);
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    if (entry.is_directory(ec)) add(entry.path());
+  std::sort(found.begin(), found.end());
+  if (found.empty())
+    throw std::invalid_argument("campaign: maps: no map_server YAML file in " + dir +
+                                " or its subfolders");
+  return found;
+}
+
+void preloadMap(const std::string& file) { mapData(file); }
+
+check::World checkedWorld(const GeneratedCase& generated, const check::Robot& robot,
+                          const Mat& q, double cap) {
+  check::World world = generated.truth;
+  if (!generated.map_walls) return world;
+  if (q.cols() == 0 || !q.topRows(2).allFinite()) {  // nothing to crop to: every wall
+    world.polygons.insert(world.polygons.end(), generated.map_walls->begin(),
+                          generated.map_walls->end());
+    return world;
+  }
+  // The robot's reach from its frame origin: the trailer's frame sits l_r behind it.
+  double reach = 0.0;
+  for (const check::Footprint& fp : robot.footprints)
+    for (const Vec2& v : fp.polygon)
+      reach = std::max(reach, v.norm() + (fp.frame == 1 ? robot.l_r : 0.0));
+  const double grow = reach + cap + 0.01;
+  const check::Box span{q.row(0).minCoeff() - grow, q.row(1).minCoeff() - grow,
+                        q.row(0).maxCoeff() + grow, q.row(1).maxCoeff() + grow};
+  for (const Polygon2& wall : *generated.map_walls)
+    if (check::boundingBox(wall).gap(span) <= 0.0) world.polygons.push_back(wall);
+  return world;
 }
 
 }  // namespace pathdeform::campaign

@@ -1,6 +1,7 @@
 // pathdeform campaign: randomized, reproducible campaigns re-checked by the independent
 // checker (docs/reliability.md).
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <thread>
@@ -21,6 +22,9 @@ struct CampaignOptions {
   int threads = 0;
   int max_failure_files = 100;
   int closed_loop_every = 20;
+  std::string maps;
+  int real_map_every = -1;  // -1: not given (10 with --maps, none without)
+  double real_map_plan_time = campaign::GeneratorSettings().real_map_plan_time;
   bool no_verify = false;
   bool strict = false;
   bool quiet = false;
@@ -41,8 +45,8 @@ Subcommand addCampaignCommand(CLI::App& app) {
       "campaign",
       "Random, reproducible scenarios per model (deformations and closed-loop runs), run on all "
       "cores and re-checked by the independent checker: DIR/campaign.json, failing cases in "
-      "DIR/failures/. Exit 0 when there is no false success and no invariant violation, 1 "
-      "otherwise (docs/reliability.md)");
+      "DIR/failures/. Exit 0 when there is no false success, no invariant violation and no "
+      "closed-loop run that collided, 1 otherwise (docs/reliability.md)");
   CLI::App* c = sub.command;
   c->add_option("--model,-m", options->model, "unicycle, trailer, car or all")
       ->check(CLI::IsMember({"unicycle", "trailer", "car", "all"}))
@@ -64,6 +68,19 @@ Subcommand addCampaignCommand(CLI::App& app) {
   c->add_option("--closed-loop-every", options->closed_loop_every,
                 "One case in this many is a closed-loop simulation (0: none)")
       ->check(CLI::Range(0, 1'000'000))
+      ->capture_default_str();
+  c->add_option("--maps", options->maps,
+                "Folder of map_server maps (YAML files in it and in its subfolders, e.g. "
+                "../shared/data/maps): adds closed-loop cases on them, start and goal drawn in "
+                "free space, the path planned, unknown boxes on it (docs/reliability.md)")
+      ->check(CLI::ExistingDirectory);
+  c->add_option("--real-map-every", options->real_map_every,
+                "One case in this many (index % K == 0) is a real-map run; needs --maps "
+                "(default with --maps: 10; 1: every case)")
+      ->check(CLI::Range(1, 1'000'000));
+  c->add_option("--real-map-plan-time", options->real_map_plan_time,
+                "The planner's time budget in real-map cases (first plan and replans) [s]")
+      ->check(CLI::Range(1e-3, 3600.0))
       ->capture_default_str();
   c->add_flag("--no-verify", options->no_verify,
               "Do not reload and re-run the written failure files");
@@ -92,6 +109,21 @@ Subcommand addCampaignCommand(CLI::App& app) {
     settings.threads = options->threads;
     settings.max_failure_files = options->max_failure_files;
     settings.generator.closed_loop_every = options->closed_loop_every;
+    if (options->maps.empty()) {
+      if (options->real_map_every > 0)
+        throw InputError("campaign: --real-map-every needs --maps DIR");
+    } else {
+      settings.generator.real_map_every = options->real_map_every > 0 ? options->real_map_every : 10;
+      settings.generator.maps_dir = options->maps;
+      settings.generator.real_map_plan_time = options->real_map_plan_time;
+      try {
+        settings.generator.maps = campaign::findMaps(options->maps);
+        for (const std::string& name : settings.generator.maps)  // bad maps: exit 2, before any output
+          campaign::preloadMap((std::filesystem::path(options->maps) / name).string());
+      } catch (const std::invalid_argument& e) {
+        throw InputError(e.what());
+      }
+    }
     settings.verify_reproduction = !options->no_verify;
     settings.strict = options->strict;
     if (!options->shard.empty()) settings.shard = campaign::parseShard(options->shard);
@@ -110,7 +142,12 @@ Subcommand addCampaignCommand(CLI::App& app) {
       if (tty && done == total) std::fputc('\n', stderr);
       std::fflush(stderr);
     };
-    const campaign::CampaignResult result = campaign::runCampaign(settings, progress);
+    campaign::CampaignResult result;
+    try {
+      result = campaign::runCampaign(settings, progress);
+    } catch (const std::invalid_argument& e) {  // bad settings, a map that does not load
+      throw InputError(e.what());
+    }
     std::cout << campaign::summaryTable(result)
               << "-> " << (std::filesystem::path(settings.out) / "campaign.json").string()
               << std::endl;

@@ -10,10 +10,27 @@ target_link_libraries(pathdeform_campaign_tests PRIVATE pathdeform_campaign GTes
 target_compile_options(pathdeform_campaign_tests PRIVATE ${PATHDEFORM_WARNINGS})
 gtest_discover_tests(pathdeform_campaign_tests DISCOVERY_TIMEOUT 60)
 
+# Real-map closed-loop cases (issue 12) on the shared maps (../shared/data/maps beside the
+# checkout): the generator's rules, the checker and the map walls, a small campaign.
+add_executable(pathdeform_campaign_real_map_tests test_campaign_real_map.cpp)
+target_link_libraries(pathdeform_campaign_real_map_tests PRIVATE pathdeform_campaign GTest::gtest_main)
+target_compile_options(pathdeform_campaign_real_map_tests PRIVATE ${PATHDEFORM_WARNINGS})
+target_compile_definitions(pathdeform_campaign_real_map_tests PRIVATE
+  PATHDEFORM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+gtest_discover_tests(pathdeform_campaign_real_map_tests DISCOVERY_TIMEOUT 60)
+
 # The command line: bad options exit 2, a tiny campaign exits 0 and writes campaign.json.
 add_test(NAME campaign_cli COMMAND ${CMAKE_COMMAND}
   -DPATHDEFORM=$<TARGET_FILE:pathdeform_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/campaign_cli
   -P ${CMAKE_CURRENT_SOURCE_DIR}/campaign_cli.cmake)
+
+# Real maps on the command line: bad map options exit 2, the exit code follows campaign.json,
+# every failure file reproduces with `pathdeform simulate` (3 real-map runs).
+add_test(NAME campaign_real_map_cli COMMAND ${CMAKE_COMMAND}
+  -DPATHDEFORM=$<TARGET_FILE:pathdeform_cli> -DMAPS=${CMAKE_SOURCE_DIR}/../shared/data/maps
+  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/campaign_real_map_cli
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/campaign_real_map_cli.cmake)
+set_tests_properties(campaign_real_map_cli PROPERTIES TIMEOUT 300)
 
 # The CI campaign: 1,000 scenarios per model, fixed seed; fails (exit 1) on any false success
 # or invariant violation. About 3 minutes on 2 cores (docs/reliability.md).

@@ -275,12 +275,14 @@ nlohmann::json readJson(const fs::path& file) {
   return nlohmann::json::parse(in);
 }
 
-// A small campaign with failures: seed 4 has two failing car cases (a closed-loop stop and a
-// stalled deformation), of which only the first gets a file (max_failure_files 1).
-CampaignSettings shardedCampaign(const fs::path& out) {
+// A small campaign with failures: one model with two failing cases or more, of which only the
+// first gets a file (max_failure_files 1). Seed 4 had two failing car cases (a closed-loop stop
+// and a stalled deformation) at 4b2ece3; the navigation work of issue 12 changes which seed
+// has them, so the test takes the first seed from 4 on that does.
+CampaignSettings shardedCampaign(const fs::path& out, std::uint64_t campaign_seed) {
   CampaignSettings s;
   s.count = 13;
-  s.seed = 4;
+  s.seed = campaign_seed;
   s.generator.closed_loop_every = 6;
   s.max_failure_files = 1;
   s.out = out.string();
@@ -292,12 +294,25 @@ CampaignSettings shardedCampaign(const fs::path& out) {
 TEST(Shards, MergedShardsEqualTheUnshardedCampaign) {
   const fs::path base =
       fs::temp_directory_path() / ("pathdeform_shard_test_" + std::to_string(::getpid()));
-  const CampaignResult whole = runCampaign(shardedCampaign(base / "whole"));
+  std::uint64_t campaign_seed = 4;
+  CampaignResult whole;
+  std::string model;  // one with two failing cases or more
+  for (; campaign_seed < 24 && model.empty(); ++campaign_seed) {
+    whole = runCampaign(shardedCampaign(base / "whole", campaign_seed));
+    for (const std::string& m : whole.settings.models) {
+      int failing = 0;
+      for (const CaseResult& r : whole.cases) failing += r.model == m && r.failing();
+      if (failing >= 2 && model.empty()) model = m;
+    }
+  }
+  --campaign_seed;
+  ASSERT_FALSE(model.empty()) << "no seed in [4, 24) gives a model two failing cases";
   const nlohmann::json expected = withoutTiming(campaignJson(whole));
   ASSERT_EQ(withoutTiming(readJson(base / "whole" / "campaign.json")), expected);
   // The selection of failure files across shards is exercised.
-  EXPECT_GE(expected["models"]["car"]["failures"]["total"].get<int>(), 2);
-  EXPECT_EQ(expected["models"]["car"]["failures"]["files_written"], 1);
+  SCOPED_TRACE("seed " + std::to_string(campaign_seed) + ", " + model);
+  EXPECT_GE(expected["models"][model]["failures"]["total"].get<int>(), 2);
+  EXPECT_EQ(expected["models"][model]["failures"]["files_written"], 1);
   const std::vector<std::string> files = failureFiles(base / "whole");
   ASSERT_FALSE(files.empty());
 
@@ -306,7 +321,8 @@ TEST(Shards, MergedShardsEqualTheUnshardedCampaign) {
     std::vector<std::string> dirs;
     std::size_t cases = 0;
     for (int k = n; k >= 1; --k) {  // run and listed in reverse: the order does not matter
-      CampaignSettings s = shardedCampaign(base / std::to_string(n) / std::to_string(k));
+      CampaignSettings s =
+          shardedCampaign(base / std::to_string(n) / std::to_string(k), campaign_seed);
       s.shard = {k, n};
       s.threads = 1;
       const CampaignResult part = runCampaign(s);

@@ -10,8 +10,10 @@
 /// Shards (issue 18): a campaign can be split into N shards (`Shard`), run anywhere, and
 /// merged (`mergeShards`) into the campaign.json the unsharded run writes, timing aside.
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -88,12 +90,38 @@ struct CaseResult {
   int obstacles_on_path = 0;
   double reference_clearance = 0.0;  ///< deform: R's exact clearance [m]
   std::string message;       ///< the run's own message when it did not succeed
+  std::string map;           ///< real map: the map's name (GeneratorSettings::maps)
+  /// Closed loop (either kind): the run touched the true world (status collision, or the
+  /// checker found a contact on the driven trajectory).
+  bool collision = false;
+  /// With a collision: what the first contact was with, "box" (an unknown obstacle,
+  /// world.obstacles) or "wall" (a known polygon or the map), and whether the robot was
+  /// driving backward then (the sign of its last motion along its heading).
+  std::string collision_with;
+  bool collision_reversing = false;
+  /// Cusps (pathMotion: changes between forward and backward motion) of the path the case
+  /// starts from (deform: P; closed loop: the planned path) and of the final path (deform: the
+  /// deformed path; closed loop: the path the navigator ended with); -1 when there is none.
+  int cusps_initial = -1;
+  int cusps_final = -1;
+  /// Closed loop: cusps of the driven trajectory (steps of less than 1 mm carry no direction),
+  /// and the distance its frame 0 was driven, in all and backward [m].
+  int cusps_driven = -1;
+  double driven = 0.0;
+  double driven_backward = 0.0;
+  double generate_time = 0.0;  ///< [s] wall-clock generation (real map: planning included)
+  std::map<std::string, int> rejected;  ///< draws redrawn while generating (GeneratedCase)
+  double plan_time = 0.0;  ///< [s] real map: the planner's time for the planned path
   /// Set for failing cases only (kept so that they can be written out).
   std::shared_ptr<const GeneratedCase> generated;
   std::string file;          ///< failure file written, relative to the output directory
   int reproduced = -1;       ///< 1 the file reproduced the status, 0 it did not, -1 not tried
 
   bool failing() const { return !success || false_success || invariant_violation; }
+  /// Cusps the deformation created: cusps of the final path beyond the initial path's.
+  int cuspsCreated() const {
+    return cusps_final < 0 || cusps_initial < 0 ? 0 : std::max(0, cusps_final - cusps_initial);
+  }
 };
 
 /// Runs one generated case and checks its result.
@@ -108,12 +136,14 @@ struct CampaignResult {
   int false_successes = 0;
   int invariant_violations = 0;
   int failed_outside_bounds = 0;  ///< failed results outside a bound (see CaseResult)
+  int collisions = 0;        ///< closed-loop runs (corridor or real map) that collided
   int failure_files = 0;     ///< files written in all
   /// Set by mergeShards: the number of shards merged; threads and wall_time are then sums
   /// over the shards, and shard_wall_time_max the longest shard.
   int merged_shards = 0;
   double shard_wall_time_max = 0.0;
-  bool ok() const { return false_successes == 0 && invariant_violations == 0; }
+  /// No false success, no invariant violation, and no closed-loop run that collided.
+  bool ok() const { return false_successes == 0 && invariant_violations == 0 && collisions == 0; }
 };
 
 /// Runs the campaign; progress(done, total) is called from the workers now and then (under a
