@@ -249,17 +249,24 @@ namespace {
 // A run that gives up returns the last iterate within the coordinate bounds: this campaign
 // case stalls, and its last iterate had the steering angle past the car's bound.
 TEST(App, AFailedDeformationKeepsTheSteeringBound) {
-  io::Scenario scenario =
-      io::loadScenario((app::kData / "car_stalled_steering_bound.yaml").string());
-  const auto& car = dynamic_cast<const Car&>(*scenario.model);
-  const app::DeformOutcome outcome = app::deformScenario(scenario);
-  const DeformationRecord& record = outcome.record;
-  ASSERT_NE(record.result.status, Status::CollisionFree);
-  EXPECT_NE(record.result.message.find("last within the coordinate bounds"), std::string::npos)
-      << record.result.message;
-  EXPECT_LE(record.final.samples().row(3).cwiseAbs().maxCoeff(), car.maxSteering());
-  EXPECT_TRUE(record.final.front() == record.initial.front());
-  EXPECT_TRUE(record.final.back() == record.initial.back());
+  // The paper's direction stalls at the bound (the case this file was saved for) and returns
+  // its last iterate within the bounds; with prevent_new_cusps it runs out of iterations
+  // instead. Either way the bound holds.
+  for (const bool prevent : {false, true}) {
+    io::Scenario scenario =
+        io::loadScenario((app::kData / "car_stalled_steering_bound.yaml").string());
+    scenario.settings.prevent_new_cusps = prevent;
+    const auto& car = dynamic_cast<const Car&>(*scenario.model);
+    const app::DeformOutcome outcome = app::deformScenario(scenario);
+    const DeformationRecord& record = outcome.record;
+    ASSERT_NE(record.result.status, Status::CollisionFree);
+    if (!prevent)
+      EXPECT_NE(record.result.message.find("last within the coordinate bounds"), std::string::npos)
+          << record.result.message;
+    EXPECT_LE(record.final.samples().row(3).cwiseAbs().maxCoeff(), car.maxSteering());
+    EXPECT_TRUE(record.final.front() == record.initial.front());
+    EXPECT_TRUE(record.final.back() == record.initial.back());
+  }
 }
 
 }  // namespace

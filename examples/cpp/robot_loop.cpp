@@ -29,14 +29,25 @@ struct RobotIo {
   double next_scan = 0.0;
   std::vector<double> ranges = {};
   std::vector<Vec2> points = {};
+  reactive::LaserScan beams = {};
   Vec readPose() const { return q; }  // the localisation's estimate, in the map frame
-  bool readScan(double t, std::span<const Vec2>& scan) {  // a new scan? Its points, map frame
+  // A new scan? Its points in the map frame, and the scan itself (sensor_msgs/LaserScan's
+  // angle_min, angle_increment, range_max and ranges, with the sensor's pose in the map frame
+  // from tf): its beams tell the controller which space is free.
+  bool readScan(double t, std::span<const Vec2>& scan, std::span<const reactive::LaserScan>& scans) {
     if (t < next_scan - 1e-9) return false;
-    next_scan += 1.0 / laser.settings().rate;
+    const sim::LaserSettings& s = laser.settings();
+    next_scan += 1.0 / s.rate;
     laser.scan(world, q, rng, ranges);
     points.clear();
     laser.points(ranges, readPose(), points);
+    beams.pose = laser.pose(readPose());
+    beams.angle_min = -0.5 * s.fov;
+    beams.angle_increment = s.fov / (s.beams - 1);
+    beams.range_max = s.range;
+    beams.ranges = ranges;
     scan = points;
+    scans = std::span<const reactive::LaserScan>(&beams, 1);
     return true;
   }
   void sendInputs(const Vec& u, double dt) {  // u = (speed [m/s], turn rate [rad/s])
@@ -77,14 +88,15 @@ int main() {
   for (int cycle = 0; cycle * period < 120.0; ++cycle) {  // a real loop sleeps until the next tick
     in.t = cycle * period;
     in.q = robot.readPose();
-    in.has_scan = robot.readScan(in.t, in.scan);
+    in.has_scan = robot.readScan(in.t, in.scan, in.scans);
     status = controller.update(in, out);
     if (cycle % 20 == 0)  // once a second
       std::printf("t %5.2f  %-8s  speed scale %.2f  s %5.2f  clearance %.2f m  hold: %s\n", in.t,
                   reactive::to_string(status).c_str(), out.speed_scale, out.progress, clearance,
                   out.hold == reactive::Hold::None ? "-" : reactive::describe(out.hold));
     if (status != reactive::ControllerStatus::Working && status != reactive::ControllerStatus::Held)
-      break;  // at the goal, blocked (a real robot replans: a new Controller) or input refused
+      break;  // at the goal, blocked (no replanner set here: see Controller::setReplanner) or
+              // input refused
     robot.sendInputs(out.u, period);
     clearance = 1.0;  // of the true footprint to the true obstacles, box included [m]
     for (const Polygon& fp : sim::footprints(model, bodies, robot.q))
