@@ -990,8 +990,10 @@ const char* generateRealMap(const std::string& model, const std::string& map_nam
       if (d < 4.0 || d > 10.0) continue;
       if (!(pointClearance(*data, goal.head<2>()) >= rr.open_space)) continue;
       if (footprintMapClearance(*data, robot, goal) < kStartMargin) continue;
-      if (routes && (routes->departure(goal.head<2>()).dot(Vec2(std::cos(start[2]), std::sin(start[2]))) < 0.0 ||
-                     routes->arrival(goal.head<2>()).dot(Vec2(std::cos(goal[2]), std::sin(goal[2]))) < 0.0))
+      const Vec2 start_heading(std::cos(start[2]), std::sin(start[2]));
+      const Vec2 goal_heading(std::cos(goal[2]), std::sin(goal[2]));
+      if (routes && (routes->departure(goal.head<2>()).dot(start_heading) < 0.0 ||
+                     routes->arrival(goal.head<2>()).dot(goal_heading) < 0.0))
         continue;
       found = true;
       break;
@@ -1005,9 +1007,9 @@ const char* generateRealMap(const std::string& model, const std::string& map_nam
   sc.map = data->map;
   sc.unknown_is_occupied = true;
   // The planner as `pathdeform simulate` runs it for a scenario with a goal: the model's
-  // default turning radius, Reeds-Shepp; a shorter budget than the default 2 s, so that a
-  // draw the planner cannot solve is given up sooner (RRTConnect's first path on these maps
-  // takes 0.003-0.1 s), and so that each replan costs at most that.
+  // default turning radius, Reeds-Shepp, defaults, but the budget `plan_time` (1 s, against
+  // the default 2 s): a draw the planner cannot solve costs all of it, and so does each
+  // failed replan of the run (the planned paths on these maps take 0.06 s at the median).
   sc.planner = planning::PlannerSettings();
   // The trailer at the default 0.8 m jackknifes on every reversing turn (l_t = 0.9 m): it
   // gets the 1.5 m of the shipped Willow example.
