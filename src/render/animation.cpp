@@ -456,30 +456,25 @@ constexpr const char* kTail = R"HTML(</script>
     ctx.fillRect(8, 8, 130, 26);
     ctx.fillStyle = '#000';
     ctx.fillText('t = ' + t.toFixed(1) + ' s', 16, 27);
+    // A one-line label on a coloured band at (x, y): what the robot is doing now.
+    function label(text, x, y, fill, ink) {
+      ctx.font = '14px sans-serif';
+      ctx.fillStyle = fill;
+      ctx.fillRect(x, y, ctx.measureText(text).width + 16, 26);
+      ctx.fillStyle = ink;
+      ctx.fillText(text, x + 8, y + 18);
+    }
     var recent = null;
     D.events.forEach(function (e) { if (e.t <= t + 1e-9 && t - e.t < 0.6) recent = e; });
-    if (recent) {
-      var text = 'deforming: ' + recent.iterations + ' iterations, ' + recent.ms.toFixed(1) + ' ms, ' + recent.status;
-      ctx.font = '14px sans-serif';
-      var w = ctx.measureText(text).width;
-      ctx.fillStyle = 'rgba(213,94,0,0.9)';
-      ctx.fillRect(146, 8, w + 16, 26);
-      ctx.fillStyle = '#fff';
-      ctx.fillText(text, 154, 26);
-    }
+    if (recent)
+      label('deforming: ' + recent.iterations + ' iterations, ' + recent.ms.toFixed(1) + ' ms, ' + recent.status,
+            146, 8, 'rgba(213,94,0,0.9)', '#fff');
     var banner = null;
     D.holds.forEach(function (h) { if (h.start <= t + 1e-9 && t < h.end) banner = 'held: ' + h.reason.replace(/_/g, ' '); });
     D.replans.forEach(function (r) {
       if (r.t <= t + 1e-9 && t - r.t < 1.5) banner = 'replanned (' + r.reason.replace(/_/g, ' ') + '): ' + (r.planned ? 'new path' : 'no path found');
     });
-    if (banner) {
-      ctx.font = '14px sans-serif';
-      var bw = ctx.measureText(banner).width;
-      ctx.fillStyle = 'rgba(204,121,167,0.92)';
-      ctx.fillRect(8, 40, bw + 16, 26);
-      ctx.fillStyle = '#000';
-      ctx.fillText(banner, 16, 58);
-    }
+    if (banner) label(banner, 8, 40, 'rgba(204,121,167,0.92)', '#000');
     drawStrip(t);
     var done = 0;
     D.events.forEach(function (e) { if (e.t <= t + 1e-9) ++done; });
