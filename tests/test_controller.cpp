@@ -180,6 +180,53 @@ TEST(Controller, WaitsBeforeAWallThenReportsBlocked) {
   EXPECT_LT(controller.progress(), 4.0 - 0.3);  // stopped short of the wall
 }
 
+// The same wall, with a replanner that finds nothing: each failed replan is tried again after
+// the same wait (another attempt number, for another seed), max_replans times, then Blocked.
+// The request lets the robot back up near it only into observed space: where it drove (its
+// body filled it), not 1 m behind where it started (no sensor looked there), and anywhere
+// beyond seen_range.
+TEST(Controller, RetriesAFailedReplanAfterTheSameWaitThenReportsBlocked) {
+  Corridor c(false);
+  c.truth.push_back(box(4.0, -1.2, 4.3, 1.2));
+  c.world = sim::World(c.truth);
+  c.config.controller.blocked_timeout = 1.0;
+  c.config.reactive.max_replans = 3;
+  Controller controller(c.model, c.bodies, c.config, c.path, c.known(), 0.05);
+  std::vector<int> attempts;
+  std::vector<double> times;
+  controller.setReplanner([&](const ReplanRequest& request) {
+    attempts.push_back(request.attempt);
+    times.push_back(request.t);
+    EXPECT_TRUE(static_cast<bool>(request.may_reverse));
+    if (request.may_reverse) {
+      Vec behind = c.path.front(), far_away = request.start;
+      behind[0] -= std::cos(behind[2]);
+      behind[1] -= std::sin(behind[2]);
+      EXPECT_LT((behind.head<2>() - request.start.head<2>()).norm(),
+                c.config.reactive.seen_range);
+      far_away[0] -= (c.config.reactive.seen_range + 1.0) * std::cos(request.start[2]);
+      far_away[1] -= (c.config.reactive.seen_range + 1.0) * std::sin(request.start[2]);
+      EXPECT_FALSE(request.may_reverse(behind));
+      EXPECT_TRUE(request.may_reverse(far_away));
+      EXPECT_TRUE(request.may_reverse(request.start));    // its own footprint
+      EXPECT_TRUE(request.may_reverse(c.path.sample(10)));  // where it drove
+    }
+    ReplanResult none;
+    none.message = "no path (test)";
+    return none;
+  });
+  int failed_reports = 0;
+  const ControllerStatus status = drive(c, controller, 1200, 2, [&](int, const ControllerOutput& out) {
+    if (out.replan.ran && !out.replan.planned) ++failed_reports;
+    if (out.status == ControllerStatus::Blocked) EXPECT_EQ(out.u, Vec::Zero(2));
+  });
+  EXPECT_EQ(status, ControllerStatus::Blocked);
+  EXPECT_EQ(attempts, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(failed_reports, 3);
+  ASSERT_EQ(times.size(), 3u);
+  for (std::size_t i = 1; i < times.size(); ++i) EXPECT_GE(times[i] - times[i - 1], 1.0 - 1e-9);
+}
+
 #ifdef PATHDEFORM_COUNT_MALLOC
 // After warm-up, update allocates nothing (style.md §3, Drake's hot-loop test): cycles with
 // and without a scan, while the deformation works on its intervals. Warm-up is the scan memory

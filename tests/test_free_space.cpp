@@ -62,13 +62,41 @@ TEST(FreeSpace, ABeamMarksExactlyTheCellsItCrosses) {
       for (long ix = -45; ix <= 45; ++ix) {
         const Vec2 c((ix + 0.5) * cell, (iy + 0.5) * cell);
         const bool marked = seen.observed(c) == 1.0;
-        if (crosses(cell, ix, iy, o, end))
+        const bool hit = ix == std::lround(std::floor(end.x() / cell)) &&
+                         iy == std::lround(std::floor(end.y() / cell));
+        if (hit)
+          EXPECT_FALSE(marked) << "trial " << trial << ": the hit's cell holds the obstacle";
+        else if (crosses(cell, ix, iy, o, end))
           EXPECT_TRUE(marked) << "trial " << trial << ": cell " << ix << ", " << iy << " crossed";
         if (marked)
           EXPECT_LE(cellToSegment(cell, ix, iy, o, end), cell * std::sqrt(0.5) + 1e-9)
               << "trial " << trial << ": cell " << ix << ", " << iy << " off the beam";
       }
   }
+}
+
+// An obstacle appears where a beam saw free space: the hit makes its cell unobserved again (a
+// later beam through it marks it free again), and only that cell.
+TEST(FreeSpace, AHitMakesItsCellUnobservedAgain) {
+  FreeSpace seen(0.05, 10.0);
+  const std::vector<double> far = {4.0}, near = {2.0};
+  seen.addScan(1.0, oneBeam(Vec2(0.01, 0.01), 0.0, 6.0, far), 5.0);
+  EXPECT_EQ(seen.observed(Vec2(2.0, 0.01)), 1.0);
+  seen.addScan(2.0, oneBeam(Vec2(0.01, 0.01), 0.0, 6.0, near), 5.0);
+  const double never = -std::numeric_limits<double>::infinity();
+  EXPECT_EQ(seen.observed(Vec2(2.01, 0.01)), never);  // the hit at x = 2.01
+  EXPECT_EQ(seen.observed(Vec2(1.97, 0.01)), 2.0);    // the cell before it
+  EXPECT_EQ(seen.observed(Vec2(1.9, 0.01)), 2.0);
+  EXPECT_EQ(seen.observed(Vec2(3.12, 0.01)), 1.0);    // behind it: as the first scan left it
+  // A hit beyond the traced range (here 1 m) still clears its cell.
+  const std::vector<double> mid = {3.0};
+  seen.addScan(3.0, oneBeam(Vec2(0.01, 0.01), 0.0, 9.0, mid), 1.0);
+  EXPECT_EQ(seen.observed(Vec2(3.01, 0.01)), never);
+  EXPECT_EQ(seen.observed(Vec2(0.9, 0.01)), 3.0);
+  EXPECT_EQ(seen.observed(Vec2(1.9, 0.01)), 2.0);
+  seen.addScan(4.0, oneBeam(Vec2(0.01, 0.01), 0.0, 6.0, far), 5.0);
+  EXPECT_EQ(seen.observed(Vec2(2.01, 0.01)), 4.0);  // the obstacles left: free again
+  EXPECT_EQ(seen.observed(Vec2(3.01, 0.01)), 4.0);
 }
 
 TEST(FreeSpace, NoReturnMarksUpToTheRangeAndTheTraceStopsAtItsLimit) {

@@ -1187,6 +1187,68 @@ TEST(Planner, ReversePenaltyReducesReversingOnRealMaps) {
   }
 }
 
+// PlanningWorld::may_reverse, as the reactive controller's replans set it (no reversing near
+// the robot except into observed space): random pairs on the Stata basement (unicycle) and the
+// Nav2 depot (car), no reversing allowed within 3 m of the start. Without the restriction the
+// cheapest paths back up there in some pairs; with it, no returned path backs up there,
+// checked independently on every cell, and nearly every pair still plans.
+TEST(Planner, MayReverseKeepsReversingOutOfForbiddenSpace) {
+  struct Case {
+    const char* map;
+    Robot robot;
+    double radius;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"f1tenth_stata_basement/stata_basement.yaml", jackal(), 0.8});
+  cases.push_back({"nav2_depot/depot.yaml", car(), defaultTurningRadius(Car(0.3302, 0.4189))});
+  constexpr int kPairs = 8;
+  constexpr double kNear = 3.0;
+  for (Case& c : cases) {
+    MapWorld m(c.map);
+    std::mt19937_64 rng(4321);
+    int planned = 0, reversed_near_without = 0;
+    for (int i = 0; i < kPairs; ++i) {
+      const Vec start = m.randomPose(rng, c.robot, nullptr, 0);
+      const Vec goal = m.randomPose(rng, c.robot, &start, 10.0);
+      const auto near = [&start](ConstVecRef q) {
+        return (q.head<2>() - start.head<2>()).norm() <= kNear;
+      };
+      // Cells that drive backwards within kNear of the start.
+      const auto reversingNear = [&](const Path& path) {
+        int count = 0;
+        for (int j = 0; j < path.cells(); ++j) {
+          const Vec a = path.sample(j), b = path.sample(j + 1);
+          const Vec2 d = b.head<2>() - a.head<2>();
+          const double h = 0.5 * (a[2] + b[2]);
+          const bool back = d.dot(Vec2(std::cos(h), std::sin(h))) < -1e-9;
+          if (back && (near(a) || near(b))) ++count;
+        }
+        return count;
+      };
+      PlannerSettings settings;
+      settings.time_limit = 20.0;
+      settings.turning_radius = c.radius;
+      settings.seed = static_cast<unsigned>(i + 1);
+      m.world.may_reverse = {};
+      const PlanResult free = plan(*c.robot.model, c.robot.bodies, m.world, start, goal, settings);
+      if (free.status == PlanStatus::Planned && reversingNear(free.path) > 0)
+        ++reversed_near_without;
+      m.world.may_reverse = [&near](ConstVecRef q) { return !near(q); };
+      const PlanResult r = plan(*c.robot.model, c.robot.bodies, m.world, start, goal, settings);
+      m.world.may_reverse = {};
+      if (r.status != PlanStatus::Planned) continue;
+      ++planned;
+      expectAdmissibleToTheGoal(c.robot, start, goal, settings, r);
+      EXPECT_EQ(reversingNear(r.path), 0) << c.map << " pair " << i << ": " << r.message;
+    }
+    std::cout << "  " << c.map << ", " << c.robot.model->name() << ": " << planned << " of "
+              << kPairs << " planned with no reversing within " << kNear << " m of the start; "
+              << reversed_near_without << " reversed there without the restriction\n";
+    EXPECT_GE(planned, kPairs - 2) << c.map;
+    EXPECT_GE(reversed_near_without, 1) << c.map << ": the pairs do not test the restriction";
+  }
+}
+
 // A unicycle with turning radius 0 turns on the spot: turn, drive, turn, never backwards when
 // forwards is possible, every segment a pure turn (0, +-w) or a straight (+-v, 0) over whole
 // cells (v, w <= 1), exactly admissible and checked independently (expectValidPlan).

@@ -12,6 +12,7 @@ namespace pathdeform::app {
 namespace {
 
 constexpr double kBoundsMargin = 2.0;      // around the obstacles and endpoints [m]
+constexpr double kReplanReach = 8.0;       // on a map, replans search this far around start and goal [m]
 constexpr double kPointSquareHalf = 0.02;  // obstacles.points become 4 cm squares in the world
 // The simulated laser tests every true-world polygon for every beam, so each point costs a
 // square per beam per scan: past this many a run would take hours, not seconds.
@@ -150,7 +151,14 @@ reactive::Replanner replanner(const io::Scenario& scenario) {
     const ObstaclePoints points(
         std::vector<Vec2>(request.known_points.begin(), request.known_points.end()));
     planning::PlanningWorld world = planningWorld(*known, points);
-    if (!known->map) {  // the world is what the robot knows, around its start and goal
+    if (known->map) {  // a detour near start and goal: sampling a whole building is slow
+      const Vec2 lo = request.start.head<2>().cwiseMin(request.goal.head<2>()) -
+                      Vec2::Constant(kReplanReach);
+      const Vec2 hi = request.start.head<2>().cwiseMax(request.goal.head<2>()) +
+                      Vec2::Constant(kReplanReach);
+      world.bounds.head<2>() = world.bounds.head<2>().cwiseMax(lo);
+      world.bounds.tail<2>() = world.bounds.tail<2>().cwiseMin(hi);
+    } else {  // the world is what the robot knows, around its start and goal
       const auto grow = [&world](const Vec2& p) {
         world.bounds.head<2>() = world.bounds.head<2>().cwiseMin(p - Vec2::Constant(kBoundsMargin));
         world.bounds.tail<2>() = world.bounds.tail<2>().cwiseMax(p + Vec2::Constant(kBoundsMargin));
@@ -159,10 +167,11 @@ reactive::Replanner replanner(const io::Scenario& scenario) {
       grow(request.goal.head<2>());
       for (const Vec2& p : request.known_points) grow(p);
     }
+    // Reversing (and turning on the spot) only where the sensors observed the space.
+    world.may_reverse = request.may_reverse;
     planning::PlannerSettings settings = known->planner;
-    if (request.forward_only) settings.reverse = false;
     // Another seed for each replan, the same in every run.
-    settings.seed += static_cast<unsigned>(std::lround(request.t * 100.0)) + 1u;
+    settings.seed += static_cast<unsigned>(request.attempt);
     planning::PlanResult plan = planning::plan(*known->model, known->bodies, world, request.start,
                                                request.goal, settings);
     if (plan.status == planning::PlanStatus::StartInvalid) {

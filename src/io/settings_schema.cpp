@@ -328,7 +328,9 @@ const Section<ReactiveSettings>& schema<ReactiveSettings>() {
           {{.key = "memory",
             .unit = "s",
             .range = {.lo = 0, .hi = 1e6, .sign = Sign::NonNegative},
-            .meaning = "scan points older than this are forgotten"},
+            .meaning = "scan points, and the free space the beams observed, older than this are "
+                       "forgotten (a robot that waited before a blocked passage still knows the "
+                       "space it came through, which it may back into)"},
            &S::memory},
           {{.key = "point_spacing",
             .unit = "m",
@@ -356,8 +358,8 @@ const Section<ReactiveSettings>& schema<ReactiveSettings>() {
            &S::max_replans},
           {{.key = "require_seen",
             .meaning = "[I] never blind: the robot moves only where every footprint it sweeps lies "
-                       "in cells a sensor observed within `memory` (or its own body filled); "
-                       "false: the paper's robot, which trusts what it does not see"},
+                       "in cells a sensor observed free within `memory` (or its own body "
+                       "filled); false: the paper's robot, which trusts what it does not see"},
            &S::require_seen},
           {{.key = "seen_cell",
             .unit = "m",
@@ -379,8 +381,7 @@ const Section<ReactiveSettings>& schema<ReactiveSettings>() {
           {{.key = "unseen_wait",
             .unit = "s",
             .range = {.lo = 0, .hi = 1e4, .sign = Sign::NonNegative},
-            .meaning = "waiting this long before space no sensor has observed starts a replan "
-                       "that drives forward only"},
+            .meaning = "waiting this long before space no sensor has observed starts a replan"},
            &S::unseen_wait},
       }};
   return section;

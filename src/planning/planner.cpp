@@ -16,6 +16,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -85,18 +86,39 @@ std::uint_fast32_t mixSeed(unsigned seed, std::uint64_t stream) {
   return static_cast<std::uint_fast32_t>((z ^ (z >> 31)) & 0xFFFFFFFFull);
 }
 
-/// OMPL logs through a process-wide handler; planning is quiet unless something is wrong.
-class ScopedOmplLogLevel {
+/// OMPL logs through a process-wide handler, and plan() reports what went wrong itself:
+/// OMPL is silent while any plan() runs. The level is saved by the first of concurrent
+/// plan() calls and restored by the last (a save and restore per call, as before, raced:
+/// one call restored the level while another was still planning, which then logged).
+class QuietOmpl {
  public:
-  explicit ScopedOmplLogLevel(ompl::msg::LogLevel level) : saved_(ompl::msg::getLogLevel()) {
-    ompl::msg::setLogLevel(level);
+  QuietOmpl() {
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (count()++ == 0) {
+      saved() = ompl::msg::getLogLevel();
+      ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    }
   }
-  ~ScopedOmplLogLevel() { ompl::msg::setLogLevel(saved_); }
-  ScopedOmplLogLevel(const ScopedOmplLogLevel&) = delete;
-  ScopedOmplLogLevel& operator=(const ScopedOmplLogLevel&) = delete;
+  ~QuietOmpl() {
+    const std::lock_guard<std::mutex> lock(mutex());
+    if (--count() == 0) ompl::msg::setLogLevel(saved());
+  }
+  QuietOmpl(const QuietOmpl&) = delete;
+  QuietOmpl& operator=(const QuietOmpl&) = delete;
 
  private:
-  ompl::msg::LogLevel saved_;
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static int& count() {
+    static int n = 0;
+    return n;
+  }
+  static ompl::msg::LogLevel& saved() {
+    static ompl::msg::LogLevel level = ompl::msg::LOG_INFO;
+    return level;
+  }
 };
 
 // ---------------------------------------------------------------------------------------
@@ -364,8 +386,12 @@ SE2Pose poseOf(const ob::State* state) {
 class BoundedMotionValidator : public ob::MotionValidator {
  public:
   BoundedMotionValidator(const ob::SpaceInformationPtr& si, Steer steer, double reach,
-                         Clock::time_point deadline)
-      : ob::MotionValidator(si), steer_(std::move(steer)), reach_(reach), deadline_(deadline) {}
+                         Clock::time_point deadline, PoseTest may_reverse)
+      : ob::MotionValidator(si),
+        steer_(std::move(steer)),
+        reach_(reach),
+        deadline_(deadline),
+        may_reverse_(std::move(may_reverse)) {}
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     if (!si_->isValid(s2)) {
@@ -379,7 +405,7 @@ class BoundedMotionValidator : public ob::MotionValidator {
           set(p, state);
           return si_->isValid(state);
         },
-        deadline_);
+        deadline_, may_reverse_);
     si_->freeState(state);
     ++(ok ? valid_ : invalid_);
     return ok;
@@ -394,8 +420,10 @@ class BoundedMotionValidator : public ob::MotionValidator {
                        ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(count))
                        : std::uint64_t{0};
     ob::State* state = si_->allocState();
-    bool ok = n > 0;
-    std::uint64_t i = 1;
+    // Reversing where it may not: invalid from the start.
+    bool ok = n > 0 && (!may_reverse_ || reversingAllowed(start, curve, reach_, kMotionResolution,
+                                                          may_reverse_, deadline_));
+    std::uint64_t i = ok ? 1 : 0;
     for (; ok && i <= n; ++i) {
       if (i % kClockInterval == 0 && Clock::now() > deadline_) {
         ok = false;
@@ -410,7 +438,7 @@ class BoundedMotionValidator : public ob::MotionValidator {
       ++valid_;
       return true;
     }
-    const double t = n > 0 ? static_cast<double>(i - 1) / static_cast<double>(n) : 0.0;
+    const double t = n > 0 && i > 0 ? static_cast<double>(i - 1) / static_cast<double>(n) : 0.0;
     if (last_valid.first) set(poseAtSweep(start, curve, reach_, t), last_valid.first);
     last_valid.second = t;
     ++invalid_;
@@ -429,6 +457,7 @@ class BoundedMotionValidator : public ob::MotionValidator {
   Steer steer_;
   double reach_;  ///< farthest body point of frame 0 from the reference point [m]
   Clock::time_point deadline_;
+  PoseTest may_reverse_;  ///< PlanningWorld::may_reverse on the robot's pose; empty: anywhere
 };
 
 // ---------------------------------------------------------------------------------------
@@ -755,6 +784,38 @@ std::string checkInputs(const KinematicModel& model, const std::vector<Body>& bo
   return why.str();
 }
 
+/// Where the robot drives backwards or turns on the spot, every configuration the final check
+/// visits (at most kMotionResolution apart in any body point) must pass `may_reverse`: why
+/// not, or "".
+std::string reversingCheck(const Path& path, const std::function<bool(ConstVecRef)>& may_reverse,
+                           const CellMotion& motion, Clock::time_point deadline) {
+  Vec q(path.n());
+  std::int64_t checked = 0;
+  for (int j = 0; j < path.cells(); ++j) {
+    const Vec a = path.sample(j), b = path.sample(j + 1);
+    const Vec2 d = b.head<2>() - a.head<2>();
+    const double heading = 0.5 * (a[2] + b[2]);
+    const double along = d.dot(Vec2(std::cos(heading), std::sin(heading)));
+    const bool spin = d.norm() <= 1e-9 && std::abs(b[2] - a[2]) > 1e-12;
+    if (!(along < -1e-9) && !spin) continue;
+    const int m = std::max(1, static_cast<int>(std::ceil(motion.bound(a, b) / kMotionResolution)));
+    for (int i = 0; i <= m; ++i) {
+      if (++checked % kClockInterval == 0 && Clock::now() > deadline)
+        return "the time limit ended the check of the reversing motions";
+      const double t = static_cast<double>(i) / m;
+      q = (1.0 - t) * a + t * b;
+      if (!may_reverse(q)) {
+        std::ostringstream why;
+        why << "at s = " << path.s(j) + t * (path.s(j + 1) - path.s(j)) << " m: it "
+            << (spin ? "turns on the spot" : "drives backwards")
+            << " where the planning world allows no reversing (may_reverse)";
+        return why.str();
+      }
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
@@ -841,15 +902,31 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
     configurationOf(p, q);
     return validity.valid(q, true, margin);
   };
+  PoseTest pose_may_reverse;
+  if (world.may_reverse)
+    pose_may_reverse = [&world, &configurationOf, q = Vec(n)](const SE2Pose& p) mutable {
+      configurationOf(p, q);
+      return world.may_reverse(q);
+    };
 
-  // OMPL's log level is process-wide: concurrent plan() calls may leave it at LOG_ERROR.
-  const ScopedOmplLogLevel quiet(ompl::msg::LOG_ERROR);
+  const QuietOmpl quiet;
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                                  std::chrono::duration<double>(settings.time_limit));
   auto remaining = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
 
-  const char* planner_name = settings.reverse ? "RRTConnect" : "RRT";
-  const char* curve_name = spins ? "turn-drive-turn" : settings.reverse ? "Reeds-Shepp" : "Dubins";
+  // Where reversing is restricted (world.may_reverse), the shortest Reeds-Shepp curve between
+  // two states is often one that may not be driven: the attempts alternate between a forward
+  // search (RRT on Dubins or forward turn-drive-turn curves, reversing then only from the
+  // shortcut) and the full one, the forward one first with half the time left.
+  const bool alternate = settings.reverse && static_cast<bool>(world.may_reverse);
+  auto forwardAttempt = [&](std::uint64_t attempt) {
+    return !settings.reverse || (alternate && attempt % 2 == 0);
+  };
+  auto plannerName = [&](bool forward) { return forward ? "RRT" : "RRTConnect"; };
+  auto curveName = [&](bool forward) {
+    return spins ? (forward ? "forward turn-drive-turn" : "turn-drive-turn")
+                 : forward ? "Dubins" : "Reeds-Shepp";
+  };
   const SE2Pose start_pose{start[0], start[1], start[2]};
 
   /// A solution that passed every check, and what it cost.
@@ -906,6 +983,10 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
     // checked in full is fast, and the deformation repairs small residual problems later.
     const FinalCheck check = finalCheck(out.path, validity, settings.clearance, motion, deadline);
     if (!check.rejection.empty()) return check.rejection;
+    if (world.may_reverse)
+      if (std::string why = reversingCheck(out.path, world.may_reverse, motion, deadline);
+          !why.empty())
+        return why;
     out.min_clearance = check.min_clearance;
     const PathMotion m = pathMotion(model, out.path);
     out.cost = m.length + (settings.reverse_penalty - 1.0) * m.reversed_length;
@@ -923,14 +1004,14 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
       auto stream = [seed = settings.seed, attempt](std::uint64_t id) {
         return mixSeed(seed, (attempt << 20) + id);
       };
+      const bool forward = forwardAttempt(attempt);
       ob::StateSpacePtr space;
       Steer steer;
       if (spins) {
-        auto tdt =
-            std::make_shared<TurnDriveTurnSpace>(settings.reverse, std::max(reach, kMinTurnWeight));
+        auto tdt = std::make_shared<TurnDriveTurnSpace>(!forward, std::max(reach, kMinTurnWeight));
         steer = [s = tdt.get()](const ob::State* a, const ob::State* b) { return s->curve(a, b); };
         space = tdt;
-      } else if (settings.reverse) {
+      } else if (!forward) {
         auto rs = std::make_shared<ob::ReedsSheppStateSpace>(rho);
         steer = [s = rs.get(), rho](const ob::State* a, const ob::State* b) {
           return reedsSheppPieces(*s, rho, a, b);
@@ -957,7 +1038,8 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
       const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
       setup.setStateValidityChecker(
           [&pose_valid](const ob::State* state) { return pose_valid(poseOf(state)); });
-      si->setMotionValidator(std::make_shared<BoundedMotionValidator>(si, steer, reach, deadline));
+      si->setMotionValidator(
+          std::make_shared<BoundedMotionValidator>(si, steer, reach, deadline, pose_may_reverse));
 
       ob::ScopedState<ob::SE2StateSpace> s0(space), s1(space);
       s0->setXY(start[0], start[1]);
@@ -970,15 +1052,23 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
       // RRTConnect grows its goal tree forwards from the goal, which is only right when
       // motions are reversible; forward-only plans use RRT, whose goal bias connects to the
       // goal in the direction of travel.
-      if (settings.reverse)
+      if (!forward)
         setup.setPlanner(std::make_shared<Seeded<og::RRTConnect>>(si, stream(0)));
       else
         setup.setPlanner(std::make_shared<Seeded<og::RRT>>(si, stream(0)));
       setup.setup();
 
+      const double budget = alternate && !best && forward ? 0.5 * remaining() : remaining();
       const ob::PlannerStatus solved =
-          setup.solve(ob::timedPlannerTerminationCondition(std::max(remaining(), 1e-3)));
-      if (solved != ob::PlannerStatus::EXACT_SOLUTION) break;
+          setup.solve(ob::timedPlannerTerminationCondition(std::max(budget, 1e-3)));
+      if (solved != ob::PlannerStatus::EXACT_SOLUTION) {
+        // Out of its share of the time (RRT then reports its nearest approach): the other
+        // search, with the time left.
+        if (alternate && (solved == ob::PlannerStatus::TIMEOUT ||
+                          solved == ob::PlannerStatus::APPROXIMATE_SOLUTION))
+          continue;
+        break;
+      }
 
       // The inputs come from the curves between the solution's states, which describe the
       // motion exactly (no interpolation).
@@ -991,6 +1081,7 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
       options.resolution = kMotionResolution;
       options.seed = stream(1);
       options.deadline = deadline;
+      options.may_reverse = pose_may_reverse;
       const ShortcutResult shortened = shortcut(raw, options, pose_valid);
       // The shortened route; when it fails a check (the trailer is first tested there), the
       // raw one.
@@ -1020,7 +1111,8 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
     result.min_clearance = best->min_clearance;
     result.motion = pathMotion(model, result.path);
     std::ostringstream msg;
-    msg << "planned with " << planner_name << " (" << curve_name;
+    const bool forward = forwardAttempt(best->attempt);
+    msg << "planned with " << plannerName(forward) << " (" << curveName(forward);
     if (!spins) msg << ", turning radius " << rho << " m";
     msg << "): the cheapest of " << solutions << " solution" << (solutions > 1 ? "s" : "")
         << " (attempt " << best->attempt + 1 << "; shortcut: ";
@@ -1041,7 +1133,9 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
   std::ostringstream msg;
   msg << "no collision-free admissible path within the time limit of " << settings.time_limit
       << " s";
-  if (rejected == 0) msg << " (" << planner_name << " found none)";
+  if (rejected == 0)
+    msg << " (" << (alternate ? "RRT and RRTConnect" : plannerName(!settings.reverse))
+        << " found none)";
   if (rejected > 0)
     msg << " (" << rejected << " OMPL solution" << (rejected > 1 ? "s" : "")
         << " rejected; last: " << last_rejection << ")";

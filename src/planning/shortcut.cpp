@@ -103,8 +103,30 @@ std::vector<Curve> candidateCurves(const SE2Pose& from, const SE2Pose& to,
   return sorted;
 }
 
+bool reversingAllowed(const SE2Pose& start, const Curve& curve, double reach, double resolution,
+                      const PoseTest& may_reverse, Clock::time_point deadline) {
+  SE2Pose p = start;
+  std::uint64_t done = 0;
+  for (const Piece& piece : curve) {
+    if (piece.length < 0.0 || piece.turn != 0.0) {
+      const double count = std::ceil(sweep(piece, reach) / resolution);
+      if (!std::isfinite(count) || count > 1e9) return false;
+      const auto n = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(count));
+      for (std::uint64_t i = 0; i <= n; ++i) {
+        if (++done % kClockInterval == 0 && Clock::now() > deadline) return false;
+        if (!may_reverse(advance(p, piece, static_cast<double>(i) / static_cast<double>(n))))
+          return false;
+      }
+    }
+    p = advance(p, piece);
+  }
+  return true;
+}
+
 bool curveValid(const SE2Pose& start, const Curve& curve, double reach, double resolution,
-                const PoseTest& test, Clock::time_point deadline) {
+                const PoseTest& test, Clock::time_point deadline, const PoseTest& may_reverse) {
+  if (may_reverse && !reversingAllowed(start, curve, reach, resolution, may_reverse, deadline))
+    return false;
   if (!test(endOf(start, curve))) return false;
   const double count = std::ceil(sweep(curve, reach) / resolution);
   if (!std::isfinite(count) || count > 1e9) return false;
@@ -164,7 +186,8 @@ ShortcutResult shortcut(const Route& route, const ShortcutOptions& options, cons
     int tries = 0;
     for (Curve& c : candidateCurves(a, b, options)) {
       if (!(cost(c, penalty) < old_cost - kMinGain) || ++tries > kTriesPerPart) return false;
-      if (curveValid(a, c, options.reach, options.resolution, test, options.deadline)) {
+      if (curveValid(a, c, options.reach, options.resolution, test, options.deadline,
+                     options.may_reverse)) {
         out = std::move(c);
         return true;
       }

@@ -28,6 +28,7 @@ struct ShortcutOptions {
   double reverse_penalty = 2.0;  ///< cost of a metre driven backwards [m]
   double reach = 0.0;            ///< farthest body point of frame 0 from the reference point [m]
   double resolution = 0.01;      ///< largest body-point motion between tested poses [m]
+  PoseTest may_reverse;          ///< where it may back up or turn on the spot; empty: anywhere
   int random_tries = 60;         ///< pairs of random points tried after the pass over vertices
   std::uint64_t seed = 1;        ///< of the random pairs
   std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
@@ -43,8 +44,16 @@ std::vector<Curve> candidateCurves(const SE2Pose& from, const SE2Pose& to,
 /// Whether `test` passes at the end of `curve` from `start` and at poses along it at most
 /// `resolution` apart in the motion of any point within `reach` (sweep), visited coarse first
 /// (bisection order). False past the deadline.
+/// With `may_reverse` (not empty), also reversingAllowed.
 bool curveValid(const SE2Pose& start, const Curve& curve, double reach, double resolution,
-                const PoseTest& test, std::chrono::steady_clock::time_point deadline);
+                const PoseTest& test, std::chrono::steady_clock::time_point deadline,
+                const PoseTest& may_reverse = {});
+
+/// Whether `may_reverse` passes at both ends of every piece of `curve` (from `start`) that
+/// drives backwards or turns on the spot, and along it at poses at most `resolution` apart in
+/// the motion of any point within `reach`. False past the deadline.
+bool reversingAllowed(const SE2Pose& start, const Curve& curve, double reach, double resolution,
+                      const PoseTest& may_reverse, std::chrono::steady_clock::time_point deadline);
 
 /// Turns on the spot and drives in one direction merged; turns wrapped to [-pi, pi]; empty
 /// pieces dropped.

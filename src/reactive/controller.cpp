@@ -195,8 +195,16 @@ bool Controller::replan(double t, const Vec& q_est, ReplanReason reason, Control
   request.start = q_est;
   request.goal = goal_;
   request.reason = reason;
-  request.forward_only = reason == ReplanReason::Unseen;
+  request.attempt = replans_;
   request.known_points = nav_.points();
+  // Near the robot, backing up (or turning on the spot) only into space observed now: the
+  // sensors look forward. Beyond seen_range they will have looked there by the time the robot
+  // arrives, driving forward; the look-ahead checks it again then.
+  if (reactive_.require_seen)
+    request.may_reverse = [this, since = t - reactive_.memory, from = Vec2(q_est.head<2>()),
+                           range = reactive_.seen_range](ConstVecRef q) {
+      return (q.head<2>() - from).norm() > range || observed(q, since);
+    };
   const auto t0 = std::chrono::steady_clock::now();
   ReplanResult result = replanner_(request);
   out.replan.ran = true;
@@ -336,7 +344,18 @@ ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput&
       stuck = false;
     }
     if (stuck) {
-      if (!replan(t, q_est, reason, out)) return blocked(hold, since_when);
+      if (!replan(t, q_est, reason, out)) {
+        if (!replanner_ || replans_ >= reactive_.max_replans) return blocked(hold, since_when);
+        // None found (in the planner's budget): wait as long again, then try another seed on
+        // what the robot will have observed by then.
+        if (reason == ReplanReason::Held) held_since_ = t;
+        if (reason == ReplanReason::IntervalBlocked) stopped_since_ = t;
+        if (reason == ReplanReason::Unseen) unseen_since_ = t;
+        out.status = ControllerStatus::Held;
+        out.hold = hold;
+        out.held_since = since_when;
+        return out.status;
+      }
       out.progress = sigma_;
       interpolate(nav_.path(), sigma_, out.reference);
       out.status = ControllerStatus::Held;  // this cycle; the new path from the next one

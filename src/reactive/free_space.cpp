@@ -116,6 +116,20 @@ void FreeSpace::addScan(double t, const LaserScan& scan, double range) {
       mark(ix, iy, t);
     }
   }
+  // The cell of a hit holds an obstacle: not observed free, whatever crossed it before.
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double r = scan.ranges[i];
+    if (!(std::isfinite(r) && r < scan.range_max && r >= 0.0 && r <= reach_)) continue;
+    const double a = scan.pose.heading + scan.angle_min + double(i) * scan.angle_increment;
+    unmark(o + r * Vec2(std::cos(a), std::sin(a)));
+  }
+}
+
+void FreeSpace::unmark(const Vec2& p) {
+  if (!p.allFinite()) return;
+  const std::int64_t ix = index(p.x()), iy = index(p.y());
+  const std::size_t s = slot(ix, iy);
+  if (keys_[s] == pack(ix, iy)) times_[s] = kNever;
 }
 
 void FreeSpace::addPolygon(double t, std::span<const Vec2> poly, double margin) {

@@ -32,9 +32,11 @@ add_test(NAME campaign_real_map_cli COMMAND ${CMAKE_COMMAND}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/campaign_real_map_cli.cmake)
 set_tests_properties(campaign_real_map_cli PROPERTIES TIMEOUT 300)
 
-# The CI campaign: 1,000 scenarios per model, fixed seed; fails (exit 1) on any false success
-# or invariant violation. About 3 minutes on 2 cores (docs/reliability.md).
+# The CI campaign: 1,000 scenarios per model, fixed seed, one in ten a closed-loop run on a real
+# map (300 in all, issue 12); fails (exit 1) on any false success, invariant violation or
+# closed-loop collision (docs/reliability.md).
 add_test(NAME campaign_ci COMMAND pathdeform_cli campaign --model all --count 1000 --seed 1
+  --maps ${CMAKE_SOURCE_DIR}/../shared/data/maps --real-map-every 10
   --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_ci --quiet)
 # Under the sanitizers the 3,000-case campaign would take most of the CI budget; the
 # sanitized suite runs the campaign gtests (a few hundred cases) instead.

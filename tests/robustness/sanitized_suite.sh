@@ -1,9 +1,9 @@
 #!/bin/sh
 # ctest test sanitized_suite:  sh sanitized_suite.sh SOURCE_DIR BUILD_DIR [FUZZ_SECONDS]
 # Configures BUILD_DIR with clang-14, ASan + UBSan and the fuzzers, builds it, runs its whole
-# test suite except the tests labelled no_sanitize (and the installed-package consumer, which
-# only re-checks the install rules and would build a second project), then each fuzzer for
-# FUZZ_SECONDS on its committed corpus. Any sanitizer report fails the test. Exit 77 (ctest:
+# test suite except the tests labelled no_sanitize, the campaign-scale ones listed below and
+# the installed-package consumer (which only re-checks the install rules and would build a
+# second project), then each fuzzer for FUZZ_SECONDS on its committed corpus. Any sanitizer report fails the test. Exit 77 (ctest:
 # skipped) when clang++-14 is not installed.
 set -eu
 source_dir=$1
@@ -38,8 +38,17 @@ built=$(date +%s)
 echo "[$(stamp)] built in $((built - started)) s"
 
 echo "[$(stamp)] ctest under ASan + UBSan"
+# Also skipped: the campaign-scale tests, which compare whole campaigns (sharded against
+# unsharded, 1 thread against 2, a run against its reproduction) or repeat one check over many
+# random cases, and took 800 s of the suite's 1,360 s of CPU under ASan; the release build
+# runs them, and the code they drive is exercised here by the other generator, checker,
+# deformer, simulation and real-map tests.
+skipped='install_and_consume|Shards\.MergedShardsEqualTheUnshardedCampaign|campaign_real_map_cli'
+skipped="$skipped|RealMap\.SmallCampaignIsDeterministicAndItsFailuresReproduce|determinism"
+skipped="$skipped|Campaign\.ThreadCountDoesNotChangeTheResult|RealMap\.GeneratedCasesKeepTheirRules"
+skipped="$skipped|Deformer\.NoIterationAddsACusp|Simulation\.BlockedCorridorStopsSafely"
 ctest --test-dir "$build_dir" -j2 --output-on-failure --timeout 900 \
-  -LE no_sanitize -E '^install_and_consume$'
+  -LE no_sanitize -E "^($skipped)\$"
 tested=$(date +%s)
 echo "[$(stamp)] tests passed in $((tested - built)) s"
 

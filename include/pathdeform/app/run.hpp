@@ -45,9 +45,10 @@ sim::SimulationInput simulationInput(const io::Scenario& scenario);
 
 /// The replanner of a closed-loop run (issue 12): plans with the scenario's planner from where
 /// the robot stands to the goal on what it knows (the scenario's map and polygons plus the
-/// remembered scan points); Dubins (forward only) when the request says so. A start closer to
-/// a point than planner.clearance (the robot stopped near an obstacle) is retried with a
-/// quarter of it.
+/// remembered scan points), within 8 m of start and goal on a map, reversing where the
+/// request's may_reverse allows (PlanningWorld::may_reverse), another seed per attempt. A
+/// start closer to a point than planner.clearance (the robot stopped near an obstacle) is
+/// retried with a quarter of it.
 reactive::Replanner replanner(const io::Scenario& scenario);
 
 struct SimulateOutcome {

@@ -109,6 +109,13 @@ struct PlanningWorld {
   /// this and no body overlaps a wall cell, whatever planner.clearance says [m]; 0 for exact
   /// points.
   double point_extent = 0.0;
+  /// Where the robot may drive backwards or turn on the spot (a turn sweeps the space behind
+  /// it too), for a robot whose sensors look forward: a test of a configuration (n numbers),
+  /// e.g. "every body's footprint lies in space a sensor observed recently" (the reactive
+  /// controller's replans); empty: anywhere. Tested along every reversing piece and turn on
+  /// the spot of the search's motions and of the shortcut (robot pose, other coordinates 0)
+  /// and in every such cell of the returned path (every configuration of the final check).
+  std::function<bool(ConstVecRef)> may_reverse;
 };
 
 struct PlanResult {
@@ -132,7 +139,8 @@ struct PlanResult {
 ///   footprint and hitch bound checked on the result (the last coordinate of the goal is not
 ///   imposed: the trailer angle at arrival is what the motion gives).
 /// Each of a fixed number of attempts (RRTConnect, or RRT forward only, on its own random
-/// streams) gives a first solution; a shortcut pass replaces parts of it by cheaper
+/// streams; with world.may_reverse, RRT forward only and RRTConnect in turn, the first with
+/// half the time left) gives a first solution; a shortcut pass replaces parts of it by cheaper
 /// collision-free curves (every Reeds-Shepp word, Dubins curves forwards and backwards, or
 /// turn-drive-turn), and the cheapest path that passes every check is returned (cost: see
 /// reverse_penalty). Same seed and settings, same path, unless the time limit ends the

@@ -60,7 +60,7 @@ enum class ControllerStatus {
   Working,      ///< following the path (perhaps slowing before an interval)
   GoalReached,  ///< at the end of the path within goal_tolerance: inputs zero
   Held,         ///< held still this cycle: see `hold`
-  Blocked,      ///< stopped for good: no replan left (reactive.max_replans) or none found
+  Blocked,      ///< stopped for good: the replans are spent (reactive.max_replans), or none is set
                 ///< when held longer than blocked_timeout; inputs zero from then on
   InvalidInput  ///< the input was refused (see `message`): inputs zero
 };
@@ -96,7 +96,7 @@ struct ControllerInput {
 
 /// Why the controller asked for a new path.
 enum class ReplanReason {
-  Unseen,           ///< waited reactive.unseen_wait before unobserved space: forward only
+  Unseen,           ///< waited reactive.unseen_wait before unobserved space
   IntervalBlocked,  ///< the deformation could not clear the interval within blocked_timeout
   Held              ///< a protective stop lasted blocked_timeout
 };
@@ -110,8 +110,15 @@ struct ReplanRequest {
   Vec start;                  ///< the robot's estimated configuration (n)
   Vec goal;                   ///< the end of the global path (n)
   ReplanReason reason = ReplanReason::IntervalBlocked;
-  bool forward_only = false;  ///< the sensors look forward only: no reversing
+  int attempt = 1;  ///< 1 for the first replan of the run, 2 for the next...
   std::span<const Vec2> known_points;  ///< the known and the remembered scan points [m]
+  /// With reactive.require_seen, where the robot may drive backwards or turn on the spot
+  /// (planning::PlanningWorld::may_reverse): within reactive.seen_range of `start`, only where
+  /// every body's footprint lies in space observed within reactive.memory (the sensors need
+  /// not look backwards); farther, anywhere (a forward sensor will have looked before the
+  /// robot gets there, and the controller checks again). Empty without require_seen. Valid
+  /// during the call only.
+  std::function<bool(ConstVecRef)> may_reverse;
 };
 struct ReplanResult {
   bool planned = false;

@@ -41,7 +41,8 @@ class FreeSpace {
   /// Forgets everything.
   void clear();
   /// Every cell a beam crosses up to its hit (or to range_max, or to `range` from the sensor
-  /// when shorter) is observed at t; so is the cell of the hit.
+  /// when shorter) is observed free at t; the cell of a hit (within reach) is not: it is
+  /// unobserved again, whatever an earlier beam said.
   void addScan(double t, const LaserScan& scan, double range);
   /// Every cell whose centre lies within `margin` of the convex counter-clockwise polygon is
   /// observed at t (the space the robot's own body fills is free).
@@ -55,6 +56,7 @@ class FreeSpace {
  private:
   std::size_t slot(std::int64_t ix, std::int64_t iy) const;
   void mark(std::int64_t ix, std::int64_t iy, double t);
+  void unmark(const Vec2& p);
   std::int64_t index(double x) const;
   double cell_, reach_;
   std::int64_t side_ = 0;             // slots across

@@ -19,7 +19,10 @@ struct ReactiveSettings {
   double stop_distance = 1.0;     ///< delta_stop: the interval starts at least this far ahead [s]
   double min_length = 1.5;        ///< an interval shorter than this is widened backward [s]
   int iterations_per_cycle = 40;  ///< deformation budget per perception cycle
-  double memory = 10.0;           ///< scan points older than this are forgotten [s]
+  /// Scan points, and the free space the beams observed, older than this are forgotten [s]
+  /// (30: a robot that waited before a blocked passage still knows the space it came through,
+  /// which it may back into).
+  double memory = 30.0;
   double point_spacing = 0.05;    ///< a scan point in the cell (of this size) of a kept or known
                                   ///< point is merged into it [m]
   double headroom = 0.05;         ///< [I] the deformation aims at clearance + headroom, so that
@@ -28,15 +31,15 @@ struct ReactiveSettings {
                                   ///< is widened, then (when it cannot grow) called blocked
   int max_replans = 3;            ///< replans from where the robot stands before it is blocked
   /// [I] Never blind: the robot moves only where every footprint it sweeps lies in cells a
-  /// sensor observed within `memory` (or its own body filled); false: the paper's robot,
-  /// which trusts what it does not see.
+  /// sensor observed free within `memory` (or its own body filled); false: the paper's
+  /// robot, which trusts what it does not see.
   bool require_seen = true;
   double seen_cell = 0.05;     ///< cell of the observed-space grid [m]
   double seen_range = 5.0;     ///< beams mark space observed up to this far from the sensor [m]
   double start_margin = 0.3;   ///< at the start, the space within this of the robot's bodies
                                ///< counts as observed (whoever put the robot there saw it) [m]
-  double unseen_wait = 1.0;    ///< waiting before unobserved space this long starts a replan,
-                               ///< forward only [s]
+  double unseen_wait = 1.0;    ///< waiting before unobserved space this long starts a replan
+                               ///< [s]
 };
 
 /// What one perception cycle did.
