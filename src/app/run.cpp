@@ -12,7 +12,7 @@ namespace pathdeform::app {
 namespace {
 
 constexpr double kBoundsMargin = 2.0;      // around the obstacles and endpoints [m]
-constexpr double kReplanReach = 8.0;       // on a map, replans search this far around start and goal [m]
+constexpr double kReplanReach = 8.0;       // on a map, replans search this far around the ends [m]
 constexpr double kPointSquareHalf = 0.02;  // obstacles.points become 4 cm squares in the world
 // The simulated laser tests every true-world polygon for every beam, so each point costs a
 // square per beam per scan: past this many a run would take hours, not seconds.
