@@ -561,10 +561,12 @@ void checkTrace(const io::Scenario& sc, const json& doc, RunReport& report) {
   }
   std::string error;
   const std::optional<Path> planned = readPath(doc.value("planned_path", json::object()), error);
-  const Vec start = sc.start ? *sc.start
-                    : sc.initial_path.sampleCount() ? Vec(sc.initial_path.front())
-                    : planned                       ? Vec(planned->front())
-                                                    : Vec(q.col(0));
+  // Where the robot starts: the first sample of the scenario's path (with `reversed: true`
+  // the end of its segments, not path.start), else the start it plans from.
+  const Vec start = sc.initial_path.sampleCount() ? Vec(sc.initial_path.front())
+                    : sc.start                    ? *sc.start
+                    : planned                     ? Vec(planned->front())
+                                                  : Vec(q.col(0));
   const double speed = sc.simulation.speed;
   // trace.json rounds to 1e-6: the start is compared to that, and the slip bound allows the
   // rounding of two positions over the shortest step.
