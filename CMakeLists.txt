@@ -109,7 +109,8 @@ if(PATHDEFORM_BUILD_CLI)
 
   # --- render: figures with Cairo ---------------------------------------------------------
   add_library(pathdeform_render src/render/figures.cpp src/render/plot.cpp src/render/scene.cpp
-    src/render/sim_figures.cpp src/render/animation.cpp src/render/bench_figures.cpp)
+    src/render/sim_figures.cpp src/render/animation.cpp src/render/bench_figures.cpp
+    src/render/grid_figure.cpp)
   add_library(pathdeform::render ALIAS pathdeform_render)
   target_link_libraries(pathdeform_render PUBLIC pathdeform_io PRIVATE PkgConfig::CAIRO)
   target_compile_options(pathdeform_render PRIVATE ${PATHDEFORM_WARNINGS})
@@ -129,7 +130,7 @@ if(PATHDEFORM_BUILD_CLI)
 
   # --- the command-line tool --------------------------------------------------------------
   add_executable(pathdeform_cli src/cli/main.cpp src/cli/output.cpp src/cli/bench_command.cpp
-    src/cli/campaign_command.cpp)
+    src/cli/campaign_command.cpp src/cli/barn_command.cpp)
   set_target_properties(pathdeform_cli PROPERTIES OUTPUT_NAME pathdeform)
   target_compile_definitions(pathdeform_cli PRIVATE PATHDEFORM_VERSION="${PROJECT_VERSION}")
   target_link_libraries(pathdeform_cli PRIVATE pathdeform_app pathdeform_render pathdeform_bench

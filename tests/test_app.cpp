@@ -230,6 +230,24 @@ TEST(Examples, ReactiveScenariosReachTheGoalSafely) {
   }
 }
 
+// Issue 13: no map; the robot plans on its first scan of the true world (world.map), a goal
+// [x, y] whose heading the planner picks, then deforms and replans on what it sees.
+TEST(Examples, BarnWorldWithoutAMapReachesTheGoal) {
+  const ExampleRun r = runExample("barn_world_150.yaml");
+  ASSERT_FALSE(r.scenario.map);
+  ASSERT_TRUE(r.outcome.planned_ok()) << r.outcome.plan->message;
+  const sim::Trace& tr = r.outcome.trace;
+  EXPECT_EQ(tr.status, sim::SimStatus::GoalReached) << tr.message;
+  EXPECT_GT(tr.min_clearance, 0.0);
+  const Vec2 goal(-2.25, 13.0);
+  EXPECT_LT((tr.q.col(tr.q.cols() - 1).head<2>() - goal).norm(), 1.0);
+  // The first plan knew the first scan: the pen's walls and the field's first cylinders.
+  io::Scenario known = r.scenario;
+  EXPECT_GT(firstScan(known).size(), 300u);
+  // The planner ended at one of its free headings, at the goal's position.
+  EXPECT_LT((tr.planned.back().head<2>() - goal).norm(), 1e-3);
+}
+
 TEST(Examples, BlockedCorridorEndsStoppedInFrontOfTheWall) {
   const ExampleRun r = runExample("corridor_blocked.yaml");
   const sim::Trace& tr = r.outcome.trace;

@@ -451,6 +451,39 @@ TEST(Planner, RejectsBadInput) {
   EXPECT_NE(r.message.find("bodies[0]"), std::string::npos) << r.message;
 }
 
+// Issue 13: a goal [x, y] leaves the heading to the planner. The path ends at the position,
+// at one of the 8 evenly spaced headings (the first from start to goal), each model with its
+// other coordinates 0; a goal where no heading fits is goal_invalid.
+TEST(Planner, AGoalOfTwoNumbersLeavesTheHeadingFree) {
+  const auto world = lCorridor();
+  for (const Robot& robot : {unicycle(), car(), trailer()}) {
+    SCOPED_TRACE(robot.model->name());
+    const int n = robot.model->n();
+    Vec start = Vec::Zero(n);
+    start.head<3>() << (robot.kind == Kind::Trailer ? 2.6 : 1.2), 1.4, 0.0;  // trailer clear
+    const Vec2 goal_xy(4.6, 4.8);
+    const PlanResult r = plan(*robot.model, robot.bodies, world->world, start, Vec(goal_xy),
+                              fastSettings());
+    ASSERT_EQ(r.status, PlanStatus::Planned) << r.message;
+    const Vec end = r.path.back();
+    EXPECT_LT((end.head<2>() - goal_xy).norm(), 1e-6);
+    const double first = std::atan2(goal_xy.y() - start[1], goal_xy.x() - start[0]);
+    const double eighths = std::remainder(end[2] - first, 2 * kPi) / (kPi / 4);
+    EXPECT_NEAR(eighths, std::round(eighths), 1e-6) << "heading " << end[2];
+    // The same checks as a plan to that full goal.
+    Vec goal = Vec::Zero(n);
+    goal.head<3>() << goal_xy.x(), goal_xy.y(), end[2];
+    if (robot.kind == Kind::Trailer) goal[3] = end[3];  // not imposed by the planner
+    expectValidPlan(robot, world->points.points(), start, goal, fastSettings(), r);
+  }
+  // Inside the wall: no heading is free.
+  const Robot robot = unicycle();
+  const PlanResult r = plan(*robot.model, robot.bodies, world->world, config({1.2, 1.4, 0.0}),
+                            Vec(Vec2(1.8, 4.0)), fastSettings());
+  EXPECT_EQ(r.status, PlanStatus::GoalInvalid);
+  EXPECT_NE(r.message.find("no heading is free"), std::string::npos) << r.message;
+}
+
 TEST(Planner, GoalEqualToTheStart) {
   const auto world = lCorridor();
   const Robot robot = unicycle();

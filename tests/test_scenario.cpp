@@ -694,8 +694,9 @@ TEST(Scenario, NamesTheFieldOfEveryNewError) {
       {uni + goal + "}\nmap_unknown: free\n", "map_unknown: only allowed with map"},
       {uni + goal + "}\n" + depot + "map_unknown: 1\n", "map_unknown: unknown value \"1\""},
       // path.goal, path.planner, path.reversed
-      {uni + "path: {start: [0, 0, 0], goal: [1, 2]}\n",
-       "path.goal: expected 3 numbers for model unicycle (got 2)"},
+      {uni + "path: {start: [0, 0, 0], goal: [1, 2, 3, 4]}\n",
+       "path.goal: expected 3 numbers for model unicycle (or [x, y]: the heading left to the "
+       "planner) (got 4)"},
       {uni + "path: {start: [0, 0, 0], goal: 5}\n", "path.goal: expected a sequence of 3 numbers"},
       {uni + "path: {start: [0, 0, 0], goal: [1, 2, .nan]}\n", "path.goal[2]: not a finite number"},
       {uni + "path: {goal: [1, 2, 0]}\n", "path.start: missing required key"},
@@ -1180,6 +1181,58 @@ path: {start: [0, 0, 0, 0], segments: [{inputs: [1, 0], length: 2}]}
   EXPECT_NE(message("sensors: [{}, {fov: 7}]\n").find("sensors[1].fov"), std::string::npos)
       << message("sensors: [{}, {fov: 7}]\n");
   EXPECT_NE(message("sensors: [{body: wheel}]\n").find("sensors[0].body"), std::string::npos);
+}
+
+// --- issue 13: world.map (the true world, known to the simulation only), goal [x, y] -----------
+
+TEST(Scenario, WorldMapIsTheTrueWorldAndNotKnown) {
+  const std::string text =
+      "robot: {model: unicycle}\n"
+      "world: {map: " + (kShared / "data/barn/world_010.yaml").string() + "}\n"
+      "path: {start: [-2.25, 3.0, 1.57], goal: [-2.25, 13.0]}\n";
+  const Scenario s = parseScenario(text, "barn.yaml");
+  EXPECT_FALSE(s.map);  // the robot knows no map
+  ASSERT_TRUE(s.world_map);
+  EXPECT_EQ(s.world_map->width(), 150);
+  EXPECT_EQ(s.world_map->height(), 330);
+  EXPECT_TRUE(fs::equivalent(s.world_map_file, kShared / "data/barn/world_010.yaml"));
+  EXPECT_EQ(s.drawnMap(), s.world_map);
+  EXPECT_TRUE(s.obstaclePoints().empty());
+  // [x, y]: the heading is the planner's.
+  ASSERT_TRUE(s.goal);
+  EXPECT_EQ(*s.goal, Eigen::Vector2d(-2.25, 13.0));
+  EXPECT_TRUE(s.needsPlanning());
+  // Relative to the scenario's folder, like `map`.
+  const Scenario t = parseScenario(
+      "robot: {model: car}\nworld: {map: world_010.yaml}\npath: {start: [-2.25, 3, 1.57, 0], "
+      "goal: [-2.25, 13]}\n",
+      (kShared / "data/barn/scenario.yaml").string());
+  EXPECT_TRUE(fs::equivalent(t.world_map_file, s.world_map_file));
+  EXPECT_EQ(t.goal->size(), 2);
+}
+
+TEST(Scenario, WorldMapErrorsNameTheKey) {
+  const std::string head = "robot: {model: unicycle}\npath: {start: [0, 0, 0], goal: [1, 1]}\n";
+  for (const auto& [world, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"world: {map: /no/such/world.yaml}\n", "world.map: /no/such/world.yaml"},
+           {"world: {map: ''}\n", "world.map: must not be empty"},
+           {"world: {map: [a]}\n", "world.map: expected a string"},
+           {"world: {maps: a.yaml}\n", "world.maps"}}) {
+    try {
+      parseScenario(head + world);
+      FAIL() << world;
+    } catch (const ScenarioError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(expect, 0), 0u) << e.what();
+    }
+  }
+  // A goal of 3 numbers for the car (4 coordinates) is neither [x, y] nor a configuration.
+  try {
+    parseScenario("robot: {model: car}\npath: {start: [0, 0, 0, 0], goal: [1, 1, 0]}\n");
+    FAIL();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("path.goal"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("[x, y]"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -39,6 +39,8 @@ void expectSameScenario(const Scenario& a, const Scenario& b, const std::string&
   EXPECT_EQ(a.points, b.points);
   EXPECT_EQ(a.polygons, b.polygons);
   EXPECT_EQ(a.world_obstacles, b.world_obstacles);
+  EXPECT_EQ(a.world_map_file.empty(), b.world_map_file.empty());
+  if (!a.world_map_file.empty()) EXPECT_TRUE(fs::equivalent(a.world_map_file, b.world_map_file));
   EXPECT_EQ(a.obstaclePoints(), b.obstaclePoints());
   EXPECT_EQ(a.goal.has_value(), b.goal.has_value());
   if (a.goal && b.goal) EXPECT_TRUE(*a.goal == *b.goal);

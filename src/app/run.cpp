@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <string>
 
 namespace pathdeform::app {
@@ -39,6 +40,26 @@ double mapPointExtent(const io::Scenario& scenario) {
 }
 
 }  // namespace
+
+sim::World trueWorld(const io::Scenario& scenario) {
+  std::vector<Polygon> truth = scenario.polygons;
+  const double a = kPointSquareHalf;
+  for (const Vec2& p : scenario.points)
+    truth.push_back({p + Vec2(-a, -a), p + Vec2(a, -a), p + Vec2(a, a), p + Vec2(-a, a)});
+  truth.insert(truth.end(), scenario.world_obstacles.begin(), scenario.world_obstacles.end());
+  std::shared_ptr<const sim::Grid> grid;
+  // world.map is the true world's map; without it the known map is true.
+  if (std::shared_ptr<const maps::OccupancyMap> map =
+          scenario.world_map ? scenario.world_map : scenario.map) {
+    auto g = std::make_shared<sim::Grid>();
+    // A laser sees walls, not unexplored space: only occupied cells block it.
+    g->blocked = [map](const Vec2& p) { return map->atWorld(p) == maps::Cell::Occupied; };
+    g->resolution = map->resolution();
+    g->boundary = map->boundaryPoints(false);
+    grid = std::move(g);
+  }
+  return sim::World(std::move(truth), std::move(grid));
+}
 
 ObstaclePoints knownObstacles(const io::Scenario& scenario) {
   ObstaclePoints known(scenario.obstaclePoints());
@@ -81,7 +102,8 @@ planning::PlanningWorld planningWorld(const io::Scenario& scenario,
   return world;
 }
 
-planning::PlanResult planScenario(const io::Scenario& scenario) {
+planning::PlanResult planScenario(const io::Scenario& scenario,
+                                  const std::vector<Vec2>& seen) {
   if (!scenario.goal || !scenario.model) {
     planning::PlanResult result;
     result.status = planning::PlanStatus::InvalidInput;
@@ -89,9 +111,24 @@ planning::PlanResult planScenario(const io::Scenario& scenario) {
     return result;
   }
   // The planner tests the known polygons exactly itself (PlanningWorld::polygons).
-  const ObstaclePoints obstacles(scenario.obstaclePoints());
+  std::vector<Vec2> known = scenario.obstaclePoints();
+  known.insert(known.end(), seen.begin(), seen.end());
+  const ObstaclePoints obstacles(std::move(known));
   return planning::plan(*scenario.model, scenario.bodies, planningWorld(scenario, obstacles),
                         startOf(scenario), *scenario.goal, scenario.planner);
+}
+
+std::vector<Vec2> firstScan(const io::Scenario& scenario) {
+  if (scenario.map || !scenario.model) return {};
+  const Vec start = startOf(scenario);
+  if (start.size() != scenario.model->n() || !start.allFinite()) return {};
+  const sim::World world = trueWorld(scenario);
+  sim::SensorRig rig(*scenario.model, scenario.sensors);
+  std::mt19937 rng(scenario.simulation.seed);
+  std::vector<Vec2> points;
+  std::vector<reactive::LaserScan> scans;
+  rig.take(0.0, world, start, scenario.localization.estimate(start, 0.0), rng, points, scans);
+  return points;
 }
 
 DeformOutcome deformScenario(io::Scenario& scenario, int snapshot_count) {
@@ -117,22 +154,7 @@ sim::SimulationInput simulationInput(const io::Scenario& scenario) {
   in.static_solids = scenario.polygons;
   in.static_point_extent = mapPointExtent(scenario);
 
-  std::vector<Polygon> truth = scenario.polygons;
-  const double a = kPointSquareHalf;
-  for (const Vec2& p : scenario.points)
-    truth.push_back({p + Vec2(-a, -a), p + Vec2(a, -a), p + Vec2(a, a), p + Vec2(-a, a)});
-  truth.insert(truth.end(), scenario.world_obstacles.begin(), scenario.world_obstacles.end());
-  std::shared_ptr<const sim::Grid> grid;
-  if (scenario.map) {
-    auto g = std::make_shared<sim::Grid>();
-    std::shared_ptr<const maps::OccupancyMap> map = scenario.map;
-    // A laser sees walls, not unexplored space: only occupied cells block it.
-    g->blocked = [map](const Vec2& p) { return map->atWorld(p) == maps::Cell::Occupied; };
-    g->resolution = map->resolution();
-    g->boundary = map->boundaryPoints(false);
-    grid = std::move(g);
-  }
-  in.world = sim::World(std::move(truth), std::move(grid));
+  in.world = trueWorld(scenario);
 
   in.lasers = scenario.sensors;
   in.replanner = replanner(scenario);
@@ -193,7 +215,8 @@ SimulateOutcome simulateScenario(io::Scenario& scenario,
   checkSimulable(scenario);  // before planning: bad input is refused before any work
   SimulateOutcome outcome;
   if (scenario.needsPlanning()) {
-    outcome.plan = planScenario(scenario);
+    // Without a map the robot knows its first scan too.
+    outcome.plan = planScenario(scenario, firstScan(scenario));
     if (!outcome.planned_ok()) return outcome;
     scenario.initial_path = outcome.plan->path;
   }

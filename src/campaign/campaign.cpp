@@ -86,7 +86,8 @@ void writeText(const fs::path& file, const std::string& text) {
   if (ec) throw std::runtime_error(file.string() + ": cannot write file (" + ec.message() + ")");
 }
 
-// Runs fn(i) for i in [0, n) on `threads` workers; the first exception is rethrown.
+}  // namespace
+
 void parallelFor(int n, int threads, const std::function<void(int)>& fn) {
   std::atomic<int> next{0};
   std::exception_ptr error;
@@ -107,6 +108,8 @@ void parallelFor(int n, int threads, const std::function<void(int)>& fn) {
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
 }
+
+namespace {
 
 std::string hex(std::uint64_t v) {
   char buffer[24];

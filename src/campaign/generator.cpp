@@ -1209,6 +1209,10 @@ std::vector<std::string> findMaps(const std::string& dir) {
 
 void preloadMap(const std::string& file) { mapData(file); }
 
+std::shared_ptr<const std::vector<Polygon2>> mapWalls(const std::string& file) {
+  return mapData(file)->walls;
+}
+
 check::World checkedWorld(const GeneratedCase& generated, const check::Robot& robot,
                           const Mat& q, double cap) {
   check::World world = generated.truth;

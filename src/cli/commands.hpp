@@ -39,5 +39,7 @@ struct Subcommand {
 Subcommand addBenchCommand(CLI::App& app);
 /// `pathdeform campaign --model unicycle|trailer|car|all --count N --seed S --out DIR`
 Subcommand addCampaignCommand(CLI::App& app);
+/// `pathdeform barn WORLDS_DIR --out DIR`
+Subcommand addBarnCommand(CLI::App& app);
 
 }  // namespace pathdeform::cli

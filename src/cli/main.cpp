@@ -241,7 +241,9 @@ int runPlan(Scenario& scenario, const RunOptions& options) {
                                         ": path.goal: missing required key (plan needs a goal)");
   const fs::path dir = makeOutputDirectory(options.out);
   const fs::path result_file = dir / "result.json";
-  const pathdeform::planning::PlanResult plan = pathdeform::app::planScenario(scenario);
+  // Without a map the robot knows its first scan too, as in simulate.
+  const pathdeform::planning::PlanResult plan =
+      pathdeform::app::planScenario(scenario, pathdeform::app::firstScan(scenario));
   refuseInvalidPlan(scenario, plan);
   writeAtomically(result_file, dumpJson(pathdeform::io::planJson(scenario, plan)));
 
@@ -464,7 +466,9 @@ int mainImpl(int argc, char** argv) {
   const pathdeform::cli::Subcommand bench = pathdeform::cli::addBenchCommand(app);
   const pathdeform::cli::Subcommand campaign = pathdeform::cli::addCampaignCommand(app);
   const pathdeform::cli::Subcommand campaign_merge = pathdeform::cli::addCampaignMergeCommand(app);
+  const pathdeform::cli::Subcommand barn = pathdeform::cli::addBarnCommand(app);
   bench.command->footer(kFooter);
+  barn.command->footer(kFooter);
   campaign.command->footer(kFooter);
   campaign_merge.command->footer(kFooter);
 
@@ -492,6 +496,7 @@ int mainImpl(int argc, char** argv) {
   if (bench.command->parsed()) return bench.run();
   if (campaign.command->parsed()) return campaign.run();
   if (campaign_merge.command->parsed()) return campaign_merge.run();
+  if (barn.command->parsed()) return barn.run();
   return runDemo(demo_options);
 }
 

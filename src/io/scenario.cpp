@@ -761,7 +761,9 @@ void checkGoalReached(const KinematicModel& model, const Path& path, const Vec& 
                       const std::string& field, const char* given) {
   const Vec end = path.back();
   const double position = (end.head<2>() - goal.head<2>()).norm();
-  const double heading = std::abs(std::remainder(end[2] - goal[2], 2.0 * std::numbers::pi));
+  // A goal of two numbers leaves the heading free.
+  const double heading =
+      goal.size() < 3 ? 0.0 : std::abs(std::remainder(end[2] - goal[2], 2.0 * std::numbers::pi));
   if (position > kGoalTolerance || heading > kGoalTolerance) {
     std::string at;
     for (int i = 0; i < model.n(); ++i) at += (i ? ", " : "") + formatNumber(end[i]);
@@ -797,8 +799,13 @@ void readPath(const YAML::Node& node, Scenario& scenario) {
   scenario.planner.step = step;
   // The car's default turning radius is its own minimum, wheelbase / tan(max_steering).
   scenario.planner.turning_radius = planning::defaultTurningRadius(model);
-  if (has_goal)
-    scenario.goal = toConfiguration(fields.require("goal"), fields.field("goal"), n, n_note);
+  if (has_goal) {
+    // [x, y] leaves the heading (and the other coordinates) to the planner.
+    const YAML::Node goal = fields.require("goal");
+    const bool position_only = goal.IsSequence() && goal.size() == 2 && n > 2;
+    scenario.goal = toConfiguration(goal, fields.field("goal"), position_only ? 2 : n,
+                                    n_note + " (or [x, y]: the heading left to the planner)");
+  }
   if (const auto planner = fields.get("planner")) {
     if (!has_goal) fail(fields.field("planner"), "only allowed with path.goal");
     readPlanner(*planner, scenario);
@@ -1030,20 +1037,29 @@ void readDeformation(const YAML::Node& node, DeformationSettings& settings) {
 
 // --- maps ------------------------------------------------------------------------------------
 
-void readMap(const YAML::Node& node, const std::string& base_dir, Scenario& scenario) {
-  const std::string text = toString(node, "map");
-  if (text.empty()) fail("map", "must not be empty");
+/// A map_server map named by `field` (a file path, relative to base_dir): its resolved path
+/// into `file_out`, the map loaded.
+std::shared_ptr<const maps::OccupancyMap> readMapFile(const YAML::Node& node,
+                                                      const std::string& field,
+                                                      const std::string& base_dir,
+                                                      std::string& file_out) {
+  const std::string text = toString(node, field);
+  if (text.empty()) fail(field, "must not be empty");
   namespace fs = std::filesystem;
   fs::path file(text);
   if (file.is_relative() && !base_dir.empty()) file = fs::path(base_dir) / file;
-  scenario.map_file = file.lexically_normal().string();
+  file_out = file.lexically_normal().string();
   try {
-    scenario.map = std::make_shared<const maps::OccupancyMap>(maps::loadMap(scenario.map_file));
+    return std::make_shared<const maps::OccupancyMap>(maps::loadMap(file_out));
   } catch (const maps::MapError& e) {
-    fail("map", oneLineMessage(e.what()));
+    fail(field, oneLineMessage(e.what()));
   } catch (const std::exception& e) {  // an unreadable path, out of memory: still this key
-    fail("map", scenario.map_file + ": " + oneLineMessage(e.what()));
+    fail(field, file_out + ": " + oneLineMessage(e.what()));
   }
+}
+
+void readMap(const YAML::Node& node, const std::string& base_dir, Scenario& scenario) {
+  scenario.map = readMapFile(node, "map", base_dir, scenario.map_file);
 }
 
 bool readMapUnknown(const YAML::Node& node) {
@@ -1056,7 +1072,7 @@ bool readMapUnknown(const YAML::Node& node) {
 // --- simulation ------------------------------------------------------------------------------
 
 void readWorld(const YAML::Node& node, Scenario& scenario) {
-  const Fields fields(node, "world", {"obstacles"});
+  const Fields fields(node, "world", {"obstacles", "map"});  // the map is loaded last
   std::size_t vertices = 0;
   if (const auto obstacles = fields.get("obstacles"))
     forEach(*obstacles, fields.field("obstacles"),
@@ -1170,7 +1186,8 @@ Scenario parseDocument(const YAML::Node& root, const std::string& source,
     if (!fields.has("map")) fail("map_unknown", "only allowed with map");
     scenario.unknown_is_occupied = readMapUnknown(*map_unknown);
   }
-  if (const auto world = fields.get("world")) readWorld(*world, scenario);
+  const auto world = fields.get("world");
+  if (world) readWorld(*world, scenario);
   // One sensor (`sensor`) or several (`sensors`, e.g. a front laser on the robot and a rear
   // one on the trailer).
   const auto sensor = fields.get("sensor");
@@ -1200,6 +1217,9 @@ Scenario parseDocument(const YAML::Node& root, const std::string& source,
   if (const auto follower = fields.get("follower")) readFollower(*follower, scenario.follower);
   // Last: loading a building is the slow part, and every other field is checked by then.
   if (const auto map = fields.get("map")) readMap(*map, base_dir, scenario);
+  if (world)
+    if (const YAML::Node map = (*world)["map"])
+      scenario.world_map = readMapFile(map, "world.map", base_dir, scenario.world_map_file);
   return scenario;
 }
 

@@ -155,7 +155,12 @@ void writeDeformation(std::ostream& out, const DeformationSettings& s) {
 }
 
 void writeSimulationParts(std::ostream& out, const Scenario& scenario) {
-  out << "world:\n  obstacles:" << (scenario.world_obstacles.empty() ? " []\n" : "\n");
+  out << "world:\n";
+  if (!scenario.world_map_file.empty())
+    out << "  map: "
+        << quoted(std::filesystem::absolute(scenario.world_map_file).lexically_normal().string())
+        << "\n";
+  out << "  obstacles:" << (scenario.world_obstacles.empty() ? " []\n" : "\n");
   for (const Polygon& polygon : scenario.world_obstacles)
     out << "    - " << flowPolygon(polygon) << "\n";
 

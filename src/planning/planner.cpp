@@ -1,6 +1,7 @@
 #include "pathdeform/planning/planner.hpp"
 
 #include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/StateSampler.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -63,6 +64,8 @@ constexpr int kClockInterval = 64;
 /// cheapest that passes every check is returned); when none of them passes, the attempts go
 /// on until one does, as for the trailer, whose footprint the search does not see.
 constexpr int kAttempts = 3;
+/// A goal of two numbers [x, y] may be reached at this many headings, evenly spaced.
+constexpr int kFreeHeadings = 8;
 /// Turn-drive-turn distance: metres per radian of turn on the spot, at least this [m].
 constexpr double kMinTurnWeight = 0.1;
 /// The car steers to at most max_steering (1 - this): the integrated phi then never
@@ -819,7 +822,7 @@ std::string reversingCheck(const Path& path, const std::function<bool(ConstVecRe
 }  // namespace
 
 PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
-                const PlanningWorld& world, const Vec& start, const Vec& goal,
+                const PlanningWorld& world, const Vec& start, const Vec& goal_given,
                 const PlannerSettings& settings) {
   const auto t0 = Clock::now();
   PlanResult result;
@@ -846,13 +849,21 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
                   "trailer models (got '" +
                       model.name() + "')");
   }
+  // [x, y]: the heading is free (the other coordinates 0); the search may end at any of
+  // kFreeHeadings headings, and each solution's goal is the one it reached.
+  const bool free_heading = goal_given.size() == 2 && model.n() > 2;
+  Vec goal = goal_given;
+  if (free_heading) {
+    goal = Vec::Zero(model.n());
+    goal.head<2>() = goal_given;
+  }
   if (std::string why = checkInputs(model, bodies, world, start, goal, settings); !why.empty())
     return finish(PlanStatus::InvalidInput, why);
 
   {
     const bool same_pose = std::abs(goal[0] - start[0]) < 1e-9 &&
                            std::abs(goal[1] - start[1]) < 1e-9 &&
-                           std::abs(wrapAngle(goal[2] - start[2])) < 1e-9;
+                           (free_heading || std::abs(wrapAngle(goal[2] - start[2])) < 1e-9);
     if (same_pose && (kind != Kind::Car || std::abs(goal[3] - start[3]) < 1e-9))
       return finish(PlanStatus::InvalidInput,
                     "goal: equals the start; a path needs a positive length");
@@ -863,8 +874,25 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
   // bounds are imposed at the goal; the trailer is checked along the path.
   if (std::string why = validity.explain(start, false); !why.empty())
     return finish(PlanStatus::StartInvalid, "start: " + why);
-  if (std::string why = validity.explain(goal, kind == Kind::Trailer); !why.empty())
-    return finish(PlanStatus::GoalInvalid, "goal: " + why);
+  std::vector<Vec> goals;  // the goal configurations the search may end at
+  std::string goal_problem;
+  for (int h = 0; h < (free_heading ? kFreeHeadings : 1); ++h) {
+    Vec g = goal;
+    // The first free heading points from the start to the goal.
+    if (free_heading)
+      g[2] = wrapAngle(std::atan2(goal[1] - start[1], goal[0] - start[0]) +
+                       2.0 * std::numbers::pi * h / kFreeHeadings);
+    if (std::string why = validity.explain(g, kind == Kind::Trailer); !why.empty()) {
+      if (goal_problem.empty()) goal_problem = why;
+      continue;
+    }
+    goals.push_back(std::move(g));
+  }
+  if (goals.empty())
+    return finish(PlanStatus::GoalInvalid,
+                  std::string("goal: ") + (free_heading ? "no heading is free at [x, y]: " : "") +
+                      goal_problem);
+  goal = goals.front();
 
   const int n = model.n();
   const double rho = settings.turning_radius;
@@ -884,10 +912,13 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
   // invalid: "start tree could not be initialized").
   double margin = kMotionResolution;
   {
-    Vec qs = start, qg = goal;
+    Vec qs = start;
     qs.tail(n - 3).setZero();
-    qg.tail(n - 3).setZero();
-    const double tightest = std::min(validity.clearance(qs, true), validity.clearance(qg, true));
+    double tightest = validity.clearance(qs, true);
+    for (Vec qg : goals) {
+      qg.tail(n - 3).setZero();
+      tightest = std::min(tightest, validity.clearance(qg, true));
+    }
     const double asked = std::max(settings.clearance, world.point_extent);
     margin = std::clamp(tightest - asked, 0.0, kMotionResolution);
   }
@@ -946,17 +977,17 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
 
   // The checks of a route: integrated end, admissibility, then the final check of the
   // sampled path (see kMotionResolution).
-  auto evaluate = [&](const Route& route, Solution& out) -> std::string {
-    out.segments = segmentsOf(kind, route.pieces, start, goal, wheelbase, max_steering);
+  auto evaluate = [&](const Route& route, const Vec& target, Solution& out) -> std::string {
+    out.segments = segmentsOf(kind, route.pieces, start, target, wheelbase, max_steering);
     if (out.segments.empty()) {
       // Start and goal coincide: a single sample would not be a path.
       coincide = true;
       return "start and goal coincide";
     }
     if (spins) alignToCells(out.segments, settings.step);
-    out.path = integrateToGoal(model, start, goal, out.segments, settings.step,
+    out.path = integrateToGoal(model, start, target, out.segments, settings.step,
                                kind == Kind::Unicycle, deadline);
-    const Eigen::Vector3d end_error = endError(out.path, goal);
+    const Eigen::Vector3d end_error = endError(out.path, target);
     out.end_position = end_error.head<2>().norm();
     out.end_heading = std::abs(end_error[2]);
     if (!(out.end_position < kEndPositionTolerance) || !(out.end_heading < kEndHeadingTolerance)) {
@@ -1041,14 +1072,20 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
       si->setMotionValidator(
           std::make_shared<BoundedMotionValidator>(si, steer, reach, deadline, pose_may_reverse));
 
-      ob::ScopedState<ob::SE2StateSpace> s0(space), s1(space);
+      ob::ScopedState<ob::SE2StateSpace> s0(space);
       s0->setXY(start[0], start[1]);
       s0->setYaw(wrapAngle(start[2]));
-      s1->setXY(goal[0], goal[1]);
-      s1->setYaw(wrapAngle(goal[2]));
       space->enforceBounds(s0.get());  // SO(2) is [-pi, pi): a heading of pi becomes -pi
-      space->enforceBounds(s1.get());
-      setup.setStartAndGoalStates(s0, s1);
+      setup.setStartState(s0);
+      auto goal_states = std::make_shared<ob::GoalStates>(si);
+      for (const Vec& g : goals) {
+        ob::ScopedState<ob::SE2StateSpace> s1(space);
+        s1->setXY(g[0], g[1]);
+        s1->setYaw(wrapAngle(g[2]));
+        space->enforceBounds(s1.get());
+        goal_states->addState(s1);
+      }
+      setup.setGoal(goal_states);
       // RRTConnect grows its goal tree forwards from the goal, which is only right when
       // motions are reversible; forward-only plans use RRT, whose goal bias connects to the
       // goal in the direction of travel.
@@ -1072,7 +1109,17 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
 
       // The inputs come from the curves between the solution's states, which describe the
       // motion exactly (no interpolation).
-      const Route raw{start_pose, piecesOf(steer, setup.getSolutionPath().getStates())};
+      const std::vector<ob::State*>& states = setup.getSolutionPath().getStates();
+      const Route raw{start_pose, piecesOf(steer, states)};
+      // The goal this solution reached (one of `goals`).
+      const Vec* reached = &goals.front();
+      if (!states.empty()) {
+        const SE2Pose end = poseOf(states.back());
+        for (const Vec& g : goals)
+          if (std::abs(wrapAngle(end.theta - g[2])) <
+              std::abs(wrapAngle(end.theta - (*reached)[2])))
+            reached = &g;
+      }
       ShortcutOptions options;
       options.radius = rho;
       options.reverse = settings.reverse;
@@ -1088,7 +1135,7 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
       for (const Route* route : {&shortened.route, &raw}) {
         if (route == &raw && shortened.replaced == 0) break;  // the same route
         Solution candidate;
-        if (std::string why = evaluate(*route, candidate); !why.empty()) {
+        if (std::string why = evaluate(*route, *reached, candidate); !why.empty()) {
           ++rejected;
           last_rejection = why;
           if (coincide) break;

@@ -126,13 +126,13 @@ json animationData(const io::Scenario& scenario, const sim::Trace& trace) {
   d["view"] = {r3(v.x0), r3(v.y0), r3(v.x1), r3(v.y1)};
 
   d["map"] = nullptr;
-  if (scenario.map) {
+  if (scenario.drawnMap()) {
     // The canvas keeps the view's aspect only while it fits the window: crop the map wider
     // (and taller) than the view so that the bands a window adds are not left blank.
     const double w = v.x1 - v.x0, h = v.y1 - v.y0;
     const double grow_x = 0.5 * std::max(0.0, kCropAspect * h - w);
     const double grow_y = 0.5 * std::max(0.0, w / kCropAspect - h);
-    const plot::Raster crop = plot::cropRaster(*scene::mapRaster(*scenario.map), v.x0 - grow_x,
+    const plot::Raster crop = plot::cropRaster(*scene::mapRaster(*scenario.drawnMap()), v.x0 - grow_x,
                                                v.y0 - grow_y, v.x1 + grow_x, v.y1 + grow_y);
     if (!crop.empty()) {
       d["map"] = {{"png", "data:image/png;base64," + base64(plot::rasterPng(crop))},

@@ -275,7 +275,7 @@ Figure workspaceFigure(const io::Scenario& scenario, const DeformationRecord& re
   panel.equal_aspect = true;
   panel.x.label = "x [m]";
   panel.y.label = "y [m]";
-  if (scenario.map) scene::addMap(panel, scene::mapRaster(*scenario.map));
+  if (scenario.drawnMap()) scene::addMap(panel, scene::mapRaster(*scenario.drawnMap()));
 
   for (const Polygon& poly : scenario.polygons) {
     std::vector<double> xs, ys;
@@ -289,7 +289,7 @@ Figure workspaceFigure(const io::Scenario& scenario, const DeformationRecord& re
   const auto views = selectPaths(scenario, record, kWorkspaceSnapshots);
   // A building-sized map: show the paths, their footprints and the given obstacles.
   scene::Box map_view;
-  if (scenario.map) {
+  if (scenario.drawnMap()) {
     scene::Box interest;
     for (const Polygon& poly : scenario.polygons) interest.add(poly);
     for (const Vec2& p : scenario.points) interest.add(p);
@@ -372,7 +372,7 @@ Figure workspaceFigure(const io::Scenario& scenario, const DeformationRecord& re
     panel.points({p.back()(0)}, {p.back()(1)}, Marker::Diamond, 15.0, plot::palette::kYellow,
                  "goal", {plot::palette::kBlack, 1.5});
   }
-  if (scenario.map) scene::setView(panel, map_view);
+  if (scenario.drawnMap()) scene::setView(panel, map_view);
   fig.fitHeightToData(kWorkspaceMinHeight, kWorkspaceMaxHeight);
   return fig;
 }
@@ -561,7 +561,7 @@ std::vector<std::string> writeFigures(const io::Scenario& scenario, const Deform
   }
   // With a map, its cells are drawn as an image: only the given points and polygons are dots.
   std::vector<Vec2> obstacle_points;
-  if (scenario.map) {
+  if (scenario.drawnMap()) {
     obstacle_points = scenario.points;
     for (const Polygon& polygon : scenario.polygons) {
       const auto boundary = sampleBoundary(polygon, scenario.polygon_spacing);

@@ -237,8 +237,8 @@ std::shared_ptr<const plot::Raster> mapRaster(const maps::OccupancyMap& map) {
 
 Box view(const io::Scenario& scenario, const Box& interest, MapView mode) {
   Box out;
-  if (scenario.map && scenario.map->width() > 0 && scenario.map->height() > 0) {
-    const Box whole = mapBox(*scenario.map);
+  if (scenario.drawnMap() && scenario.drawnMap()->width() > 0 && scenario.drawnMap()->height() > 0) {
+    const Box whole = mapBox(*scenario.drawnMap());
     if (mode == MapView::WholeMap || !interest.valid()) {
       out = whole;
       out.add(interest);

@@ -453,7 +453,7 @@ std::vector<std::string> writeSimulationFigures(const io::Scenario& scenario,
   }
   const Box v = scene::view(scenario, scene::interestBox(scenario, trace));
   std::shared_ptr<const plot::Raster> raster;
-  if (scenario.map) raster = scene::mapRaster(*scenario.map);
+  if (scenario.drawnMap()) raster = scene::mapRaster(*scenario.drawnMap());
 
   std::vector<std::string> written;
   auto write = [&](const Figure& fig, const std::string& stem) {

@@ -19,6 +19,22 @@ target_compile_definitions(pathdeform_campaign_real_map_tests PRIVATE
   PATHDEFORM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
 gtest_discover_tests(pathdeform_campaign_real_map_tests DISCOVERY_TIMEOUT 60)
 
+# BARN (issue 13): the shared worlds' tasks, the score, three worlds closed loop without a map.
+add_executable(pathdeform_barn_tests test_barn.cpp)
+target_link_libraries(pathdeform_barn_tests PRIVATE pathdeform_campaign GTest::gtest_main)
+target_compile_options(pathdeform_barn_tests PRIVATE ${PATHDEFORM_WARNINGS})
+target_compile_definitions(pathdeform_barn_tests PRIVATE
+  PATHDEFORM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+gtest_discover_tests(pathdeform_barn_tests DISCOVERY_TIMEOUT 60)
+
+# `pathdeform barn` on the command line: bad input exits 2; two worlds give barn.json, the
+# figure and scenario files that reproduce with `pathdeform simulate`.
+add_test(NAME barn_cli COMMAND ${CMAKE_COMMAND}
+  -DPATHDEFORM=$<TARGET_FILE:pathdeform_cli> -DBARN=${CMAKE_SOURCE_DIR}/../shared/data/barn
+  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/barn_cli
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/barn_cli.cmake)
+set_tests_properties(barn_cli PROPERTIES TIMEOUT 300)
+
 # The command line: bad options exit 2, a tiny campaign exits 0 and writes campaign.json.
 add_test(NAME campaign_cli COMMAND ${CMAKE_COMMAND}
   -DPATHDEFORM=$<TARGET_FILE:pathdeform_cli> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/campaign_cli

@@ -507,7 +507,8 @@ void checkPathResult(const std::string& command, const io::Scenario& sc, const j
     points.points = sc.points;
     const double gap = check::pathClearance(robot, points, *path, 1, 2.0);
     double margin = sc.settings.clearance;
-    for (const Vec& end : {path->front(), path->back()}) {
+    const Vec ends[] = {path->front(), path->back()};
+    for (const Vec& end : ends) {
       Mat twice(end.size(), 2);
       twice << end, end;
       margin = std::min(margin, check::pathClearance(robot, world, Path(1.0, twice), 1, 2.0));

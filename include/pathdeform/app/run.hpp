@@ -23,8 +23,19 @@ ObstaclePoints knownObstacles(const io::Scenario& scenario);
 /// endpoints' bounding box with a margin.
 planning::PlanningWorld planningWorld(const io::Scenario& scenario, const ObstaclePoints& obstacles);
 
-/// Plans the scenario's initial path from path.start to path.goal. Needs a goal.
-planning::PlanResult planScenario(const io::Scenario& scenario);
+/// Plans the scenario's initial path from path.start to path.goal on what the robot knows:
+/// obstaclePoints() and the points it has `seen`. Needs a goal.
+planning::PlanResult planScenario(const io::Scenario& scenario,
+                                  const std::vector<Vec2>& seen = {});
+
+/// The true world of a simulation: world.map (or else the known map) as a grid of occupied
+/// cells, obstacles.polygons, obstacles.points (as 4 cm squares) and world.obstacles.
+sim::World trueWorld(const io::Scenario& scenario);
+
+/// What a robot without a map knows at its start: the points of every sensor's first scan
+/// of the true world from path.start (the simulation's seed, localisation error included).
+/// Empty with a known map, or without a start.
+std::vector<Vec2> firstScan(const io::Scenario& scenario);
 
 /// The outcome of deform: the plan when one was needed, then the deformation.
 struct DeformOutcome {
@@ -37,9 +48,7 @@ struct DeformOutcome {
 DeformOutcome deformScenario(io::Scenario& scenario, int snapshot_count = 6);
 
 /// The simulation's input from a scenario: the known obstacles are obstaclePoints() with the
-/// known polygons as solids, the true
-/// world is the map (when given) plus obstacles.polygons, obstacles.points (as tiny squares)
-/// and world.obstacles. Throws io::ScenarioError when the scenario has more obstacle points
+/// known polygons as solids, the true world is trueWorld(). Throws io::ScenarioError when the scenario has more obstacle points
 /// than the simulated laser can ray-cast in reasonable time (20,000).
 sim::SimulationInput simulationInput(const io::Scenario& scenario);
 
@@ -56,7 +65,8 @@ struct SimulateOutcome {
   sim::Trace trace;
   bool planned_ok() const { return !plan || plan->status == planning::PlanStatus::Planned; }
 };
-/// Plans first when needed, then runs the closed-loop simulation. Throws io::ScenarioError as
+/// Plans first when needed (without a map, on the known obstacles and the first scan), then
+/// runs the closed-loop simulation. Throws io::ScenarioError as
 /// simulationInput does.
 SimulateOutcome simulateScenario(io::Scenario& scenario,
                                  const std::function<void(double, double)>& progress = {});

@@ -96,6 +96,11 @@ struct GeneratedCase {
   double plan_time = 0.0;  ///< real map: the planner's time for the planned path [s]
 };
 
+/// The occupied cells of a map_server map as polygons (runs of cells merged into rectangles,
+/// in the world frame), read once per file and shared. Throws std::invalid_argument when the
+/// map cannot be read.
+std::shared_ptr<const std::vector<check::Polygon2>> mapWalls(const std::string& file);
+
 /// What the checker tests a result against: `truth` plus the map walls (when the case has
 /// a map) that lie within reach of the configurations q (n x T): no farther from their
 /// bounding box than the robot's reach from its frame origin plus `cap`, so that no contact

@@ -42,13 +42,24 @@ struct Scenario {
   std::shared_ptr<const maps::OccupancyMap> map;  ///< loaded map, or null
   bool unknown_is_occupied = true;                ///< `map_unknown: occupied | free`
   std::optional<Vec> start;                       ///< `path.start` as given (none with samples)
-  std::optional<Vec> goal;                        ///< `path.goal` (n numbers)
+  /// `path.goal`: n numbers, or 2 ([x, y]: the heading, and the other coordinates, are the
+  /// planner's choice).
+  std::optional<Vec> goal;
   planning::PlannerSettings planner;              ///< `path.planner`
   /// A goal and neither segments nor samples: deform and simulate plan first.
   bool needsPlanning() const { return goal.has_value() && initial_path.sampleCount() == 0; }
 
   // --- simulation (`world`, `sensor`, `localization_error`, `simulation`, ...) ---
   std::vector<Polygon> world_obstacles;  ///< `world.obstacles`: true polygons the plan ignores
+  /// `world.map`: a map of the true world that only the simulation knows (the laser sees its
+  /// occupied cells, the robot can hit them); in its place the top-level `map`, when given, is
+  /// the true world too. Its resolved path, empty when none.
+  std::string world_map_file;
+  std::shared_ptr<const maps::OccupancyMap> world_map;
+  /// The map a figure draws: the known one, or else the true world's.
+  const std::shared_ptr<const maps::OccupancyMap>& drawnMap() const {
+    return map ? map : world_map;
+  }
   /// `sensors` (a list), or `sensor` (one); the default: one LaserSettings{}.
   std::vector<sim::LaserSettings> sensors = {sim::LaserSettings{}};
   sim::Localization localization;        ///< `localization_error`, `localization_drift`

@@ -130,7 +130,10 @@ struct PlanResult {
   std::string message;
 };
 
-/// Plans from `start` to `goal` (n numbers each) for `model` with `bodies`:
+/// Plans from `start` to `goal` (n numbers each; or a goal of 2, [x, y], which leaves the
+/// heading to the planner: the search ends at any of 8 evenly spaced headings that are free
+/// there, the first one pointing from start to goal, and the path ends at the heading its
+/// solution reached, the other coordinates 0) for `model` with `bodies`:
 /// - unicycle and car: OMPL Reeds-Shepp (or Dubins) state space for (x, y, theta) with the
 ///   turning radius; for the car the steering angle follows the curvature, with steering
 ///   changes made at standstill, so the path is exactly admissible; a unicycle with turning

@@ -36,4 +36,25 @@ std::vector<std::string> writeSimulationFigures(const io::Scenario& scenario,
 /// driving, its footprints, the path changing as it is deformed, scan points appearing.
 void writeAnimation(const io::Scenario& scenario, const sim::Trace& trace, const std::string& file);
 
+/// One world in a grid of worlds (a benchmark), with its runs.
+struct GridRun {
+  std::shared_ptr<const maps::OccupancyMap> map;  ///< the world drawn under the runs
+  struct Track {
+    Mat xy;               ///< the driven trajectory, 2 x T [m]
+    bool failed = false;  ///< drawn in red, its end marked with a cross
+  };
+  std::vector<Track> tracks;
+  Vec2 start = Vec2::Zero(), goal = Vec2::Zero();  ///< [m]
+  double goal_radius = 0.0;  ///< [m]
+  std::string title;         ///< the panel's title, e.g. "10: 10.6 s, score 0.50"
+};
+
+/// The worlds in a grid of panels (at most `columns` per row), each its map, its runs'
+/// trajectories, start and goal circle, failed runs in red with a cross where they ended:
+/// dir/stem.png and .svg.
+/// Returns the paths of the files written.
+std::vector<std::string> writeRunGrid(const std::vector<GridRun>& runs, const std::string& title,
+                                      const std::string& dir, const std::string& stem,
+                                      int columns = 6);
+
 }  // namespace pathdeform::render
