@@ -141,7 +141,8 @@ json animationData(const io::Scenario& scenario, const sim::Trace& trace) {
                   {"yaw", crop.yaw},
                   {"resolution", crop.resolution},
                   {"width", crop.width},
-                  {"height", crop.height}};
+                  {"height", crop.height},
+                  {"name", scene::mapName(scenario)}};
     }
   }
 
@@ -301,7 +302,7 @@ constexpr const char* kTail = R"HTML(</script>
 
   function legend() {
     var items = [];
-    if (D.map) items.push(['map: free', C.free], ['map: occupied', C.occupied], ['map: unknown', C.unknown]);
+    if (D.map) items.push([D.map.name + ': free', C.free], [D.map.name + ': occupied', C.occupied], [D.map.name + ': unknown', C.unknown]);
     if (D.known_polygons.length || D.known_points.length) items.push(['known obstacles', C.known]);
     if (D.unmapped_polygons.length) items.push(['unmapped obstacles (seen by the laser only)', C.unmapped]);
     items.push(['scan points (as they are seen)', C.scan], ['planned path (dashed)', C.planned],

@@ -275,7 +275,8 @@ Figure workspaceFigure(const io::Scenario& scenario, const DeformationRecord& re
   panel.equal_aspect = true;
   panel.x.label = "x [m]";
   panel.y.label = "y [m]";
-  if (scenario.drawnMap()) scene::addMap(panel, scene::mapRaster(*scenario.drawnMap()));
+  if (scenario.drawnMap())
+    scene::addMap(panel, scene::mapRaster(*scenario.drawnMap()), scene::mapName(scenario));
 
   for (const Polygon& poly : scenario.polygons) {
     std::vector<double> xs, ys;

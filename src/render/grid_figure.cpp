@@ -39,7 +39,7 @@ std::vector<std::string> writeRunGrid(const std::vector<GridRun>& runs, const st
     const bool labels = i == 0;
     if (run.map && run.map->width() > 0 && run.map->height() > 0) {
       scene::setView(panel, scene::mapBox(*run.map));
-      scene::addMap(panel, scene::mapRaster(*run.map));
+      scene::addMap(panel, scene::mapRaster(*run.map), "world (not known to the robot)");
     }
     std::vector<double> cx, cy;
     for (int k = 0; k < kCircleVertices; ++k) {

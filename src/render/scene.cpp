@@ -264,18 +264,23 @@ void setView(Panel& panel, const Box& box) {
   panel.y.max = box.y1;
 }
 
-void addMap(Panel& panel, const std::shared_ptr<const plot::Raster>& raster) {
+void addMap(Panel& panel, const std::shared_ptr<const plot::Raster>& raster,
+            const std::string& name) {
   if (!raster || raster->empty()) return;
   panel.raster(raster);
   const Stroke edge{Color{0.55, 0.55, 0.55}, 1.0, {}};
   const std::vector<std::pair<Color, const char*>> shades{
-      {kFreeCell, "map: free"}, {kOccupiedCell, "map: occupied"}, {kUnknownCell, "map: unknown"}};
+      {kFreeCell, "free"}, {kOccupiedCell, "occupied"}, {kUnknownCell, "unknown"}};
   for (const auto& [color, label] : shades) {
     const std::uint32_t want = rgb(color);
     if (std::find(raster->rgb.begin(), raster->rgb.end(), want) != raster->rgb.end()) {
-      panel.legendBox(color, edge, label);
+      panel.legendBox(color, edge, name + ": " + label);
     }
   }
+}
+
+std::string mapName(const io::Scenario& scenario) {
+  return scenario.map ? "map" : "world.map (not known to the robot)";
 }
 
 namespace {

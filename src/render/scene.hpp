@@ -99,7 +99,11 @@ Box view(const io::Scenario& scenario, const Box& interest, MapView mode = kDefa
 void setView(plot::Panel& panel, const Box& box);
 
 /// The raster under everything, with legend boxes for the free, occupied and unknown shades.
-void addMap(plot::Panel& panel, const std::shared_ptr<const plot::Raster>& raster);
+void addMap(plot::Panel& panel, const std::shared_ptr<const plot::Raster>& raster,
+            const std::string& name = "map");
+/// What the drawn map is called in a legend: "map" (known to the robot), or world.map's
+/// name when only the true world's map is drawn.
+std::string mapName(const io::Scenario& scenario);
 /// obstacles.polygons (grey) and `points` (dark dots: obstacles.points as thinned by the
 /// caller), labelled when `labels`; the label counts obstacles.points and those drawn.
 void addKnownObstacles(plot::Panel& panel, const io::Scenario& scenario,

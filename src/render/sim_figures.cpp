@@ -139,7 +139,7 @@ void sceneBase(Panel& panel, const io::Scenario& scenario,
   panel.x.label = "x [m]";
   panel.y.label = "y [m]";
   scene::setView(panel, v);
-  scene::addMap(panel, raster);
+  scene::addMap(panel, raster, scene::mapName(scenario));
   scene::addKnownObstacles(panel, scenario, dots.known, labels);
   scene::addUnmappedObstacles(panel, scenario, labels);
 }
