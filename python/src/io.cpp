@@ -71,12 +71,21 @@ void bindIoAppRender(py::module_& root) {
           "the loaded OccupancyMap, or None")
       .def_readwrite("unknown_is_occupied", &io::Scenario::unknown_is_occupied)
       .def_readwrite("start", &io::Scenario::start, "path.start as given, or None")
-      .def_readwrite("goal", &io::Scenario::goal, "path.goal, or None")
+      .def_readwrite("goal", &io::Scenario::goal,
+                     "path.goal, or None: n numbers, or 2 ([x, y]: the heading left to the planner)")
       .def_readwrite("planner", &io::Scenario::planner, "planning.PlannerSettings")
       .def("needsPlanning", &io::Scenario::needsPlanning,
            "A goal and neither segments nor samples: deform and simulate plan first.")
       .def_readwrite("world_obstacles", &io::Scenario::world_obstacles,
                      "world.obstacles: true polygons the plan ignores [m]")
+      .def_readwrite("world_map_file", &io::Scenario::world_map_file,
+                     "resolved path of `world.map`, or ''")
+      .def_property_readonly(
+          "world_map",
+          [](const io::Scenario& s) {
+            return std::const_pointer_cast<maps::OccupancyMap>(s.world_map);
+          },
+          "world.map: the true world's OccupancyMap, which only the simulation knows, or None")
       .def_readwrite("sensors", &io::Scenario::sensors, "[sim.LaserSettings], every sensor")
       .def_property(
           "sensor", [](const io::Scenario& s) { return s.sensors.at(0); },

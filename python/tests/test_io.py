@@ -36,6 +36,10 @@ def test_parse_and_load():
     planned = pd.io.loadScenario(str(DATA_DIR / "plan_depot.yaml"))
     assert planned.needsPlanning() and planned.map is not None
     assert planned.map.resolution() > 0 and planned.goal.shape == (3,)
+    barn = pd.io.loadScenario(str(SOURCE_DIR / "examples" / "barn_world_150.yaml"))
+    assert barn.map is None and barn.world_map is not None and barn.world_map_file.endswith(
+        "world_150.yaml")
+    assert barn.goal.shape == (2,) and barn.needsPlanning()
 
 
 def test_scenario_error_is_a_value_error():
