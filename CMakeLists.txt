@@ -37,6 +37,7 @@ set(PATHDEFORM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign
 add_library(pathdeform
   src/core/types.cpp
   src/core/model.cpp
+  src/core/models.cpp
   src/core/geometry.cpp
   src/core/path.cpp
   src/core/basis.cpp

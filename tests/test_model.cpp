@@ -7,6 +7,7 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 
+#include "pathdeform/models.hpp"
 #include "test_support.hpp"
 
 namespace pathdeform {
@@ -39,9 +40,17 @@ std::shared_ptr<KinematicModel> twoTrailers() {
 }
 
 std::vector<std::shared_ptr<KinematicModel>> allModels() {
-  return {std::make_shared<Unicycle>(),        std::make_shared<Trailer>(0.65, 0.90),
-          std::make_shared<Trailer>(0.5, 1.0), std::make_shared<Car>(0.3302, 0.4189),
-          std::make_shared<Car>(2.79, 0.70),   twoTrailers()};
+  std::vector<std::shared_ptr<KinematicModel>> models{
+      std::make_shared<Unicycle>(),        std::make_shared<Trailer>(0.65, 0.90),
+      std::make_shared<Trailer>(0.5, 1.0), std::make_shared<Car>(0.3302, 0.4189),
+      std::make_shared<Car>(2.79, 0.70),   twoTrailers()};
+  // Every model of the registry, with its defaults: a new model joins the battery.
+  for (const ModelDescription& d : builtInModels()) {
+    std::vector<double> values;
+    for (const ModelParameter& p : d.parameters) values.push_back(p.default_value);
+    models.push_back(d.make(values));
+  }
+  return models;
 }
 
 Vec randomConfiguration(std::mt19937& rng, const KinematicModel& m) {
@@ -208,6 +217,49 @@ TEST(FieldModel, ImitatesTheBuiltInTrailer) {
   EXPECT_EQ(findFrame(imitation, "trailer"), 1);
   EXPECT_THROW(FieldModel("bad", 3, 3, [](const Vec&) { return Mat::Identity(3, 3); }),
                std::invalid_argument);
+}
+
+// The registry (models.hpp): every entry makes its model from its parameters and reads them
+// back, is found by name and by instance, and describes every input and coordinate; a model
+// that is not built in is found by neither.
+TEST(Registry, EveryModelIsDescribedWhole) {
+  ASSERT_GE(builtInModels().size(), 3u);
+  EXPECT_EQ(modelNames(), "unicycle, trailer or car");
+  for (const ModelDescription& d : builtInModels()) {
+    SCOPED_TRACE(d.name);
+    EXPECT_EQ(findModel(d.name), &d);
+    std::vector<double> values;
+    for (const ModelParameter& p : d.parameters) {
+      EXPECT_GE(p.default_value, p.min) << p.key;
+      EXPECT_LT(p.default_value, p.max) << p.key;
+      // Another value inside the range: it must come back as given.
+      values.push_back(0.5 * (p.default_value + (p.kind == ModelParameter::Kind::Length
+                                                     ? 2.0 * p.default_value
+                                                     : 0.5 * p.max)));
+    }
+    const std::shared_ptr<KinematicModel> model = d.make(values);
+    EXPECT_EQ(model->name(), d.name);
+    EXPECT_TRUE(d.is(*model));
+    EXPECT_EQ(describeModel(*model), &d);
+    EXPECT_EQ(d.values(*model), values);
+    for (std::size_t i = 0; i < values.size(); ++i)
+      EXPECT_EQ(modelParameter(*model, d.parameters[i].key), values[i]);
+    EXPECT_EQ(static_cast<int>(d.inputs.size()), model->n());
+    EXPECT_EQ(static_cast<int>(d.coordinates.size()), model->n() - 2);
+    ASSERT_FALSE(d.default_bodies.empty());
+    for (const Body& b : d.default_bodies) EXPECT_LT(b.frame, model->frameCount());
+    EXPECT_NE(d.planning, PlanningKind::None);
+    for (int f = 1; f < model->frameCount(); ++f) {
+      ASSERT_TRUE(d.trace_offset);
+      EXPECT_GE(d.trace_offset(*model, f), 0.0);
+    }
+  }
+  const auto field = twoTrailers();
+  EXPECT_EQ(describeModel(*field), nullptr);
+  EXPECT_EQ(planningKind(*field), PlanningKind::None);
+  EXPECT_EQ(findModel("two_trailers"), nullptr);
+  EXPECT_THROW(modelParameter(*field, "l_r"), std::invalid_argument);
+  EXPECT_THROW(modelParameter(Unicycle(), "l_r"), std::invalid_argument);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <random>
 
+#include "pathdeform/models.hpp"
 #include "test_support.hpp"
 
 namespace pathdeform {
@@ -33,9 +34,17 @@ struct Case {
 };
 
 std::vector<Case> cases() {
-  return {{std::make_shared<Unicycle>(), {Body(0, test::box(-0.4, -0.3, 0.4, 0.3))}},
-          {std::make_shared<Trailer>(0.5, 1.0), test::hilareBodies()},
-          {std::make_shared<Car>(0.33, 0.42), {Body(0, test::box(-0.125, -0.155, 0.455, 0.155))}}};
+  std::vector<Case> all{
+      {std::make_shared<Unicycle>(), {Body(0, test::box(-0.4, -0.3, 0.4, 0.3))}},
+      {std::make_shared<Trailer>(0.5, 1.0), test::hilareBodies()},
+      {std::make_shared<Car>(0.33, 0.42), {Body(0, test::box(-0.125, -0.155, 0.455, 0.155))}}};
+  // Every model of the registry with its defaults and default bodies.
+  for (const ModelDescription& d : builtInModels()) {
+    std::vector<double> values;
+    for (const ModelParameter& p : d.parameters) values.push_back(p.default_value);
+    all.push_back({d.make(values), d.default_bodies});
+  }
+  return all;
 }
 
 TEST(ObstaclePotential, GradientMatchesFiniteDifferences) {

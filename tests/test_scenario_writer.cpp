@@ -7,6 +7,7 @@
 
 #include "pathdeform/app/run.hpp"
 #include "pathdeform/io/scenario.hpp"
+#include "pathdeform/models.hpp"
 
 namespace pathdeform::io {
 namespace {
@@ -146,6 +147,45 @@ TEST(ScenarioWriter, SaveGoesThroughATemporaryFile) {
 TEST(ScenarioWriter, AnUnwritableFileIsAScenarioError) {
   const Scenario s = parseScenario(demoScenarioText(), "demo");
   EXPECT_THROW(saveScenario(s, "/nonexistent-dir/x.yaml"), ScenarioError);
+}
+
+// Every parameter of every registered model, at a value other than its default, is read
+// from `robot` and written back bit for bit; a key of another model is refused by name.
+TEST(ScenarioWriter, EveryModelParameterRoundTrips) {
+  for (const ModelDescription& d : builtInModels()) {
+    SCOPED_TRACE(d.name);
+    std::string robot = "robot:\n  model: " + d.name + "\n";
+    std::vector<double> values;
+    for (const ModelParameter& p : d.parameters) {
+      const double v = p.kind == ModelParameter::Kind::Length ? 0.1 + p.default_value / 3.0
+                                                               : 0.37 * p.max;
+      values.push_back(v);
+      char text[64];
+      std::snprintf(text, sizeof text, "%.17g", v);
+      robot += "  " + p.key + ": " + text + "\n";
+    }
+    const Vec start = Vec::Zero(d.make(values)->n());
+    std::string path = "path: {start: [";
+    for (int i = 0; i < start.size(); ++i) path += (i ? ", " : "") + std::string("0");
+    path += "], segments: [{inputs: [1, 0], length: 1}]}\n";
+    const Scenario s = parseScenario(robot + path);
+    ASSERT_NE(describeModel(*s.model), nullptr);
+    EXPECT_EQ(describeModel(*s.model)->values(*s.model), values);
+    EXPECT_EQ(s.bodies.size(), d.default_bodies.size());
+    const Scenario back = parseScenario(scenarioYaml(s));
+    EXPECT_EQ(describeModel(*back.model)->values(*back.model), values);
+    for (const ModelDescription& other : builtInModels())
+      for (const ModelParameter& p : other.parameters) {
+        if (&other == &d) continue;
+        try {
+          parseScenario(robot + "  " + p.key + ": 0.5\n" + path);
+          ADD_FAILURE() << p.key << " accepted";
+        } catch (const ScenarioError& e) {
+          EXPECT_EQ(std::string(e.what()), "robot." + p.key + ": unknown key for model " + d.name +
+                                               " (only for " + other.name + ")");
+        }
+      }
+  }
 }
 
 }  // namespace

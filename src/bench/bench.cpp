@@ -3,6 +3,8 @@
 
 #include "pathdeform/bench/bench.hpp"
 
+#include "pathdeform/models.hpp"
+
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
@@ -136,11 +138,12 @@ struct Robot {
 
 std::vector<Robot> robots() {
   std::vector<Robot> out;
-  for (std::shared_ptr<const KinematicModel> model :
-       {std::shared_ptr<const KinematicModel>(std::make_shared<Unicycle>()),
-        std::shared_ptr<const KinematicModel>(std::make_shared<Trailer>()),
-        std::shared_ptr<const KinematicModel>(std::make_shared<Car>())})
-    out.push_back({model->name(), model, io::defaultBodies(*model)});  // the format's defaults
+  for (const ModelDescription& d : builtInModels()) {  // the format's defaults
+    std::vector<double> values;
+    for (const ModelParameter& p : d.parameters) values.push_back(p.default_value);
+    std::shared_ptr<const KinematicModel> model = d.make(values);
+    out.push_back({d.name, model, d.default_bodies});
+  }
   return out;
 }
 

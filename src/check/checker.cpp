@@ -4,6 +4,8 @@
 
 #include "pathdeform/check/checker.hpp"
 
+#include "pathdeform/models.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -25,17 +27,20 @@ std::string to_string(ModelKind kind) {
 
 Robot describe(const KinematicModel& model, const std::vector<Body>& bodies) {
   Robot robot;
-  if (dynamic_cast<const Unicycle*>(&model)) {
+  // The registry names the model and its parameters; the checker's own equations do the rest.
+  const ModelDescription* d = describeModel(model);
+  const std::string name = d ? d->name : "";
+  if (name == "unicycle") {
     robot.kind = ModelKind::Unicycle;
-  } else if (const auto* t = dynamic_cast<const Trailer*>(&model)) {
+  } else if (name == "trailer") {
     robot.kind = ModelKind::Trailer;
-    robot.l_r = t->l_r();
-    robot.l_t = t->l_t();
-    robot.max_hitch_angle = t->maxHitchAngle();
-  } else if (const auto* c = dynamic_cast<const Car*>(&model)) {
+    robot.l_r = modelParameter(model, "l_r");
+    robot.l_t = modelParameter(model, "l_t");
+    robot.max_hitch_angle = modelParameter(model, "max_hitch_angle");
+  } else if (name == "car") {
     robot.kind = ModelKind::Car;
-    robot.wheelbase = c->wheelbase();
-    robot.max_steering = c->maxSteering();
+    robot.wheelbase = modelParameter(model, "wheelbase");
+    robot.max_steering = modelParameter(model, "max_steering");
   } else {
     throw std::invalid_argument("checker: model " + model.name() +
                                 " is not a built-in model (unicycle, trailer, car)");

@@ -28,6 +28,7 @@
 #include <tuple>
 
 #include "pathdeform/io/settings_schema.hpp"
+#include "pathdeform/models.hpp"
 
 namespace pathdeform::io {
 
@@ -567,73 +568,53 @@ Polygon toBodyPolygon(const YAML::Node& node, const std::string& field) {
 
 // --- robot -----------------------------------------------------------------------------------
 
-std::vector<Body> builtInBodies(const KinematicModel& model) {
-  auto box = [](double x0, double x1, double y0, double y1) {
-    return Polygon{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
-  };
-  if (model.name() == "car") return {Body(0, box(-0.125, 0.455, -0.155, 0.155))};
-  std::vector<Body> bodies{Body(0, box(-0.4, 0.4, -0.3, 0.3))};
-  if (model.name() == "trailer") bodies.emplace_back(1, box(-1.3, -0.2, -0.35, 0.35));
-  return bodies;
-}
-
 std::string frameList(const KinematicModel& model) {
   std::string list;
   for (int f = 0; f < model.frameCount(); ++f) list += (f ? ", " : "") + model.frameName(f);
   return list;
 }
 
-/// l_r, l_t, wheelbase [m]: from a toy robot to a truck.
-constexpr Bounds kRobotLength{1e-3, 100, "m"};
-
 void readRobot(const YAML::Node& node, Scenario& scenario) {
   const std::string path = "robot";
-  const Fields fields(
-      node, path,
-      {"model", "l_r", "l_t", "max_hitch_angle", "wheelbase", "max_steering", "bodies"});
+  // The keys: model, every built-in model's parameters, bodies (models.hpp).
+  std::vector<std::string> keys{"model"};
+  for (const ModelDescription& d : builtInModels())
+    for (const ModelParameter& p : d.parameters) keys.push_back(p.key);
+  keys.push_back("bodies");
+  const Fields fields(node, path, keys);
   const std::string model_field = fields.field("model");
   const YAML::Node model_node = fields.require("model");
   if (!model_node.IsScalar())
-    fail(model_field, "expected unicycle, trailer or car (got " + describe(model_node) + ")");
+    fail(model_field, "expected " + modelNames() + " (got " + describe(model_node) + ")");
   const std::string model = model_node.Scalar();
-  if (model != "unicycle" && model != "trailer" && model != "car")
+  const ModelDescription* description = findModel(model);
+  if (description == nullptr)
     fail(model_field,
-         "unknown model " + describe(model_node) + " (expected unicycle, trailer or car)");
+         "unknown model " + describe(model_node) + " (expected " + modelNames() + ")");
 
-  auto onlyFor = [&](const char* key, const char* owner) {
-    if (fields.has(key) && model != owner)
-      fail(fields.field(key),
-           std::string("unknown key for model ") + model + " (only for " + owner + ")");
-  };
-  for (const char* key : {"l_r", "l_t", "max_hitch_angle"}) onlyFor(key, "trailer");
-  for (const char* key : {"wheelbase", "max_steering"}) onlyFor(key, "car");
-
-  if (model == "unicycle") {
-    scenario.model = std::make_shared<Unicycle>();
-  } else if (model == "trailer") {
-    const Trailer defaults;
-    auto l_r = fields.get("l_r"), l_t = fields.get("l_t"),
-         max_hitch = fields.get("max_hitch_angle");
-    scenario.model = std::make_shared<Trailer>(
-        l_r ? toPositiveIn(*l_r, fields.field("l_r"), kRobotLength) : defaults.l_r(),
-        l_t ? toPositiveIn(*l_t, fields.field("l_t"), kRobotLength) : defaults.l_t(),
-        max_hitch
-            ? toOpenInterval(*max_hitch, fields.field("max_hitch_angle"), std::numbers::pi, "pi")
-            : defaults.maxHitchAngle());
-  } else {
-    const Car defaults;
-    auto wheelbase = fields.get("wheelbase"), max_steering = fields.get("max_steering");
-    scenario.model = std::make_shared<Car>(
-        wheelbase ? toPositiveIn(*wheelbase, fields.field("wheelbase"), kRobotLength)
-                  : defaults.wheelbase(),
-        max_steering ? toOpenInterval(*max_steering, fields.field("max_steering"),
-                                      std::numbers::pi / 2, "pi/2")
-                     : defaults.maxSteering());
-  }
+  std::vector<double> values;
+  for (const ModelDescription& d : builtInModels())
+    for (const ModelParameter& p : d.parameters) {
+      const auto value = fields.get(p.key);
+      if (&d != description) {
+        if (value)
+          fail(fields.field(p.key),
+               "unknown key for model " + model + " (only for " + d.name + ")");
+        continue;
+      }
+      if (!value) {
+        values.push_back(p.default_value);
+      } else if (p.kind == ModelParameter::Kind::Length) {
+        values.push_back(toPositiveIn(*value, fields.field(p.key), Bounds{p.min, p.max, "m"}));
+      } else {
+        values.push_back(toOpenInterval(*value, fields.field(p.key), p.max, p.max_text));
+      }
+    }
+  scenario.model = description->make(values);
 
   const auto bodies = fields.get("bodies");
   if (!bodies) {
-    scenario.bodies = builtInBodies(*scenario.model);
+    scenario.bodies = description->default_bodies;
     return;
   }
   const std::string bodies_field = fields.field("bodies");
@@ -737,10 +718,12 @@ void readPlanner(const YAML::Node& node, Scenario& scenario) {
       fail(field, "must be positive, or 0 for a unicycle turning on the spot (got " +
                       value.Scalar() + ")");
     const KinematicModel& model = *scenario.model;
-    if (radius == 0.0 && !dynamic_cast<const Unicycle*>(&model)) {
+    const ModelDescription* d = describeModel(model);
+    const PlanningKind planning = d ? d->planning : PlanningKind::None;
+    if (radius == 0.0 && planning != PlanningKind::Unicycle) {
       std::string why = "0 (turning on the spot) is for the unicycle only; the " + model.name() +
                         " needs a positive radius";
-      if (dynamic_cast<const Car*>(&model))
+      if (planning == PlanningKind::Car)
         why += " of at least wheelbase / tan(max_steering) = " +
                formatNumber(planning::defaultTurningRadius(model)) + " m";
       fail(field, why);
@@ -1371,7 +1354,11 @@ bool isValidUtf8(std::string_view text, std::size_t* bad_offset) {
   return true;
 }
 
-std::vector<Body> defaultBodies(const KinematicModel& model) { return builtInBodies(model); }
+std::vector<Body> defaultBodies(const KinematicModel& model) {
+  // A model that is not built in gets the unicycle's (Hilare 2's) box.
+  const ModelDescription* d = describeModel(model);
+  return (d ? *d : builtInModels().front()).default_bodies;
+}
 
 std::vector<Vec2> Scenario::obstaclePoints() const {
   std::vector<Vec2> all = points;

@@ -13,6 +13,7 @@
 
 #include "pathdeform/io/files.hpp"
 #include "pathdeform/io/scenario.hpp"
+#include "pathdeform/models.hpp"
 #include "pathdeform/io/settings_schema.hpp"
 
 namespace pathdeform::io {
@@ -103,21 +104,14 @@ std::string flowSettings(const S& settings, std::string first = "") {
 void writeRobot(std::ostream& out, const Scenario& scenario) {
   const KinematicModel& model = *scenario.model;
   out << "robot:\n";
-  if (const auto* trailer = dynamic_cast<const Trailer*>(&model)) {
-    out << "  model: trailer\n"
-        << "  l_r: " << number(trailer->l_r()) << "\n"
-        << "  l_t: " << number(trailer->l_t()) << "\n"
-        << "  max_hitch_angle: " << number(trailer->maxHitchAngle()) << "\n";
-  } else if (const auto* car = dynamic_cast<const Car*>(&model)) {
-    out << "  model: car\n"
-        << "  wheelbase: " << number(car->wheelbase()) << "\n"
-        << "  max_steering: " << number(car->maxSteering()) << "\n";
-  } else if (dynamic_cast<const Unicycle*>(&model)) {
-    out << "  model: unicycle\n";
-  } else {
+  const ModelDescription* d = describeModel(model);
+  if (d == nullptr)
     throw ScenarioError("robot.model: a " + model.name() +
-                        " model has no name in the scenario format (unicycle, trailer or car)");
-  }
+                        " model has no name in the scenario format (" + modelNames() + ")");
+  out << "  model: " << d->name << "\n";
+  const std::vector<double> values = d->values(model);
+  for (std::size_t i = 0; i < d->parameters.size(); ++i)
+    out << "  " << d->parameters[i].key << ": " << number(values[i]) << "\n";
   out << "  bodies:\n";
   for (const Body& body : scenario.bodies)
     out << "    - {frame: " << model.frameName(body.frame)

@@ -3,6 +3,8 @@
 
 #include "pathdeform/io/settings_schema.hpp"
 
+#include "pathdeform/models.hpp"
+
 #include <charconv>
 #include <climits>
 #include <cmath>
@@ -652,7 +654,39 @@ std::string docstring(const SettingDoc& doc) {
   return text;
 }
 
+/// The `robot` table: the model key, every registered model's parameters, bodies.
+std::string robotTable() {
+  const auto cell = [](std::string text) {  // a table cell: | escaped
+    std::string out;
+    for (const char c : text) out += c == '|' ? std::string("\\|") : std::string(1, c);
+    return out;
+  };
+  const auto num = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.5g", v);
+    return std::string(text);
+  };
+  std::string models;
+  for (const ModelDescription& d : builtInModels())
+    models += (models.empty() ? "" : ", ") + ("`" + d.name + "` (" + d.summary + ")");
+  std::string out =
+      "| key | unit | default | models | meaning |\n|---|---|---|---|---|\n"
+      "| `model` | | required | | " + cell(models) + ". All have k = 2 inputs. |\n";
+  for (const ModelDescription& d : builtInModels())
+    for (const ModelParameter& p : d.parameters) {
+      const std::string max = p.max_text == "pi" ? "π" : p.max_text == "pi/2" ? "π/2" : num(p.max);
+      const std::string range = p.kind == ModelParameter::Kind::Length
+                                    ? "in [" + num(p.min) + ", " + max + "]"
+                                    : "in [" + num(p.min) + ", " + max + ")";
+      out += "| `" + p.key + "` | " + p.unit + " | " + num(p.default_value) + " | " + d.name +
+             " | " + cell(p.meaning) + ", " + range + " |\n";
+    }
+  out += "| `bodies` | m | see below | all | list of `{frame, polygon}` |\n";
+  return out;
+}
+
 std::string markdownTable(const std::string& section, bool tuning) {
+  if (section == "robot") return robotTable();
   if (section == schema<DeformationSettings>().path) return table<DeformationSettings>(tuning);
   if (section == schema<PlannerSettings>().path) return table<PlannerSettings>(tuning);
   if (section == schema<SimulationSettings>().path) return table<SimulationSettings>(tuning);

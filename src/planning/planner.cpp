@@ -751,16 +751,16 @@ std::string checkInputs(const KinematicModel& model, const std::vector<Body>& bo
     }
   if (settings.turning_radius == 0.0) {
     // Turn-drive-turn curves: no Reeds-Shepp arithmetic, a turn of step rad per cell at most.
-    if (dynamic_cast<const Unicycle*>(&model)) return {};
+    if (planningKind(model) == PlanningKind::Unicycle) return {};
     why << "planner.turning_radius: 0 (turning on the spot) is for the unicycle only; the "
         << model.name() << " needs a positive radius";
-    if (const auto* car = dynamic_cast<const Car*>(&model))
-      why << " of at least wheelbase / tan(max_steering) = "
-          << car->wheelbase() / std::tan(car->maxSteering()) << " m";
+    if (planningKind(model) == PlanningKind::Car)
+      why << " of at least wheelbase / tan(max_steering) = " << defaultTurningRadius(model)
+          << " m";
     return why.str();
   }
-  if (const auto* car = dynamic_cast<const Car*>(&model)) {
-    const double r_min = car->wheelbase() / std::tan(car->maxSteering());
+  if (planningKind(model) == PlanningKind::Car) {
+    const double r_min = defaultTurningRadius(model);
     if (settings.turning_radius < r_min) {
       why << "planner.turning_radius: must be at least wheelbase / tan(max_steering) = " << r_min
           << " m for this car (got " << settings.turning_radius << ")";
@@ -835,13 +835,13 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
 
   Kind kind;
   double wheelbase = 0.0, max_steering = 0.0;
-  if (dynamic_cast<const Unicycle*>(&model)) {
+  if (planningKind(model) == PlanningKind::Unicycle) {
     kind = Kind::Unicycle;
-  } else if (const auto* car = dynamic_cast<const Car*>(&model)) {
+  } else if (planningKind(model) == PlanningKind::Car) {
     kind = Kind::Car;
-    wheelbase = car->wheelbase();
-    max_steering = car->maxSteering();
-  } else if (dynamic_cast<const Trailer*>(&model)) {
+    wheelbase = modelParameter(model, "wheelbase");
+    max_steering = modelParameter(model, "max_steering");
+  } else if (planningKind(model) == PlanningKind::Trailer) {
     kind = Kind::Trailer;
   } else {
     return finish(PlanStatus::InvalidInput,

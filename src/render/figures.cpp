@@ -1,3 +1,4 @@
+#include "pathdeform/models.hpp"
 #include "pathdeform/render/figures.hpp"
 
 #include <algorithm>
@@ -139,32 +140,20 @@ std::vector<std::string> coordinateNames(const KinematicModel& model) {
 /// Title and axis label of input panel i (0-based): what the input means for the model.
 std::pair<std::string, std::string> inputLabels(const KinematicModel& model, int i) {
   const std::string u = "u_" + std::to_string(i + 1);
-  const std::string name = model.name();
-  const bool known = name == "unicycle" || name == "trailer" || name == "car";
-  if (known) {
-    if (i == 0) return {u + ": linear speed", u + " [m per unit s]"};
-    if (i == 1 && name == "car") return {u + ": steering rate", u + " [rad per unit s]"};
-    if (i == 1) return {u + ": turning rate", u + " [rad per unit s]"};
-    if (i == 2) return {u + ": lateral slip (nonholonomic deviation)", u + " [m per unit s]"};
-    if (i == 3 && name == "trailer") {
-      return {u + ": trailer axle slip (nonholonomic deviation)", u + " [-]"};
-    }
-    if (i == 3 && name == "car") {
-      return {u + ": yaw rate not from steering (deviation)", u + " [rad per unit s]"};
-    }
+  if (const ModelDescription* d = describeModel(model);
+      d && i < static_cast<int>(d->inputs.size())) {
+    const auto& [meaning, unit] = d->inputs[static_cast<std::size_t>(i)];
+    return {u + ": " + meaning, u + " [" + unit + "]"};
   }
   if (i < model.k()) return {u + ": input " + std::to_string(i + 1), u};
   return {u + ": extra input (nonholonomic deviation)", u};
 }
 
 std::string coordinateTitle(const KinematicModel& model, int i, const std::string& pretty) {
-  const std::string name = model.name();
   if (i == 0 || i == 1) return pretty + ": reference point position";
-  if (i == 2 && (name == "unicycle" || name == "trailer" || name == "car")) {
-    return pretty + ": robot heading";
-  }
-  if (i == 3 && name == "trailer") return pretty + ": trailer angle relative to the robot";
-  if (i == 3 && name == "car") return pretty + ": steering angle";
+  if (const ModelDescription* d = describeModel(model);
+      d && i - 2 < static_cast<int>(d->coordinates.size()))
+    return pretty + ": " + d->coordinates[static_cast<std::size_t>(i - 2)];
   return pretty;
 }
 
@@ -195,13 +184,10 @@ Trace referenceTrace(const Path& path) {
 Trace frameTrace(const KinematicModel& model, const Path& path, int frame) {
   Trace t;
   FrameJacobian J(3, model.n());
-  const auto* trailer = dynamic_cast<const Trailer*>(&model);
+  const double back = scene::frameTraceOffset(model, frame);
   for (int j = 0; j < path.sampleCount(); ++j) {
     const Pose2 X = model.framePose(frame, path.sample(j), J);
-    Vec2 p = X.origin;
-    if (trailer != nullptr && frame == 1) {
-      p -= trailer->l_t() * Vec2(std::cos(X.heading), std::sin(X.heading));
-    }
+    const Vec2 p = X.origin - back * Vec2(std::cos(X.heading), std::sin(X.heading));
     t.x.push_back(p.x());
     t.y.push_back(p.y());
   }
@@ -353,8 +339,7 @@ Figure workspaceFigure(const io::Scenario& scenario, const DeformationRecord& re
     panel.line(std::move(t.x), std::move(t.y), v.stroke, v.label);
   }
   if (has_trailer && model.n() >= 2) {
-    const std::string what =
-        dynamic_cast<const Trailer*>(&model) != nullptr ? "trailer axle" : "frame 1 origin";
+    const std::string what = scene::frameTraceName(model);
     if (initial != nullptr) {
       Trace t = frameTrace(model, *initial->path, 1);
       panel.line(std::move(t.x), std::move(t.y), {Color{0.35, 0.35, 0.35, 0.8}, 1.4, {2.0, 4.0}},

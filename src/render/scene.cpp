@@ -4,6 +4,8 @@
 
 #include "scene.hpp"
 
+#include "pathdeform/models.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -281,6 +283,16 @@ void addMap(Panel& panel, const std::shared_ptr<const plot::Raster>& raster,
 
 std::string mapName(const io::Scenario& scenario) {
   return scenario.map ? "map" : "world.map (not known to the robot)";
+}
+
+double frameTraceOffset(const KinematicModel& model, int frame) {
+  const ModelDescription* d = describeModel(model);
+  return d && d->trace_offset ? d->trace_offset(model, frame) : 0.0;
+}
+
+std::string frameTraceName(const KinematicModel& model) {
+  const ModelDescription* d = describeModel(model);
+  return d && !d->trace_name.empty() ? d->trace_name : "frame 1 origin";
 }
 
 namespace {

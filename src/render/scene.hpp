@@ -104,6 +104,11 @@ void addMap(plot::Panel& panel, const std::shared_ptr<const plot::Raster>& raste
 /// What the drawn map is called in a legend: "map" (known to the robot), or world.map's
 /// name when only the true world's map is drawn.
 std::string mapName(const io::Scenario& scenario);
+/// How far behind frame f's origin, along its x axis, a figure traces the frame (the
+/// trailer's axle; 0 for a model the registry does not know) [m], and what that point is
+/// called ("trailer axle", or "frame 1 origin").
+double frameTraceOffset(const KinematicModel& model, int frame);
+std::string frameTraceName(const KinematicModel& model);
 /// obstacles.polygons (grey) and `points` (dark dots: obstacles.points as thinned by the
 /// caller), labelled when `labels`; the label counts obstacles.points and those drawn.
 void addKnownObstacles(plot::Panel& panel, const io::Scenario& scenario,

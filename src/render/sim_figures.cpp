@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "pathdeform/models.hpp"
 #include "pathdeform/render/figures.hpp"
 #include "plot.hpp"
 #include "scene.hpp"
@@ -59,13 +60,12 @@ void addPathLine(Panel& panel, const Path& path, int n, Stroke stroke, std::stri
 void addTrailerTrace(Panel& panel, const KinematicModel& model, const Mat& q, Eigen::Index cols,
                      Stroke stroke, std::string label) {
   if (model.frameCount() < 2 || q.rows() != model.n()) return;
-  const auto* trailer = dynamic_cast<const Trailer*>(&model);
+  const double back = scene::frameTraceOffset(model, 1);
   FrameJacobian J(3, model.n());
   std::vector<double> xs, ys;
   for (Eigen::Index j = 0; j < std::min(cols, q.cols()); ++j) {
     const Pose2 X = model.framePose(1, q.col(j), J);
-    Vec2 p = X.origin;
-    if (trailer != nullptr) p -= trailer->l_t() * Vec2(std::cos(X.heading), std::sin(X.heading));
+    const Vec2 p = X.origin - back * Vec2(std::cos(X.heading), std::sin(X.heading));
     xs.push_back(p.x());
     ys.push_back(p.y());
   }
@@ -78,9 +78,7 @@ std::string formatNumber(const char* format, double v) {
   return buf;
 }
 
-std::string trailerWord(const KinematicModel& model) {
-  return dynamic_cast<const Trailer*>(&model) != nullptr ? "trailer axle" : "frame 1 origin";
-}
+std::string trailerWord(const KinematicModel& model) { return scene::frameTraceName(model); }
 
 /// Start (first executed configuration, else the planned path's first sample) and goal.
 void addStartGoal(Panel& panel, const io::Scenario& scenario, const sim::Trace& trace) {
@@ -423,8 +421,8 @@ Figure timelineFigure(const io::Scenario& scenario, const sim::Trace& trace) {
     auto names = model.coordinateNames();
     std::string name = names.size() > 3 ? names[3] : "q_4";
     if (name == "phi") name = "φ";
-    const bool trailer = dynamic_cast<const Trailer*>(&model) != nullptr;
-    a.title = name + (trailer ? ": hitch angle" : model.name() == "car" ? ": steering angle" : "");
+    const ModelDescription* d = describeModel(model);
+    a.title = name + (d && !d->bounded_name.empty() ? ": " + d->bounded_name : "");
     a.y.label = name + " [rad]";
     a.legend = plot::Legend::None;
     if (steps) a.line(trace.t, rowOf(trace.q, 3), {plot::palette::kBlue, 2.0, {}}, name);

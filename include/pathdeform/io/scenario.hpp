@@ -72,9 +72,9 @@ struct Scenario {
   std::vector<Vec2> obstaclePoints() const;
 };
 
-/// The bodies of a scenario without `robot.bodies` (docs/scenario.md): unicycle and trailer,
-/// Hilare 2's box [-0.4, 0.4] x [-0.3, 0.3] (the trailer adds [-1.3, -0.2] x [-0.35, 0.35] in
-/// its frame); car, the F1TENTH box [-0.125, 0.455] x [-0.155, 0.155] [m]. By model name.
+/// The bodies of a scenario without `robot.bodies` (docs/scenario.md): the registry's
+/// (models.hpp) default bodies of the model; for a model that is not built in, the
+/// unicycle's (Hilare 2's box [-0.4, 0.4] x [-0.3, 0.3] m).
 std::vector<Body> defaultBodies(const KinematicModel& model);
 
 /// Parses scenario text. source: a name for messages; a relative `map` path is resolved

@@ -10,6 +10,7 @@
 
 #include "pathdeform/geometry.hpp"
 #include "pathdeform/model.hpp"
+#include "pathdeform/models.hpp"
 #include "pathdeform/path.hpp"
 #include "pathdeform/potential.hpp"
 
@@ -38,8 +39,8 @@ struct PlannerSettings {
 /// wheelbase / tan(max_steering) (0.742 m for the F1TENTH defaults 0.3302 m, 0.4189 rad);
 /// 0.8 m otherwise.
 inline double defaultTurningRadius(const KinematicModel& model) {
-  if (const auto* car = dynamic_cast<const Car*>(&model))
-    return car->wheelbase() / std::tan(car->maxSteering());
+  if (const ModelDescription* d = describeModel(model); d && d->min_turning_radius)
+    return d->min_turning_radius(model);
   return PlannerSettings{}.turning_radius;
 }
 
