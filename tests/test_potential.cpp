@@ -223,6 +223,39 @@ using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<
 
 }  // namespace
 
+// A few points over a huge, sparse extent: a million bands, nearly all empty. The queries read
+// the points, not the bands (a fuzz input spent 10 s under ASan in nearest()), and still find
+// exactly what a brute-force pass finds.
+TEST(ObstaclePoints, SparseHugeExtentMatchesBruteForce) {
+  using pathdeform::Vec2;
+  std::mt19937 rng(pathdeform::test::seed());
+  std::uniform_real_distribution<double> coordinate(-1e6, 1e6), unit(-1.0, 1.0);
+  for (const int count : {3, 60, 65, 400}) {
+    std::vector<Vec2> points(static_cast<std::size_t>(count));
+    for (Vec2& p : points) p = Vec2(coordinate(rng), coordinate(rng));
+    const pathdeform::ObstaclePoints index(points);
+    for (int query = 0; query < 100; ++query) {
+      const Vec2 centre = query % 2 ? Vec2(coordinate(rng), coordinate(rng))
+                                    : points[static_cast<std::size_t>(query) % points.size()] +
+                                          Vec2(unit(rng), unit(rng));
+      int best = -1;
+      double best_d2 = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < points.size(); ++i) {
+        const double d2 = (points[i] - centre).squaredNorm();
+        if (d2 < best_d2) best_d2 = d2, best = static_cast<int>(i);
+      }
+      EXPECT_EQ(index.nearest(centre), best) << "count " << count << ", query " << query;
+      const double r = std::sqrt(best_d2) * 1.5 + 1.0;
+      std::vector<std::size_t> ours, theirs;
+      index.forEachWithin(centre, r, [&](std::size_t i) { ours.push_back(i); });
+      for (std::size_t i = 0; i < points.size(); ++i)
+        if ((points[i] - centre).squaredNorm() <= r * r) theirs.push_back(i);
+      std::sort(ours.begin(), ours.end());
+      EXPECT_EQ(ours, theirs) << "count " << count << ", query " << query;
+    }
+  }
+}
+
 TEST(ObstaclePoints, QueriesMatchNanoflann) {
   using pathdeform::Vec2;
   std::mt19937 rng(pathdeform::test::seed());

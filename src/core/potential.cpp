@@ -101,6 +101,16 @@ struct ObstaclePoints::Index {
     const double r2 = r * r;
     const int b0 = static_cast<int>(std::clamp(std::floor((cy - r - y0) * inv_band), 0.0, bands - 1.0));
     const int b1 = static_cast<int>(std::clamp(std::floor((cy + r - y0) * inv_band), 0.0, bands - 1.0));
+    // More bands than points in them (a wide query over a sparse, tall extent: up to
+    // kMaxBands mostly empty bands): the points themselves, in the same order (band, then
+    // x) and with the same exact test, so that f sees exactly what the band loop would show.
+    if (static_cast<std::uint32_t>(b1 - b0 + 1) > start[b1 + 1] - start[b0]) {
+      for (std::size_t i = start[b0]; i < start[b1 + 1]; ++i) {
+        const double dx = xs[i] - cx, dyi = ys[i] - cy;
+        if (dx * dx + dyi * dyi <= r2) f(xs[i], ys[i], id[i]);
+      }
+      return;
+    }
     for (int b = b0; b <= b1; ++b) {
       // The band's y-range; the top one also holds the points clamped into it. The small
       // allowance covers points put in a band by a rounded floor().
@@ -266,13 +276,21 @@ int ObstaclePoints::nearest(const Vec2& centre) const {
   if (points_.empty() || !std::isfinite(index_->xmin)) return -1;
   const Index& index = *index_;
   // Every point within r is visited, so the nearest found within r is the nearest of all;
-  // r doubles until one is found, and beyond the bounding box's reach every point is within.
-  const double reach = std::hypot(std::max({index.xmin - centre.x(), centre.x() - index.xmax, 0.0}),
-                                  std::max({index.ymin - centre.y(), centre.y() - index.ymax, 0.0})) +
-                       std::hypot(index.xmax - index.xmin, index.ymax - index.ymin);
+  // r doubles until one is found, starting at the bounding box (no point is nearer), and
+  // beyond the box's reach every point is within. The nearest is the least (distance, index)
+  // whatever the order of the visit, so a few points are read in one pass: over a sparse,
+  // huge extent the radius would double a thousand times.
+  const double to_box = std::hypot(std::max({index.xmin - centre.x(), centre.x() - index.xmax, 0.0}),
+                                   std::max({index.ymin - centre.y(), centre.y() - index.ymax, 0.0}));
+  const double reach = to_box + std::hypot(index.xmax - index.xmin, index.ymax - index.ymin);
+  std::size_t count = 0;
+  for (const Index* layer = &index; layer; layer = layer->base.get()) count += layer->xs.size();
+  constexpr std::size_t kOnePass = 64;
   int best = -1;
   double best_d2 = std::numeric_limits<double>::infinity();
-  for (double r = kBandHeight; best < 0; r *= 2.0) {
+  for (double r = count <= kOnePass ? std::numeric_limits<double>::infinity()
+                                    : std::max(kBandHeight, to_box);
+       best < 0; r *= 2.0) {
     const double radius = r > reach ? std::numeric_limits<double>::infinity() : r;
     index.visit(centre, radius, [&](double x, double y, std::uint32_t i) {
       const double d2 = (x - centre.x()) * (x - centre.x()) + (y - centre.y()) * (y - centre.y());
