@@ -654,7 +654,7 @@ CellMotion cellMotionOf(Kind kind, const KinematicModel& model, const std::vecto
         std::max(b.frame == 0 ? m.reach0 : m.reach1, b.center.norm() + b.radius);
   if (kind == Kind::Trailer) {
     m.trailer = true;
-    m.l_r = static_cast<const Trailer&>(model).l_r();
+    m.l_r = modelParameter(model, "l_r");
   }
   return m;
 }
