@@ -498,6 +498,23 @@ void bindCore(py::module_& m) {
       });
   py::implicitly_convertible<py::tuple, InputSegment>();
 
+  py::class_<PathMotion> motion(m, "PathMotion", "How frame 0 moves along a path (pathMotion).");
+  motion.def(py::init<>())
+      .def_readwrite("length", &PathMotion::length, "distance travelled by frame 0's origin [m]")
+      .def_readwrite("reversed_length", &PathMotion::reversed_length,
+                     "the part of it driven backward [m]")
+      .def_readwrite("cusps", &PathMotion::cusps, "changes of the direction of travel")
+      .def_readwrite("turns_in_place", &PathMotion::turns_in_place,
+                     "runs of cells that turn frame 0 without moving its origin")
+      .def_readwrite("max_curvature", &PathMotion::max_curvature,
+                     "largest |d heading / d distance| over moving cells [1/m]");
+  addStructProtocol<PathMotion>(
+      motion, {"length", "reversed_length", "cusps", "turns_in_place", "max_curvature"});
+  m.def("pathMotion", &pathMotion, "model"_a, "path"_a, "still"_a = 1e-9,
+        "The motion of frame 0 along the path, cell by cell: length, reversed length, cusps, "
+        "turns on the spot, largest curvature; cells moving less than `still` [m] carry no "
+        "direction.");
+
   m.def("integrateInputs", &integrateInputs, "model"_a, "start"_a, "segments"_a, "max_step"_a,
         py::call_guard<py::gil_scoped_release>(),
         "Integrates q' = sum_{i<k} u_i X_i(q) from `start` over the segments (InputSegment or "

@@ -142,7 +142,10 @@ void bindMapsPlanningSim(py::module_& root) {
             self.attr("_obstacles") = obstacles;  // keeps it alive
           })
       .def_readwrite("is_free", &planning::PlanningWorld::is_free)
-      .def_readwrite("bounds", &planning::PlanningWorld::bounds);
+      .def_readwrite("bounds", &planning::PlanningWorld::bounds)
+      .def_readwrite("may_reverse", &planning::PlanningWorld::may_reverse,
+                     "where the robot may drive backwards or turn on the spot: a test of a "
+                     "configuration (n numbers), or None: anywhere");
 
   py::class_<planning::PlanResult> pr(plan_m, "PlanResult");
   pr.def(py::init<>())
@@ -152,9 +155,11 @@ void bindMapsPlanningSim(py::module_& root) {
                      "the inputs that integrate to path from the start")
       .def_readwrite("planning_time", &planning::PlanResult::planning_time, "[s]")
       .def_readwrite("min_clearance", &planning::PlanResult::min_clearance, "[m]")
+      .def_readwrite("motion", &planning::PlanResult::motion,
+                     "PathMotion of the path when Planned: length, reversed length, cusps, ...")
       .def_readwrite("message", &planning::PlanResult::message);
   addStructProtocol<planning::PlanResult>(
-      pr, {"status", "path", "segments", "planning_time", "min_clearance", "message"});
+      pr, {"status", "path", "segments", "planning_time", "min_clearance", "motion", "message"});
 
   plan_m.def(
       "plan",
@@ -166,7 +171,8 @@ void bindMapsPlanningSim(py::module_& root) {
       },
       "model"_a, "bodies"_a, "world"_a, "start"_a, "goal"_a,
       "settings"_a = planning::PlannerSettings{},
-      "Plans from start to goal (n numbers each) an admissible, collision-free path.");
+      "Plans from start to goal (n numbers each, or a goal [x, y] whose heading the planner "
+      "chooses) an admissible, collision-free path.");
 
   // --- sim ----------------------------------------------------------------------------------
   py::module_ sim_m = root.def_submodule("sim", "The reactive simulation (spec §13).");

@@ -113,6 +113,18 @@ def test_plan_equals_the_cli(cli, tmp_path):
     plan = pd.app.planScenario(scenario)
     assert plan.status == pd.planning.PlanStatus.Planned
     assert without_times(pd.io.planJson(scenario, plan)) == without_times(expected)
+    # The path's motion, as result.json's planning block gives it.
+    assert plan.motion.cusps == expected["path_motion"]["cusps"]
+    assert plan.motion.length == pytest.approx(expected["path_motion"]["length"])
+    again = pd.pathMotion(scenario.model, plan.path)
+    assert (again.cusps, again.turns_in_place) == (plan.motion.cusps, plan.motion.turns_in_place)
+    # A goal [x, y]: the planner chooses the heading.
+    world = pd.planning.PlanningWorld()
+    world.bounds = np.array([-1.0, -1.0, 6.0, 6.0])
+    free = pd.planning.plan(pd.Unicycle(), pd.io.defaultBodies(pd.Unicycle()), world,
+                            np.array([0.0, 0.0, 0.0]), np.array([4.0, 3.0]))
+    assert free.status == pd.planning.PlanStatus.Planned, free.message
+    np.testing.assert_allclose(free.path.back()[:2], [4.0, 3.0], atol=1e-6)
 
 
 def test_save_and_reload(tmp_path):
