@@ -29,6 +29,7 @@
 #include "pathdeform/maps/occupancy_map.hpp"
 #include "pathdeform/record.hpp"
 #include "pathdeform/render/figures.hpp"
+#include "pathdeform/render/scenario_scene.hpp"
 #include "pathdeform/sim/simulation.hpp"
 
 namespace pathdeform {
@@ -191,7 +192,7 @@ TEST_F(Figures, WritesEveryFigureAsPngAndSvg) {
   const auto sc = trailerScenario();
   const auto rec = handRecord(sc, 12);
   const auto out = dir("full");
-  const auto files = render::writeFigures(sc, rec, out.string());
+  const auto files = render::writeFigures(render::sceneOf(sc), rec, out.string());
   expectAllFigures(files, out);
 }
 
@@ -209,7 +210,7 @@ TEST_F(Figures, UnicycleAndCarModels) {
     sc.initial_path = integrateInputs(*model, start, {{u, 8.0}}, 0.04);
     const auto rec = handRecord(sc, 5);
     const auto out = dir(model->name());
-    expectAllFigures(render::writeFigures(sc, rec, out.string()), out);
+    expectAllFigures(render::writeFigures(render::sceneOf(sc), rec, out.string()), out);
   }
 }
 
@@ -223,7 +224,7 @@ TEST_F(Figures, NoIterationsNoSnapshotsNoObstacles) {
   rec.result.status = Status::CollisionFree;
   const auto out = dir("empty");
   std::vector<std::string> files;
-  ASSERT_NO_THROW(files = render::writeFigures(sc, rec, out.string()));
+  ASSERT_NO_THROW(files = render::writeFigures(render::sceneOf(sc), rec, out.string()));
   expectAllFigures(files, out);
 }
 
@@ -231,7 +232,7 @@ TEST_F(Figures, EmptyRecordFallsBackToTheScenarioPath) {
   const auto sc = trailerScenario();
   const DeformationRecord rec;  // default: no paths at all, status InvalidInput
   const auto out = dir("no_paths");
-  EXPECT_NO_THROW(render::writeFigures(sc, rec, out.string()));
+  EXPECT_NO_THROW(render::writeFigures(render::sceneOf(sc), rec, out.string()));
 }
 
 TEST_F(Figures, NaNValuesAreSkipped) {
@@ -247,7 +248,7 @@ TEST_F(Figures, NaNValuesAreSkipped) {
   rec.history[5].step = 0.0;  // not drawable on a log axis
   const auto out = dir("nan");
   std::vector<std::string> files;
-  ASSERT_NO_THROW(files = render::writeFigures(sc, rec, out.string()));
+  ASSERT_NO_THROW(files = render::writeFigures(render::sceneOf(sc), rec, out.string()));
   expectAllFigures(files, out);
 }
 
@@ -263,7 +264,7 @@ TEST_F(Figures, SingleSamplePath) {
   rec.history[0].iteration = 1;
   const auto out = dir("single");
   std::vector<std::string> files;
-  ASSERT_NO_THROW(files = render::writeFigures(sc, rec, out.string()));
+  ASSERT_NO_THROW(files = render::writeFigures(render::sceneOf(sc), rec, out.string()));
   EXPECT_EQ(files.size(), 8u);
 }
 
@@ -276,14 +277,14 @@ TEST_F(Figures, FromARecordedDeformation) {
   const ObstaclePoints points(sc.obstaclePoints());
   const DeformationRecord rec = recordDeformation(deformer, initial, points, 3);
   const auto out = dir("recorded");
-  expectAllFigures(render::writeFigures(sc, rec, out.string()), out);
+  expectAllFigures(render::writeFigures(render::sceneOf(sc), rec, out.string()), out);
 }
 
 TEST_F(Figures, MissingDirectoryThrows) {
   const auto sc = trailerScenario();
   const auto rec = handRecord(sc, 3);
   const fs::path out = dir("missing") / "does_not_exist";
-  EXPECT_THROW(render::writeFigures(sc, rec, out.string()), std::runtime_error);
+  EXPECT_THROW(render::writeFigures(render::sceneOf(sc), rec, out.string()), std::runtime_error);
 }
 
 TEST_F(Figures, UnwritableFileThrows) {
@@ -292,7 +293,7 @@ TEST_F(Figures, UnwritableFileThrows) {
   const auto out = dir("unwritable");
   // A directory where the PNG should go: the file cannot be created.
   fs::create_directories(out / "workspace.png");
-  EXPECT_THROW(render::writeFigures(sc, rec, out.string()), std::runtime_error);
+  EXPECT_THROW(render::writeFigures(render::sceneOf(sc), rec, out.string()), std::runtime_error);
 }
 
 std::string readFile(const fs::path& file) {
@@ -316,7 +317,7 @@ TEST_F(Figures, UnwritableFileThrowsNamingItAndLeavesNoTemporaryFile) {
   const auto out = dir("unwritable_named");
   fs::create_directories(out / "inputs.svg");  // the rename onto it fails
   try {
-    render::writeFigures(sc, rec, out.string());
+    render::writeFigures(render::sceneOf(sc), rec, out.string());
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("inputs.svg"), std::string::npos) << e.what();
@@ -339,14 +340,14 @@ TEST_F(Figures, UnwritableFolderThrowsAndLeavesNothing) {
     fs::permissions(out, fs::perms::owner_read | fs::perms::owner_exec);
   }
   try {
-    render::writeFigures(sc, rec, out.string());
+    render::writeFigures(render::sceneOf(sc), rec, out.string());
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("cannot write '" + (out / "workspace.png").string()),
               std::string::npos)
         << e.what();
   }
-  EXPECT_THROW(render::writeAnimation(unicycleScenarioForFigures(), sim::Trace{},
+  EXPECT_THROW(render::writeAnimation(render::sceneOf(unicycleScenarioForFigures()), sim::Trace{},
                                       (out / "animation.html").string()),
                std::runtime_error);
   EXPECT_FALSE(fs::exists(out / "workspace.png"));
@@ -370,8 +371,8 @@ TEST_F(Figures, TwoRunsOnOneFolderLeaveWholeFiles) {
       int code = 0;
       try {
         for (int round = 0; round < 3; ++round) {
-          render::writeFigures(sc, handRecord(sc, 6 + k), out.string());
-          render::writeAnimation(unicycleScenarioForFigures(), sim::Trace{},
+          render::writeFigures(render::sceneOf(sc), handRecord(sc, 6 + k), out.string());
+          render::writeAnimation(render::sceneOf(unicycleScenarioForFigures()), sim::Trace{},
                                  (out / "animation.html").string());
         }
       } catch (...) {
@@ -458,7 +459,7 @@ TEST_F(Figures, DenseScanKeepsFilesSmall) {
   for (int k = 0; k < 300000; ++k) sc.points.emplace_back(u(rng), u(rng));
   for (int k = 0; k < 2000; ++k) sc.points.emplace_back(near_x(rng), near_y(rng));
   const auto out = dir("dense");
-  expectAllFigures(render::writeFigures(sc, handRecord(sc, 6), out.string()), out);
+  expectAllFigures(render::writeFigures(render::sceneOf(sc), handRecord(sc, 6), out.string()), out);
   EXPECT_LT(fs::file_size(out / "workspace.svg"), 3u << 20);
 }
 
@@ -709,9 +710,9 @@ TEST_F(Figures, SimulationFiguresAndAnimationOfAClosedLoopRun) {
   const sim::Trace trace = runSimulation(sc);
   ASSERT_GT(trace.t.size(), 10u) << trace.message;
   const auto out = dir("sim_run");
-  expectSimulationFigures(render::writeSimulationFigures(sc, trace, out.string()), out);
+  expectSimulationFigures(render::writeSimulationFigures(render::sceneOf(sc), trace, out.string()), out);
   const fs::path html = out / "animation.html";
-  render::writeAnimation(sc, trace, html.string());
+  render::writeAnimation(render::sceneOf(sc), trace, html.string());
   const auto data = animationJson(html);
   expectFrames(data, trace, sc.bodies.size());
   EXPECT_TRUE(data.at("map").is_null());
@@ -723,18 +724,18 @@ TEST_F(Figures, SimulationFiguresOnARotatedMap) {
   sc.map = rotatedMap();
   const sim::Trace trace = handTrace(sc, 10.0);
   const auto out = dir("sim_map");
-  expectSimulationFigures(render::writeSimulationFigures(sc, trace, out.string()), out);
+  expectSimulationFigures(render::writeSimulationFigures(render::sceneOf(sc), trace, out.string()), out);
   // The map is drawn: its occupied wall and unknown rim are in view.
   EXPECT_GT(countColour(out / "simulation.png", kOccupiedShade), 200);
   EXPECT_GT(countColour(out / "simulation.png", kUnknownShade), 200);
   EXPECT_GT(countColour(out / "snapshots.png", kOccupiedShade), 200);
   // The workspace figure of `deform` draws it too.
   const auto ws = dir("ws_map");
-  expectAllFigures(render::writeFigures(sc, handRecord(sc, 6), ws.string()), ws);
+  expectAllFigures(render::writeFigures(render::sceneOf(sc), handRecord(sc, 6), ws.string()), ws);
   EXPECT_GT(countColour(ws / "workspace.png", kOccupiedShade), 200);
 
   const fs::path html = out / "animation.html";
-  render::writeAnimation(sc, trace, html.string());
+  render::writeAnimation(render::sceneOf(sc), trace, html.string());
   const auto data = animationJson(html);
   expectFrames(data, trace, sc.bodies.size());
   ASSERT_TRUE(data.at("map").is_object());
@@ -759,10 +760,10 @@ TEST_F(Figures, SimulationFiguresOnTheDepotMap) {
   sc.world_obstacles = {box(5.0, 5.4, 8.8, 9.3)};
   const sim::Trace trace = handTrace(sc, 14.0);
   const auto out = dir("depot");
-  expectSimulationFigures(render::writeSimulationFigures(sc, trace, out.string()), out);
+  expectSimulationFigures(render::writeSimulationFigures(render::sceneOf(sc), trace, out.string()), out);
   EXPECT_GT(countColour(out / "simulation.png", kOccupiedShade), 50);
   const fs::path html = out / "animation.html";
-  render::writeAnimation(sc, trace, html.string());
+  render::writeAnimation(render::sceneOf(sc), trace, html.string());
   expectFrames(animationJson(html), trace, sc.bodies.size());
 }
 
@@ -782,14 +783,14 @@ TEST_F(Figures, BigMapKeepsFilesSmall) {
   sc.world_obstacles = {box(22.0, 22.4, 29.9, 30.4)};
   const sim::Trace trace = handTrace(sc, 12.0);
   const auto out = dir("willow");
-  expectSimulationFigures(render::writeSimulationFigures(sc, trace, out.string()), out);
+  expectSimulationFigures(render::writeSimulationFigures(render::sceneOf(sc), trace, out.string()), out);
   for (const auto& stem : kSimStems)
     EXPECT_LT(fs::file_size(out / (stem + ".svg")), 1u << 20) << stem;
   const auto ws = dir("willow_ws");
-  expectAllFigures(render::writeFigures(sc, handRecord(sc, 4), ws.string()), ws);
+  expectAllFigures(render::writeFigures(render::sceneOf(sc), handRecord(sc, 4), ws.string()), ws);
   EXPECT_LT(fs::file_size(ws / "workspace.svg"), 1u << 20);
   const fs::path html = out / "animation.html";
-  render::writeAnimation(sc, trace, html.string());
+  render::writeAnimation(render::sceneOf(sc), trace, html.string());
   EXPECT_LT(fs::file_size(html), 1u << 20);
   expectFrames(animationJson(html), trace, sc.bodies.size());
 }
@@ -824,9 +825,9 @@ TEST_F(Figures, TwoMinuteRunStaysSmall) {
     trace.scan_points.push_back(q.head<2>() + side * Vec2(-std::sin(q[2]), std::cos(q[2])));
   }
   const auto out = dir("two_minutes");
-  expectSimulationFigures(render::writeSimulationFigures(sc, trace, out.string()), out);
+  expectSimulationFigures(render::writeSimulationFigures(render::sceneOf(sc), trace, out.string()), out);
   const fs::path html = out / "animation.html";
-  render::writeAnimation(sc, trace, html.string());
+  render::writeAnimation(render::sceneOf(sc), trace, html.string());
   EXPECT_LT(fs::file_size(html), 5u << 20);
   expectFrames(animationJson(html), trace, sc.bodies.size());
 }
@@ -838,13 +839,13 @@ TEST_F(Figures, TrailerTraceShowsTheHitchAngle) {
   for (Eigen::Index j = 0; j < trace.q.cols(); ++j)
     trace.q(3, j) = 0.3 * std::sin(0.5 * trace.t[j]);
   const auto out = dir("sim_trailer");
-  expectSimulationFigures(render::writeSimulationFigures(sc, trace, out.string()), out);
+  expectSimulationFigures(render::writeSimulationFigures(render::sceneOf(sc), trace, out.string()), out);
   // Five timeline rows for n = 4 (the hitch angle), four otherwise.
   cairo_surface_t* s = cairo_image_surface_create_from_png((out / "timeline.png").string().c_str());
   EXPECT_EQ(cairo_image_surface_get_height(s), 60 + 250 * 5);
   cairo_surface_destroy(s);
   const fs::path html = out / "animation.html";
-  render::writeAnimation(sc, trace, html.string());
+  render::writeAnimation(render::sceneOf(sc), trace, html.string());
   expectFrames(animationJson(html), trace, sc.bodies.size());
 }
 
@@ -881,10 +882,10 @@ TEST_F(Figures, DegenerateTracesDoNotThrow) {
     SCOPED_TRACE(name);
     const auto out = dir("degenerate_" + name);
     std::vector<std::string> files;
-    ASSERT_NO_THROW(files = render::writeSimulationFigures(sc, trace, out.string()));
+    ASSERT_NO_THROW(files = render::writeSimulationFigures(render::sceneOf(sc), trace, out.string()));
     expectSimulationFigures(files, out);
     const fs::path html = out / "animation.html";
-    ASSERT_NO_THROW(render::writeAnimation(sc, trace, html.string()));
+    ASSERT_NO_THROW(render::writeAnimation(render::sceneOf(sc), trace, html.string()));
     const auto data = animationJson(html);
     if (name == "empty" || name == "planned_only" || name == "mismatched") {
       EXPECT_EQ(data.at("frames").at("t").size(), 0u);
@@ -893,16 +894,16 @@ TEST_F(Figures, DegenerateTracesDoNotThrow) {
   auto with_map = sc;
   with_map.map = rotatedMap();
   const auto out = dir("degenerate_map");
-  EXPECT_NO_THROW(render::writeSimulationFigures(with_map, sim::Trace{}, out.string()));
-  EXPECT_NO_THROW(render::writeAnimation(with_map, sim::Trace{}, (out / "a.html").string()));
+  EXPECT_NO_THROW(render::writeSimulationFigures(render::sceneOf(with_map), sim::Trace{}, out.string()));
+  EXPECT_NO_THROW(render::writeAnimation(render::sceneOf(with_map), sim::Trace{}, (out / "a.html").string()));
 }
 
 TEST_F(Figures, SimulationOutputErrorsThrow) {
   const auto sc = unicycleScenario();
   const sim::Trace trace = handTrace(sc, 2.0);
   const fs::path missing = dir("sim_missing") / "does_not_exist";
-  EXPECT_THROW(render::writeSimulationFigures(sc, trace, missing.string()), std::runtime_error);
-  EXPECT_THROW(render::writeAnimation(sc, trace, (missing / "a.html").string()),
+  EXPECT_THROW(render::writeSimulationFigures(render::sceneOf(sc), trace, missing.string()), std::runtime_error);
+  EXPECT_THROW(render::writeAnimation(render::sceneOf(sc), trace, (missing / "a.html").string()),
                std::runtime_error);
 }
 

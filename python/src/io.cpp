@@ -10,6 +10,7 @@
 #include "pathdeform/io/scenario.hpp"
 #include "pathdeform/io/trace.hpp"
 #include "pathdeform/render/figures.hpp"
+#include "pathdeform/render/scenario_scene.hpp"
 
 namespace pathdeform::python {
 
@@ -239,7 +240,7 @@ void bindIoAppRender(py::module_& root) {
         requireModel(scenario);
         requireDirectory(dir);
         py::gil_scoped_release release;
-        return render::writeFigures(scenario, record, dir);
+        return render::writeFigures(render::sceneOf(scenario), record, dir);
       },
       "scenario"_a, "record"_a, "dir"_a,
       "workspace, inputs, configuration, convergence (.png and .svg) into an existing dir; "
@@ -250,7 +251,7 @@ void bindIoAppRender(py::module_& root) {
         requireModel(scenario);
         requireDirectory(dir);
         py::gil_scoped_release release;
-        return render::writeSimulationFigures(scenario, trace, dir);
+        return render::writeSimulationFigures(render::sceneOf(scenario), trace, dir);
       },
       "scenario"_a, "trace"_a, "dir"_a,
       "simulation, snapshots, timeline (.png and .svg) into an existing dir; returns the files.");
@@ -259,7 +260,7 @@ void bindIoAppRender(py::module_& root) {
       [](const io::Scenario& scenario, const sim::Trace& trace, const std::string& file) {
         requireModel(scenario);
         py::gil_scoped_release release;
-        render::writeAnimation(scenario, trace, file);
+        render::writeAnimation(render::sceneOf(scenario), trace, file);
       },
       "scenario"_a, "trace"_a, "file"_a, "A self-contained HTML page that plays the run.");
 }

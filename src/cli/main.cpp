@@ -28,6 +28,7 @@
 #include "pathdeform/io/trace.hpp"
 #include "pathdeform/record.hpp"
 #include "pathdeform/render/figures.hpp"
+#include "pathdeform/render/scenario_scene.hpp"
 
 #ifndef PATHDEFORM_VERSION
 #define PATHDEFORM_VERSION "(version not set by the build)"
@@ -211,7 +212,8 @@ int runDeform(Scenario& scenario, const RunOptions& options) {
   json document = pathdeform::io::resultJson(scenario, record);
   if (outcome.plan) document["planning"] = pathdeform::io::planningJson(scenario, *outcome.plan);
   writeAtomically(result_file, dumpJson(document));
-  if (!options.no_figures) pathdeform::render::writeFigures(scenario, record, dir.string());
+  if (!options.no_figures)
+    pathdeform::render::writeFigures(pathdeform::render::sceneOf(scenario), record, dir.string());
 
   const auto status = record.result.status;
   if (!options.quiet) {
@@ -259,7 +261,8 @@ int runPlan(Scenario& scenario, const RunOptions& options) {
     record.compute_time = plan.planning_time;
     scenario.initial_path = plan.path;
     for (const std::string& file :
-         pathdeform::render::writeFigures(scenario, record, dir.string())) {
+         pathdeform::render::writeFigures(pathdeform::render::sceneOf(scenario), record,
+                                          dir.string())) {
       // A plan has no iterations: its convergence figure would be empty.
       if (fs::path(file).stem() == "convergence") {
         std::error_code ec;
@@ -356,8 +359,10 @@ int runSimulate(Scenario& scenario, const RunOptions& options) {
   writeAtomically(trace_file, dumpJson(pathdeform::io::traceJson(
                                   scenario, trace, outcome.plan ? &*outcome.plan : nullptr)));
   if (!options.no_figures) {
-    pathdeform::render::writeSimulationFigures(scenario, trace, dir.string());
-    pathdeform::render::writeAnimation(scenario, trace, (dir / "animation.html").string());
+    pathdeform::render::writeSimulationFigures(pathdeform::render::sceneOf(scenario), trace,
+                                               dir.string());
+    pathdeform::render::writeAnimation(pathdeform::render::sceneOf(scenario), trace,
+                                      (dir / "animation.html").string());
   }
   if (!options.quiet) {
     const double end = trace.t.empty() ? 0.0 : trace.t.back();

@@ -107,7 +107,7 @@ std::vector<Eigen::Index> frameSteps(const sim::Trace& trace) {
   return steps;
 }
 
-json animationData(const io::Scenario& scenario, const sim::Trace& trace) {
+json animationData(const Scene& scenario, const sim::Trace& trace) {
   const KinematicModel& model = *scenario.model;
   const int n = model.n();
   const bool steps = scene::hasSteps(trace, n);
@@ -582,7 +582,7 @@ constexpr const char* kTail = R"HTML(</script>
 
 }  // namespace
 
-void writeAnimation(const io::Scenario& scenario, const sim::Trace& trace,
+void writeAnimation(const Scene& scenario, const sim::Trace& trace,
                     const std::string& file) {
   if (!scenario.model) throw std::runtime_error("writeAnimation: the scenario has no model");
   std::string blob = animationData(scenario, trace).dump();

@@ -66,7 +66,7 @@ bool samePath(const Path& a, const Path& b) {
 /// The initial path, up to `max_snapshots` intermediate snapshots spread over the run, and
 /// the final path, with their styles (initial dashed grey, snapshots on a viridis ramp by
 /// iteration, final bold vermillion).
-std::vector<PathView> selectPaths(const io::Scenario& scenario, const DeformationRecord& record,
+std::vector<PathView> selectPaths(const Scene& scenario, const DeformationRecord& record,
                                   int max_snapshots) {
   const int n = scenario.model->n();
   std::vector<PathView> views;
@@ -222,7 +222,7 @@ std::vector<int> footprintSamples(const Path& path, int count) {
   return idx;
 }
 
-void addFootprints(Panel& panel, const io::Scenario& scenario, const Path& path,
+void addFootprints(Panel& panel, const Scene& scenario, const Path& path,
                    const std::vector<int>& samples, bool faint) {
   const KinematicModel& model = *scenario.model;
   FrameJacobian J(3, model.n());
@@ -249,7 +249,7 @@ void addFootprints(Panel& panel, const io::Scenario& scenario, const Path& path,
   }
 }
 
-Figure workspaceFigure(const io::Scenario& scenario, const DeformationRecord& record,
+Figure workspaceFigure(const Scene& scenario, const DeformationRecord& record,
                        const std::vector<Vec2>& obstacle_points) {
   const KinematicModel& model = *scenario.model;
   Figure fig(kWorkspaceWidth, 900);
@@ -366,7 +366,7 @@ Figure workspaceFigure(const io::Scenario& scenario, const DeformationRecord& re
 // ---------------------------------------------------------------------------------------
 // inputs (Fig. 10) and configuration (Fig. 2)
 
-Figure inputsFigure(const io::Scenario& scenario, const DeformationRecord& record) {
+Figure inputsFigure(const Scene& scenario, const DeformationRecord& record) {
   const KinematicModel& model = *scenario.model;
   const int n = model.n();
   const auto [rows, cols] = gridFor(n);
@@ -406,7 +406,7 @@ Figure inputsFigure(const io::Scenario& scenario, const DeformationRecord& recor
   return fig;
 }
 
-Figure configurationFigure(const io::Scenario& scenario, const DeformationRecord& record) {
+Figure configurationFigure(const Scene& scenario, const DeformationRecord& record) {
   const KinematicModel& model = *scenario.model;
   const int n = model.n();
   const auto [rows, cols] = gridFor(n);
@@ -454,7 +454,7 @@ Figure configurationFigure(const io::Scenario& scenario, const DeformationRecord
 // ---------------------------------------------------------------------------------------
 // convergence
 
-Figure convergenceFigure(const io::Scenario& scenario, const DeformationRecord& record) {
+Figure convergenceFigure(const Scene& scenario, const DeformationRecord& record) {
   Figure fig(1400, 1000, 3, 2);
   fig.title = scenario.name + ": convergence  |  " + to_string(record.result.status) + " after " +
               std::to_string(record.result.iterations) + " iterations";
@@ -538,7 +538,7 @@ Figure convergenceFigure(const io::Scenario& scenario, const DeformationRecord& 
 
 }  // namespace
 
-std::vector<std::string> writeFigures(const io::Scenario& scenario, const DeformationRecord& record,
+std::vector<std::string> writeFigures(const Scene& scenario, const DeformationRecord& record,
                                       const std::string& dir) {
   if (!scenario.model) throw std::runtime_error("writeFigures: the scenario has no model");
   std::error_code ec;

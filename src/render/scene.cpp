@@ -124,7 +124,7 @@ bool NearRegion::near(const Vec2& p) const {
   return !cells_.empty() && p.allFinite() && cells_.count(cellKey(p.x(), p.y(), cell_)) > 0;
 }
 
-NearRegion nearRegion(const io::Scenario& scenario, const std::vector<const Mat*>& paths) {
+NearRegion nearRegion(const Scene& scenario, const std::vector<const Mat*>& paths) {
   const KinematicModel& model = *scenario.model;
   std::vector<const Body*> bodies;
   double radius = 0.0;
@@ -161,7 +161,7 @@ NearRegion nearRegion(const io::Scenario& scenario, const std::vector<const Mat*
   return NearRegion(lines, radius);
 }
 
-NearRegion nearRegion(const io::Scenario& scenario, const sim::Trace& trace) {
+NearRegion nearRegion(const Scene& scenario, const sim::Trace& trace) {
   std::vector<const Mat*> paths{&trace.planned.samples(), &trace.final_path.samples(), &trace.q};
   for (const auto& snap : trace.snapshots) paths.push_back(&snap.second.samples());
   if (trace.planned.sampleCount() == 0) paths.push_back(&scenario.initial_path.samples());
@@ -237,7 +237,7 @@ std::shared_ptr<const plot::Raster> mapRaster(const maps::OccupancyMap& map) {
   return raster;
 }
 
-Box view(const io::Scenario& scenario, const Box& interest, MapView mode) {
+Box view(const Scene& scenario, const Box& interest, MapView mode) {
   Box out;
   if (scenario.drawnMap() && scenario.drawnMap()->width() > 0 && scenario.drawnMap()->height() > 0) {
     const Box whole = mapBox(*scenario.drawnMap());
@@ -281,7 +281,7 @@ void addMap(Panel& panel, const std::shared_ptr<const plot::Raster>& raster,
   }
 }
 
-std::string mapName(const io::Scenario& scenario) {
+std::string mapName(const Scene& scenario) {
   return scenario.map ? "map" : "world.map (not known to the robot)";
 }
 
@@ -308,7 +308,7 @@ void polygonItem(Panel& panel, const Polygon& polygon, Color fill, Stroke edge, 
 
 }  // namespace
 
-void addKnownObstacles(Panel& panel, const io::Scenario& scenario,
+void addKnownObstacles(Panel& panel, const Scene& scenario,
                        const std::vector<Vec2>& points, bool labels) {
   for (const Polygon& polygon : scenario.polygons) {
     polygonItem(panel, polygon, kKnownFill, {kKnownEdge, 1.0, {}},
@@ -327,7 +327,7 @@ void addKnownObstacles(Panel& panel, const io::Scenario& scenario,
   }
 }
 
-void addUnmappedObstacles(Panel& panel, const io::Scenario& scenario, bool labels) {
+void addUnmappedObstacles(Panel& panel, const Scene& scenario, bool labels) {
   for (const Polygon& polygon : scenario.world_obstacles) {
     polygonItem(panel, polygon, kUnmappedFill, {kUnmappedEdge, 1.2, {}},
                 labels ? kUnmappedLabel : "");
@@ -344,7 +344,7 @@ void addScanPoints(Panel& panel, const std::vector<Vec2>& points, const Box& box
   panel.points(std::move(xs), std::move(ys), Marker::Square, 2.6, kScanColor, label);
 }
 
-void addFootprint(Panel& panel, const io::Scenario& scenario, ConstVecRef q, double fill_alpha,
+void addFootprint(Panel& panel, const Scene& scenario, ConstVecRef q, double fill_alpha,
                   double width, const std::optional<std::string>& label_suffix) {
   const KinematicModel& model = *scenario.model;
   if (q.size() != model.n() || !q.allFinite()) return;
@@ -361,7 +361,7 @@ void addFootprint(Panel& panel, const io::Scenario& scenario, ConstVecRef q, dou
   }
 }
 
-Box obstacleBox(const io::Scenario& scenario) {
+Box obstacleBox(const Scene& scenario) {
   Box box;
   for (const Polygon& p : scenario.polygons) box.add(p);
   for (const Polygon& p : scenario.world_obstacles) box.add(p);
@@ -369,7 +369,7 @@ Box obstacleBox(const io::Scenario& scenario) {
   return box;
 }
 
-Box footprintBox(const io::Scenario& scenario, const Mat& q, Eigen::Index stride) {
+Box footprintBox(const Scene& scenario, const Mat& q, Eigen::Index stride) {
   Box box;
   const KinematicModel& model = *scenario.model;
   if (q.rows() != model.n() || q.cols() == 0) return box;
@@ -388,7 +388,7 @@ Box footprintBox(const io::Scenario& scenario, const Mat& q, Eigen::Index stride
   return box;
 }
 
-Box interestBox(const io::Scenario& scenario, const sim::Trace& trace) {
+Box interestBox(const Scene& scenario, const sim::Trace& trace) {
   const int n = scenario.model->n();
   Box box = obstacleBox(scenario);
   auto addPath = [&](const Path& path) {
@@ -430,7 +430,7 @@ std::vector<Eigen::Index> evenTimes(const std::vector<double>& t, int count) {
   return idx;
 }
 
-std::vector<double> scanRevealTimes(const io::Scenario& scenario, const sim::Trace& trace) {
+std::vector<double> scanRevealTimes(const Scene& scenario, const sim::Trace& trace) {
   std::vector<double> times(trace.scan_points.size(), 0.0);
   const KinematicModel& model = *scenario.model;
   if (!hasSteps(trace, model.n()) || times.empty()) return times;

@@ -12,7 +12,7 @@
 #include <unordered_set>
 #include <vector>
 
-#include "pathdeform/io/scenario.hpp"
+#include "pathdeform/render/figures.hpp"
 #include "pathdeform/maps/occupancy_map.hpp"
 #include "pathdeform/sim/simulation.hpp"
 #include "plot.hpp"
@@ -74,9 +74,9 @@ class NearRegion {
 
 /// The region near the bodies along each path of `paths` (configurations as columns): body
 /// centres' polylines, radius the largest bounding radius + min(d1, kNearMarginCap).
-NearRegion nearRegion(const io::Scenario& scenario, const std::vector<const Mat*>& paths);
+NearRegion nearRegion(const Scene& scenario, const std::vector<const Mat*>& paths);
 /// The same for a run: planned, final, snapshot paths and the executed trajectory.
-NearRegion nearRegion(const io::Scenario& scenario, const sim::Trace& trace);
+NearRegion nearRegion(const Scene& scenario, const sim::Trace& trace);
 
 /// Indices (increasing) of the points to draw: every finite point in `near` (the plot draws
 /// each device pixel once) and, of the others, the first in each `cell` x `cell` square, the
@@ -94,7 +94,7 @@ std::shared_ptr<const plot::Raster> mapRaster(const maps::OccupancyMap& map);
 /// What a figure of the scenario should show, given the box of what matters in it: with a
 /// map, that box grown by kMapViewMargin and kept within the map (or the map's bounds for
 /// WholeMap); without one, the box grown by kPlainViewMargin. Never empty.
-Box view(const io::Scenario& scenario, const Box& interest, MapView mode = kDefaultMapView);
+Box view(const Scene& scenario, const Box& interest, MapView mode = kDefaultMapView);
 /// Fixes the panel's axes to the box.
 void setView(plot::Panel& panel, const Box& box);
 
@@ -103,7 +103,7 @@ void addMap(plot::Panel& panel, const std::shared_ptr<const plot::Raster>& raste
             const std::string& name = "map");
 /// What the drawn map is called in a legend: "map" (known to the robot), or world.map's
 /// name when only the true world's map is drawn.
-std::string mapName(const io::Scenario& scenario);
+std::string mapName(const Scene& scenario);
 /// How far behind frame f's origin, along its x axis, a figure traces the frame (the
 /// trailer's axle; 0 for a model the registry does not know) [m], and what that point is
 /// called ("trailer axle", or "frame 1 origin").
@@ -111,10 +111,10 @@ double frameTraceOffset(const KinematicModel& model, int frame);
 std::string frameTraceName(const KinematicModel& model);
 /// obstacles.polygons (grey) and `points` (dark dots: obstacles.points as thinned by the
 /// caller), labelled when `labels`; the label counts obstacles.points and those drawn.
-void addKnownObstacles(plot::Panel& panel, const io::Scenario& scenario,
+void addKnownObstacles(plot::Panel& panel, const Scene& scenario,
                        const std::vector<Vec2>& points, bool labels = true);
 /// world.obstacles in their distinct colour.
-void addUnmappedObstacles(plot::Panel& panel, const io::Scenario& scenario, bool labels = true);
+void addUnmappedObstacles(plot::Panel& panel, const Scene& scenario, bool labels = true);
 /// Points as small dots, only those inside `box`: all of those in `near`, of the others at
 /// most one per `cell` x `cell` square and at most kMaxScanDots (the cell grows until they
 /// are). A long run keeps the SVG small; nothing near the robot's paths disappears.
@@ -123,16 +123,16 @@ void addScanPoints(plot::Panel& panel, const std::vector<Vec2>& points, const Bo
 
 /// The robot's (and trailer's) footprint at q: body 0 vermillion, the others blue; in the
 /// legend as "<frame name> footprint<label_suffix>" unless label_suffix is nullopt.
-void addFootprint(plot::Panel& panel, const io::Scenario& scenario, ConstVecRef q,
+void addFootprint(plot::Panel& panel, const Scene& scenario, ConstVecRef q,
                   double fill_alpha, double width,
                   const std::optional<std::string>& label_suffix = std::nullopt);
 /// Box of the scenario's obstacles (polygons, points, world.obstacles).
-Box obstacleBox(const io::Scenario& scenario);
+Box obstacleBox(const Scene& scenario);
 /// Box of the footprints at every `stride`-th column of q (and the last).
-Box footprintBox(const io::Scenario& scenario, const Mat& q, Eigen::Index stride);
+Box footprintBox(const Scene& scenario, const Mat& q, Eigen::Index stride);
 /// What matters in a simulation: the planned, final and snapshot paths, the executed
 /// trajectory with its footprints, the obstacles.
-Box interestBox(const io::Scenario& scenario, const sim::Trace& trace);
+Box interestBox(const Scene& scenario, const sim::Trace& trace);
 
 /// True when the trace has steps and its configurations match the model's dimension.
 bool hasSteps(const sim::Trace& trace, int n);
@@ -145,6 +145,6 @@ Eigen::Index nearestStep(const std::vector<double>& t, double time);
 /// seen but not their times: a point is given the first step, not earlier than the previous
 /// point's, at which it lies within the laser's range and field of view of the estimated pose
 /// (points are mapped through it). Non-decreasing; all 0 for a trace without steps.
-std::vector<double> scanRevealTimes(const io::Scenario& scenario, const sim::Trace& trace);
+std::vector<double> scanRevealTimes(const Scene& scenario, const sim::Trace& trace);
 
 }  // namespace pathdeform::render::scene

@@ -81,7 +81,7 @@ std::string formatNumber(const char* format, double v) {
 std::string trailerWord(const KinematicModel& model) { return scene::frameTraceName(model); }
 
 /// Start (first executed configuration, else the planned path's first sample) and goal.
-void addStartGoal(Panel& panel, const io::Scenario& scenario, const sim::Trace& trace) {
+void addStartGoal(Panel& panel, const Scene& scenario, const sim::Trace& trace) {
   const int n = scenario.model->n();
   if (n < 2) return;
   Vec2 start(kNaN, kNaN), goal(kNaN, kNaN);
@@ -121,7 +121,7 @@ struct Dots {
   std::vector<Vec2> known;
 };
 
-Dots sceneDots(const io::Scenario& scenario, const sim::Trace& trace, const Box& v) {
+Dots sceneDots(const Scene& scenario, const sim::Trace& trace, const Box& v) {
   Dots d;
   d.near = scene::nearRegion(scenario, trace);
   for (std::size_t i : scene::thinPoints(scenario.points, v, scanCell(v), d.near, scene::kMaxFarDots))
@@ -130,7 +130,7 @@ Dots sceneDots(const io::Scenario& scenario, const sim::Trace& trace, const Box&
 }
 
 /// The common base of the map figures: view, map, obstacles.
-void sceneBase(Panel& panel, const io::Scenario& scenario,
+void sceneBase(Panel& panel, const Scene& scenario,
                const std::shared_ptr<const plot::Raster>& raster, const Box& v, const Dots& dots,
                bool labels) {
   panel.equal_aspect = true;
@@ -145,7 +145,7 @@ void sceneBase(Panel& panel, const io::Scenario& scenario,
 // ---------------------------------------------------------------------------------------
 // simulation
 
-Figure simulationFigure(const io::Scenario& scenario, const sim::Trace& trace,
+Figure simulationFigure(const Scene& scenario, const sim::Trace& trace,
                         const std::shared_ptr<const plot::Raster>& raster, const Box& v,
                         const Dots& dots) {
   const KinematicModel& model = *scenario.model;
@@ -247,7 +247,7 @@ int snapshotColumns(int count, const Box& v) {
   return best;
 }
 
-Figure snapshotsFigure(const io::Scenario& scenario, const sim::Trace& trace,
+Figure snapshotsFigure(const Scene& scenario, const sim::Trace& trace,
                        const std::shared_ptr<const plot::Raster>& raster, const Box& v,
                        const Dots& dots) {
   const KinematicModel& model = *scenario.model;
@@ -342,7 +342,7 @@ void stems(Panel& panel, const std::vector<sim::DeformationEvent>& events, doubl
   }
 }
 
-Figure timelineFigure(const io::Scenario& scenario, const sim::Trace& trace) {
+Figure timelineFigure(const Scene& scenario, const sim::Trace& trace) {
   const KinematicModel& model = *scenario.model;
   const int n = model.n();
   const bool steps = scene::hasSteps(trace, n);
@@ -439,7 +439,7 @@ Figure timelineFigure(const io::Scenario& scenario, const sim::Trace& trace) {
 
 }  // namespace
 
-std::vector<std::string> writeSimulationFigures(const io::Scenario& scenario,
+std::vector<std::string> writeSimulationFigures(const Scene& scenario,
                                                 const sim::Trace& trace, const std::string& dir) {
   if (!scenario.model) {
     throw std::runtime_error("writeSimulationFigures: the scenario has no model");

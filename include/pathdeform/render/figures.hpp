@@ -1,14 +1,46 @@
 #pragma once
 /// Figures drawn with Cairo: PNG and SVG of each.
 
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "pathdeform/io/scenario.hpp"
+#include "pathdeform/deformer.hpp"
+#include "pathdeform/maps/occupancy_map.hpp"
 #include "pathdeform/record.hpp"
 #include "pathdeform/sim/simulation.hpp"
 
 namespace pathdeform::render {
+
+/// What the figures draw besides a result: the robot, what it knew and the true world. A
+/// plain value; `sceneOf` (render/scenario_scene.hpp) fills it from a scenario file's
+/// io::Scenario, a program can fill it itself.
+struct Scene {
+  std::string name;                             ///< in the titles
+  std::shared_ptr<const KinematicModel> model;  ///< required
+  std::vector<Body> bodies;
+  Path initial_path;         ///< drawn when a result has no path of its own
+  std::optional<Vec> goal;   ///< n numbers, or [x, y]
+  std::vector<Vec2> points;  ///< known obstacle points as given [m]
+  std::vector<Polygon> polygons;  ///< known polygons [m]
+  double polygon_spacing = 0.05;  ///< their boundary sampling [m]
+  /// Everything known as points (the deformation's view: points, sampled polygon boundaries,
+  /// the map's blocking-cell boundary) [m].
+  std::vector<Vec2> known_points;
+  std::vector<Polygon> world_obstacles;            ///< true polygons the robot did not know [m]
+  std::shared_ptr<const maps::OccupancyMap> map;   ///< the map the robot knew, or null
+  std::shared_ptr<const maps::OccupancyMap> world_map;  ///< the true world's map, or null
+  DeformationSettings settings;  ///< its clearance and d1 are drawn
+  std::vector<sim::LaserSettings> sensors;
+  reactive::ReactiveSettings reactive;  ///< its iterations_per_cycle is drawn
+
+  /// The map a figure draws: the known one, or else the true world's.
+  const std::shared_ptr<const maps::OccupancyMap>& drawnMap() const {
+    return map ? map : world_map;
+  }
+  const std::vector<Vec2>& obstaclePoints() const { return known_points; }
+};
 
 /// Writes into `dir` (which must exist), each as .png and .svg:
 ///  - workspace: obstacle points and polygons, initial, intermediate and final paths, the
@@ -17,7 +49,7 @@ namespace pathdeform::render {
 ///  - configuration: each coordinate over s across iterations (Fig. 2);
 ///  - convergence: potential, colliding samples, step and |u_perp| per iteration.
 /// Returns the paths of the files written.
-std::vector<std::string> writeFigures(const io::Scenario& scenario, const DeformationRecord& record,
+std::vector<std::string> writeFigures(const Scene& scenario, const DeformationRecord& record,
                                       const std::string& dir);
 
 /// Figures of a simulation, each as .png and .svg, into `dir`:
@@ -29,12 +61,12 @@ std::vector<std::string> writeFigures(const io::Scenario& scenario, const Deform
 ///    robot where it was then (the paper's Fig. 6);
 ///  - timeline: speed scale, tracking error, clearance and deformation compute time over t.
 /// Returns the paths of the files written.
-std::vector<std::string> writeSimulationFigures(const io::Scenario& scenario,
+std::vector<std::string> writeSimulationFigures(const Scene& scenario,
                                                 const sim::Trace& trace, const std::string& dir);
 
 /// A self-contained HTML page (no network access needed) that plays the run: the robot
 /// driving, its footprints, the path changing as it is deformed, scan points appearing.
-void writeAnimation(const io::Scenario& scenario, const sim::Trace& trace, const std::string& file);
+void writeAnimation(const Scene& scenario, const sim::Trace& trace, const std::string& file);
 
 /// One world in a grid of worlds (a benchmark), with its runs.
 struct GridRun {
