@@ -47,6 +47,9 @@ skipped='install_and_consume|Shards\.MergedShardsEqualTheUnshardedCampaign|campa
 skipped="$skipped|RealMap\.SmallCampaignIsDeterministicAndItsFailuresReproduce|determinism"
 skipped="$skipped|Campaign\.ThreadCountDoesNotChangeTheResult|RealMap\.GeneratedCasesKeepTheirRules"
 skipped="$skipped|Deformer\.NoIterationAddsACusp|Simulation\.BlockedCorridorStopsSafely"
+# The BARN closed-loop runs (issue 13, 90 s of CPU under ASan): the same simulation, planner
+# and checker code as the corridor and real-map runs above.
+skipped="$skipped|Barn\.ThreeWorldsReachTheGoalWithoutContact|barn_cli|Examples\.BarnWorldWithoutAMapReachesTheGoal"
 ctest --test-dir "$build_dir" -j2 --output-on-failure --timeout 900 \
   -LE no_sanitize -E "^($skipped)\$"
 tested=$(date +%s)
