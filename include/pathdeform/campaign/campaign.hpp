@@ -124,11 +124,11 @@ struct CaseResult {
   }
 };
 
-/// Runs one generated case and checks its result.
 /// Runs fn(i) for i in [0, n) on `threads` workers (this thread one of them); the first
 /// exception is rethrown once all have finished.
 void parallelFor(int n, int threads, const std::function<void(int)>& fn);
 
+/// Runs one generated case and checks its result.
 CaseResult runCase(const GeneratedCase& generated, const check::CheckSettings& check = {});
 
 /// Everything a campaign produced, in (model, index) order.
