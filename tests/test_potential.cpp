@@ -119,6 +119,42 @@ TEST(ObstaclePotential, ClearanceMatchesBruteForce) {
   }
 }
 
+// A few points over a huge, sparse extent (a million bands, nearly all empty): the rectangle
+// queries read the points, not the bands (a fuzz input spent 14 s under ASan in clearance()),
+// and the clearance is still the brute-force one, near a point and far from all.
+TEST(ObstaclePotential, ClearanceOverASparseHugeExtentMatchesBruteForce) {
+  std::mt19937 rng(test::seed() + 11);
+  const Trailer model(0.5, 1.0);
+  const auto bodies = test::hilareBodies();
+  const ObstaclePotential U(model, bodies, {0.1, 0.6}, InsideMode::Penetration);
+  for (const int count : {2, 40, 300}) {
+    std::vector<Vec2> raw;
+    for (int i = 0; i < count; ++i) raw.emplace_back(test::randomVector(rng, 2, -1e6, 1e6));
+    const ObstaclePoints pts(raw);
+    Mat3X J(3, 4);
+    for (int trial = 0; trial < 40; ++trial) {
+      Vec q = test::randomVector(rng, 4, -1e6, 1e6);
+      if (trial % 2) q.head<2>() = raw[static_cast<std::size_t>(trial) % raw.size()] +
+                                   test::randomVector(rng, 2, -2.0, 2.0);
+      q[2] = test::randomVector(rng, 1, -3.0, 3.0)[0];
+      q[3] = test::randomVector(rng, 1, -1.0, 1.0)[0];
+      double brute = 1e300;
+      for (const Body& b : bodies) {
+        const Pose2 X = model.framePose(b.frame, q, J);
+        for (const Vec2& p : raw) {
+          const BoundaryPoint bp = closestBoundaryPoint(b.polygon, X.inverseApply(p));
+          brute = std::min(brute, bp.inside ? -bp.distance : bp.distance);
+        }
+      }
+      const double tolerance = 1e-9 * (1.0 + std::abs(brute));
+      EXPECT_NEAR(U.clearance(pts, q, std::numeric_limits<double>::infinity()), brute, tolerance)
+          << "count " << count << ", trial " << trial;
+      EXPECT_NEAR(U.clearance(pts, q, 3.0), std::min(brute, 3.0), tolerance)
+          << "count " << count << ", trial " << trial;
+    }
+  }
+}
+
 // The potential over many points (the index's rectangle queries, the two-lane box kernel, a
 // layer over a base, points exactly on a body's edges) against a brute-force sum over every
 // point with closestBoundaryPoint, and its gradient against the sum of one-point gradients

@@ -682,6 +682,8 @@ int Deformer::unprovenCells(const Path& path, const ObstaclePoints& obstacles,
   const double extent = obstacles.pointExtent();
   int count = 0;
   if (first_cell) *first_cell = -1;
+  // Clearance queries for halving, over all cells: a path near obstacles uses a few per cell.
+  long budget = 4096 + 64L * path.cells();
   for (int j = 0; j + 1 < path.sampleCount(); ++j) {
     qa = q.col(j);
     qb = q.col(j + 1);
@@ -704,6 +706,9 @@ int Deformer::unprovenCells(const Path& path, const ObstaclePoints& obstacles,
     // cell 1e-12 m clear that took minutes). The deformation then pushes it farther.
     constexpr int kMaxQueries = 4096;
     int queries = 0;
+    // The whole test has a budget too (fuzz_deformer again: 256 grazing cells of 4,096
+    // queries each took 11 s under ASan): once spent, every cell still to halve is unproven.
+    if (budget <= 0) proven = false;
     while (top > 0 && proven) {
       const Piece piece = stack[--top];
       const double c = std::min(piece.ca, piece.cb);
@@ -715,7 +720,7 @@ int Deformer::unprovenCells(const Path& path, const ObstaclePoints& obstacles,
       qb = q.col(j) + piece.tb * (q.col(j + 1) - q.col(j));
       const double delta = motion(qa, qb);
       if (c - 0.5 * delta > extent) continue;
-      if (delta < kFinest || top + 2 > kStack || ++queries > kMaxQueries) {
+      if (delta < kFinest || top + 2 > kStack || ++queries > kMaxQueries || --budget < 0) {
         proven = false;
         break;
       }
