@@ -9,7 +9,10 @@
 #     -DPATHDEFORM_SANITIZE=ON -DPATHDEFORM_BUILD_FUZZERS=ON -DPATHDEFORM_BUILD_PYTHON=OFF
 #   cmake --build build-fuzz -j2 --target fuzz_scenario fuzz_map fuzz_deformer
 #   fuzz/run.sh build-fuzz 60
-# SECONDS (default 30) is per target; TARGET defaults to all three. New inputs go to
+# SECONDS (default 30) is per target; TARGET defaults to all three. FUZZ_SEED and FUZZ_RUNS
+# (environment) fix libFuzzer's seed and its number of runs per target, for a run that any
+# machine repeats input for input (the sanitized suite's); SECONDS then only caps the time.
+# Without them each run explores anew. New inputs go to
 # BUILD_DIR/fuzz/corpus/<target> (the committed corpus is only read); a crash leaves
 # BUILD_DIR/fuzz/crash-* and a non-zero exit status. Turn a crash into a regression test
 # (tests/data/bad/ or tests/robustness/) before fixing it.
@@ -36,10 +39,13 @@ for target in $targets; do
     fuzz_scenario) dict="-dict=$here/scenario.dict" ;;
     fuzz_map) dict="-dict=$here/map.dict" ;;
   esac
-  echo "== $target: $seconds s"
+  repeat=""
+  [ -n "${FUZZ_SEED:-}" ] && repeat="-seed=$FUZZ_SEED"
+  [ -n "${FUZZ_RUNS:-}" ] && repeat="$repeat -runs=$FUZZ_RUNS"
+  echo "== $target: $seconds s at most $repeat"
   # -timeout: one input taking longer than 10 s is a hang; -rss_limit_mb: a runaway allocation.
   if ! (cd "$build/fuzz" && "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-        -max_len=4096 -print_final_stats=1 $dict "$work" "$here/corpus/$target"); then
+        -max_len=4096 -print_final_stats=1 $repeat $dict "$work" "$here/corpus/$target"); then
     echo "$0: $target FAILED (see $build/fuzz/crash-* / timeout-* / oom-*)" >&2
     status=1
   fi

@@ -21,12 +21,12 @@ add_test(NAME determinism COMMAND ${CMAKE_COMMAND}
 set_tests_properties(determinism PROPERTIES LABELS robustness TIMEOUT 600)
 
 # The whole suite again under AddressSanitizer + UndefinedBehaviorSanitizer (clang-14), then
-# each fuzzer for a short time on its committed corpus. Skipped (exit 77) without clang-14;
+# each fuzzer for 40,000 seeded runs on its committed corpus. Skipped (exit 77) without clang-14;
 # not added inside the sanitized build itself (no recursion) or when this build is already
 # sanitized.
 if(NOT PATHDEFORM_SANITIZE AND NOT PATHDEFORM_IN_SANITIZED_SUITE)
-  set(PATHDEFORM_SANITIZED_FUZZ_SECONDS 20 CACHE STRING
-    "sanitized_suite: seconds each fuzzer runs")
+  set(PATHDEFORM_SANITIZED_FUZZ_SECONDS 90 CACHE STRING
+    "sanitized_suite: the most seconds each fuzzer's 40,000 seeded runs may take")
   add_test(NAME sanitized_suite COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/sanitized_suite.sh
     ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/sanitize ${PATHDEFORM_SANITIZED_FUZZ_SECONDS})
   set_tests_properties(sanitized_suite PROPERTIES LABELS "no_sanitize;sanitize" RUN_SERIAL TRUE

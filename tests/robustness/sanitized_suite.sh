@@ -1,14 +1,15 @@
 #!/bin/sh
 # ctest test sanitized_suite:  sh sanitized_suite.sh SOURCE_DIR BUILD_DIR [FUZZ_SECONDS]
+# (FUZZ_SECONDS: the cap of each fuzzer's fixed 40,000 runs, default 90)
 # Configures BUILD_DIR with clang-14, ASan + UBSan and the fuzzers, builds it, runs its whole
 # test suite except the tests labelled no_sanitize, the campaign-scale ones listed below and
 # the installed-package consumer (which only re-checks the install rules and would build a
-# second project), then each fuzzer for FUZZ_SECONDS on its committed corpus. Any sanitizer report fails the test. Exit 77 (ctest:
+# second project), then each fuzzer for 40,000 seeded runs on its committed corpus. Any sanitizer report fails the test. Exit 77 (ctest:
 # skipped) when clang++-14 is not installed.
 set -eu
 source_dir=$1
 build_dir=$2
-fuzz_seconds=${3:-20}
+fuzz_seconds=${3:-90}
 
 if ! command -v clang++-14 >/dev/null 2>&1; then
   echo "sanitized_suite: SKIPPED: clang++-14 not found (Debian package clang-14)"
@@ -55,8 +56,11 @@ ctest --test-dir "$build_dir" -j2 --output-on-failure --timeout 900 \
 tested=$(date +%s)
 echo "[$(stamp)] tests passed in $((tested - built)) s"
 
-echo "[$(stamp)] fuzzers, $fuzz_seconds s each"
-sh "$source_dir/fuzz/run.sh" "$build_dir" "$fuzz_seconds"
+# A fixed seed and number of runs: every machine fuzzes the same inputs, so that what fails
+# here fails the same way on a developer's machine (fuzz/run.sh without them explores anew).
+# 40,000 runs take 15 to 20 s per target here; fuzz_seconds only caps a slow machine.
+echo "[$(stamp)] fuzzers, 40000 runs each (seed 1), $fuzz_seconds s at most"
+FUZZ_SEED=1 FUZZ_RUNS=40000 sh "$source_dir/fuzz/run.sh" "$build_dir" "$fuzz_seconds"
 done_at=$(date +%s)
 echo "[$(stamp)] sanitized_suite passed: build $((built - started)) s, tests $((tested - built)) s," \
   "fuzzers $((done_at - tested)) s, total $((done_at - started)) s"
