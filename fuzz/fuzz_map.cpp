@@ -1,6 +1,6 @@
 // Fuzz target: arbitrary bytes as a map_server YAML and its image. The input is the YAML
 // text, a line "%%IMAGE%%", then the image bytes (written to image.pgm beside the YAML).
-// loadMap may only throw maps::MapError; a map it accepts must be consistent.
+// io::loadMap may only throw maps::MapError; a map it accepts must be consistent.
 
 #include <unistd.h>
 
@@ -13,6 +13,7 @@
 #include <string>
 #include <string_view>
 
+#include "pathdeform/io/map_file.hpp"
 #include "pathdeform/maps/occupancy_map.hpp"
 
 namespace {
@@ -56,7 +57,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   pathdeform::maps::OccupancyMap map;
   try {
-    map = pathdeform::maps::loadMap(yaml_file.string());
+    map = pathdeform::io::loadMap(yaml_file.string());
   } catch (const pathdeform::maps::MapError& e) {
     const std::string message = e.what();
     if (message.empty() || message.find('\n') != std::string::npos)

@@ -27,12 +27,12 @@ if(PATHDEFORM_BUILD_CLI)
   gtest_discover_tests(pathdeform_io_tests DISCOVERY_TIMEOUT 60)
 
   add_executable(pathdeform_maps_tests test_maps.cpp)
-  target_link_libraries(pathdeform_maps_tests PRIVATE pathdeform_maps GTest::gtest_main)
+  target_link_libraries(pathdeform_maps_tests PRIVATE pathdeform_io GTest::gtest_main)
   target_compile_definitions(pathdeform_maps_tests PRIVATE PATHDEFORM_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
   gtest_discover_tests(pathdeform_maps_tests DISCOVERY_TIMEOUT 60)
 
   add_executable(pathdeform_planning_tests test_planner.cpp)
-  target_link_libraries(pathdeform_planning_tests PRIVATE pathdeform_planning pathdeform_maps GTest::gtest_main
+  target_link_libraries(pathdeform_planning_tests PRIVATE pathdeform_planning pathdeform_io GTest::gtest_main
     ${OMPL_LIBRARIES})
   # The Dubins tests compare the planner's own Dubins words with OMPL's.
   target_include_directories(pathdeform_planning_tests SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})

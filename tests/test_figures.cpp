@@ -26,6 +26,7 @@
 
 #include "../src/render/plot.hpp"   // private to pathdeform_render: the raster crop
 #include "../src/render/scene.hpp"  // private too: the thinning of dense scans
+#include "pathdeform/io/map_file.hpp"
 #include "pathdeform/maps/occupancy_map.hpp"
 #include "pathdeform/record.hpp"
 #include "pathdeform/render/figures.hpp"
@@ -750,7 +751,7 @@ TEST_F(Figures, SimulationFiguresOnARotatedMap) {
 TEST_F(Figures, SimulationFiguresOnTheDepotMap) {
   const std::string yaml = std::string(PATHDEFORM_SHARED_DIR) + "/data/maps/nav2_depot/depot.yaml";
   auto sc = unicycleScenario();
-  sc.map = std::make_shared<const maps::OccupancyMap>(maps::loadMap(yaml));
+  sc.map = std::make_shared<const maps::OccupancyMap>(io::loadMap(yaml));
   Vec start(3);
   start << 2.0, 9.0, 0.0;
   Vec u(2);
@@ -773,7 +774,7 @@ TEST_F(Figures, BigMapKeepsFilesSmall) {
   const std::string yaml =
       std::string(PATHDEFORM_SHARED_DIR) + "/data/maps/willow_garage/willow-full-0.05.yaml";
   auto sc = unicycleScenario();
-  sc.map = std::make_shared<const maps::OccupancyMap>(maps::loadMap(yaml));
+  sc.map = std::make_shared<const maps::OccupancyMap>(io::loadMap(yaml));
   Vec start(3);
   start << 20.0, 30.0, 0.0;
   Vec u(2);
@@ -801,7 +802,7 @@ TEST_F(Figures, TwoMinuteRunStaysSmall) {
   const std::string yaml =
       std::string(PATHDEFORM_SHARED_DIR) + "/data/maps/willow_garage/willow-full-0.05.yaml";
   auto sc = trailerScenario();
-  sc.map = std::make_shared<const maps::OccupancyMap>(maps::loadMap(yaml));
+  sc.map = std::make_shared<const maps::OccupancyMap>(io::loadMap(yaml));
   Vec start = Vec::Zero(4);
   start << 12.0, 30.0, 0.0, 0.0;
   Vec u(2);

@@ -16,12 +16,14 @@
 #include <utility>
 #include <vector>
 
+#include "pathdeform/io/map_file.hpp"
 #include "pathdeform/maps/occupancy_map.hpp"
 
 namespace pathdeform::maps {
 namespace {
 
 namespace fs = std::filesystem;
+using io::loadMap;
 
 const fs::path kSharedMaps = fs::path(PATHDEFORM_SHARED_DIR) / "data" / "maps";
 const fs::path kFixtures = fs::path(__FILE__).parent_path() / "data" / "maps";
@@ -493,6 +495,23 @@ TEST(BadInput, AbsurdResolutionOriginAndYawAreRefusedNamingTheField) {
   EXPECT_EQ(errorOf(ok), "");
   const fs::path fine = writeYaml("fine.yaml", image + "resolution: 1e-4\norigin: [0, 0, 0]\n" + tail);
   EXPECT_EQ(errorOf(fine), "");
+}
+
+// The sidecar is read by io's typed YAML reader, which refuses quoted numbers in a scenario;
+// map_server reads them, so a map may quote its numbers, and unknown keys are ignored.
+TEST(Yaml, QuotedNumbersAndUnknownKeysAreReadAsMapServerDoes) {
+  const fs::path yaml = writeYaml(
+      "quoted.yaml", "image: " + (kFixtures / "tiny.pgm").string() +
+                         "\nresolution: \"0.5\"\norigin: ['1.0', 2.0]\nnegate: \"0\"\n"
+                         "occupied_thresh: '0.65'\nfree_thresh: 0.196\nsome_tool_key: [1, 2]\n");
+  const OccupancyMap map = loadMap(yaml.string());
+  EXPECT_EQ(map.resolution(), 0.5);
+  EXPECT_EQ(map.origin().origin, Vec2(1.0, 2.0));
+  EXPECT_EQ(map.origin().heading, 0.0);
+  expectCells(map, 4, kTinyTrinary);
+  const fs::path bad = writeYaml("quoted_text.yaml", "image: " + (kFixtures / "tiny.pgm").string() +
+                                                         "\nresolution: \"half\"\norigin: [0, 0]\n");
+  EXPECT_EQ(errorOf(bad), bad.string() + ": resolution: expected a number (got \"half\")");
 }
 
 TEST(BadInput, ANonRegularMapFileIsRefusedAtOnce) {

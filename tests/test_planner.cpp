@@ -19,6 +19,7 @@
 #include "../src/planning/dubins.hpp"
 #include "../src/planning/shortcut.hpp"
 #include "../src/planning/steering.hpp"
+#include "pathdeform/io/map_file.hpp"
 #include "pathdeform/maps/occupancy_map.hpp"
 #include "pathdeform/planning/planner.hpp"
 #include "pathdeform/potential.hpp"
@@ -506,7 +507,7 @@ TEST(Planner, GoalOutsideTheWorldBounds) {
 // its blocking cells, free space = its free cells.
 TEST(Planner, UnicycleInTheNav2Depot) {
   const maps::OccupancyMap map =
-      maps::loadMap(std::string(PATHDEFORM_SHARED_DIR) + "/data/maps/nav2_depot/depot.yaml");
+      io::loadMap(std::string(PATHDEFORM_SHARED_DIR) + "/data/maps/nav2_depot/depot.yaml");
   const ObstaclePoints points(map.boundaryPoints());
   PlanningWorld world;
   world.obstacles = &points;
@@ -650,7 +651,7 @@ TEST(Dubins, WordsEndAtTheTargetAndAreTheShortest) {
 // The reproduction: forward-only on the Willow Garage map with a 0.8 m turning radius used to
 // abort in OMPL's Dubins words. Any status is fine; the process must survive.
 TEST(Planner, TrailerDubinsOnTheWillowMapDoesNotAbort) {
-  const maps::OccupancyMap map = maps::loadMap(std::string(PATHDEFORM_SHARED_DIR) +
+  const maps::OccupancyMap map = io::loadMap(std::string(PATHDEFORM_SHARED_DIR) +
                                                "/data/maps/willow_garage/willow-full-0.05.yaml");
   const ObstaclePoints points(map.boundaryPoints(true));
   PlanningWorld world;
@@ -1067,7 +1068,7 @@ struct MapWorld {
   std::vector<int> reachable;  ///< cells of the largest connected region 0.3 m from any wall
 
   explicit MapWorld(const std::string& file)
-      : map(maps::loadMap(std::string(PATHDEFORM_SHARED_DIR) + "/data/maps/" + file)),
+      : map(io::loadMap(std::string(PATHDEFORM_SHARED_DIR) + "/data/maps/" + file)),
         points(map.boundaryPoints(true)) {
     world.obstacles = &points;
     world.is_free = [this](const Vec2& p) { return map.isFree(p); };

@@ -5,6 +5,7 @@
 
 #include <random>
 
+#include "pathdeform/io/map_file.hpp"
 #include "pathdeform/maps/occupancy_map.hpp"
 #include "pathdeform/planning/planner.hpp"
 #include "pathdeform/reactive/follower.hpp"
@@ -96,7 +97,7 @@ void bindMapsPlanningSim(py::module_& root) {
           "addition, for plotting.");
   maps_m.def(
       "loadMap",
-      [](const std::string& file) { return std::make_shared<maps::OccupancyMap>(maps::loadMap(file)); },
+      [](const std::string& file) { return std::make_shared<maps::OccupancyMap>(io::loadMap(file)); },
       "yaml_file"_a, py::call_guard<py::gil_scoped_release>(),
       "Loads a map_server YAML and its PGM/PNG image. Raises MapError.");
 

@@ -17,6 +17,7 @@
 #include "pathdeform/app/run.hpp"
 #include "pathdeform/campaign/campaign.hpp"
 #include "pathdeform/campaign/generator.hpp"
+#include "pathdeform/io/map_file.hpp"
 
 namespace pathdeform::campaign {
 
@@ -186,7 +187,7 @@ io::Scenario barnScenario(const io::Scenario& robot, const BarnTask& task) {
   sc.polygons.clear();
   sc.world_obstacles.clear();
   try {
-    sc.world_map = std::make_shared<const maps::OccupancyMap>(maps::loadMap(task.map_file));
+    sc.world_map = std::make_shared<const maps::OccupancyMap>(io::loadMap(task.map_file));
   } catch (const std::exception& e) {
     throw std::invalid_argument(task.task_file + ": map.yaml: " + e.what());
   }

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "pathdeform/app/run.hpp"
+#include "pathdeform/io/map_file.hpp"
 #include "pathdeform/maps/occupancy_map.hpp"
 
 namespace pathdeform::campaign {
@@ -650,7 +651,7 @@ void distanceLine(const std::vector<double>& f, std::vector<double>& d, std::vec
 std::shared_ptr<MapData> buildMapData(const std::string& file) {
   auto data = std::make_shared<MapData>();
   try {
-    data->map = std::make_shared<const maps::OccupancyMap>(maps::loadMap(file));
+    data->map = std::make_shared<const maps::OccupancyMap>(io::loadMap(file));
   } catch (const std::exception& e) {
     throw std::invalid_argument("campaign: map " + file + ": " + e.what());
   }

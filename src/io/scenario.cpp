@@ -3,6 +3,8 @@
 
 #include "pathdeform/io/scenario.hpp"
 
+#include "pathdeform/io/map_file.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -674,7 +676,7 @@ std::shared_ptr<const maps::OccupancyMap> readMapFile(const YAML::Node& node,
   if (file.is_relative() && !base_dir.empty()) file = fs::path(base_dir) / file;
   file_out = file.lexically_normal().string();
   try {
-    return std::make_shared<const maps::OccupancyMap>(maps::loadMap(file_out));
+    return std::make_shared<const maps::OccupancyMap>(loadMap(file_out));
   } catch (const maps::MapError& e) {
     fail(field, oneLineMessage(e.what()));
   } catch (const std::exception& e) {  // an unreadable path, out of memory: still this key

@@ -1,11 +1,11 @@
-// ROS map_server occupancy maps: the YAML sidecar (yaml-cpp), a small PGM reader (P2/P5, 8 or
-// 16 bit) and a PNG reader (libpng, setjmp error handling). Pixels are classified as
-// map_server / nav2_map_server do; every rejection is one line "<yaml>: <field>: <reason>".
+// ROS map_server occupancy maps: a small PGM reader (P2/P5, 8 or 16 bit) and a PNG reader
+// (libpng, setjmp error handling). Pixels are classified as map_server / nav2_map_server do;
+// every rejection is one line "<yaml>: image: <image>: <reason>". The YAML sidecar is io's
+// (io/map_file.hpp).
 
 #include "pathdeform/maps/occupancy_map.hpp"
 
 #include <png.h>
-#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <array>
@@ -27,25 +27,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Resource guards: larger inputs are refused rather than allocated.
-constexpr int kMaxImageSide = 20000;                // [px] per side
-constexpr std::uintmax_t kMaxYamlBytes = 1u << 20;  // a map YAML is a dozen lines
-// Ranges of the YAML's numbers (docs/scenario.md): a 20,000-cell side at 100 m per cell is
-// 2,000 km, and 1e-4 m (0.1 mm) cells are finer than any sensor; the origin is where the
-// scenario's coordinates may be (|x|, |y| <= 1e6 m).
-constexpr double kMinResolution = 1e-4, kMaxResolution = 100.0;  // [m / cell]
-constexpr double kMaxOrigin = 1e6;                                // [m]
-constexpr double kMaxOriginYaw = 1e3;                             // [rad]
+/// Resource guard: larger images are refused rather than allocated.
+constexpr int kMaxImageSide = 20000;  // [px] per side
 
-enum class Mode { Trinary, Scale, Raw };
-
-/// What the YAML says about turning pixels into cells.
-struct Thresholds {
-  Mode mode = Mode::Trinary;
-  bool negate = false;
-  double occupied = 0.65;  ///< occupied_thresh, on p in [0, 1]
-  double free = 0.196;     ///< free_thresh, on p in [0, 1]
-};
+using Mode = PixelRule::Mode;
+using Thresholds = PixelRule;
 
 /// Throws the one-line MapError "<file>: <field>: <reason>".
 [[noreturn]] void fail(const std::string& file, const std::string& field,
@@ -54,171 +40,6 @@ struct Thresholds {
   for (char& c : message)
     if (c == '\n' || c == '\r') c = ' ';
   throw MapError(message);
-}
-
-std::string describe(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Null:
-      return "null";
-    case YAML::NodeType::Sequence:
-      return "a sequence";
-    case YAML::NodeType::Map:
-      return "a mapping";
-    case YAML::NodeType::Scalar: {
-      std::string text = node.Scalar();
-      if (text.size() > 40) text = text.substr(0, 37) + "...";
-      return "\"" + text + "\"";
-    }
-    default:
-      return "nothing";
-  }
-}
-
-std::string formatNumber(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
-
-// --- the YAML sidecar ------------------------------------------------------------------------
-
-/// The parsed YAML, before the image is read.
-struct MapSpec {
-  fs::path image;
-  double resolution = 0.0;
-  Pose2 origin;
-  Thresholds thresholds;
-};
-
-class YamlReader {
- public:
-  YamlReader(std::string file, const YAML::Node& root) : file_(std::move(file)), root_(root) {}
-
-  [[noreturn]] void fail(const std::string& field, const std::string& reason) const {
-    maps::fail(file_, field, reason);
-  }
-
-  YAML::Node require(const std::string& key) const {
-    const YAML::Node node = root_[key];
-    if (!node) fail(key, "missing (map_server requires it)");
-    return node;
-  }
-
-  YAML::Node optional(const std::string& key) const { return root_[key]; }
-
-  double number(const YAML::Node& node, const std::string& field) const {
-    double value = 0.0;
-    if (!node.IsScalar() || !YAML::convert<double>::decode(node, value))
-      fail(field, "must be a number (got " + describe(node) + ")");
-    if (!std::isfinite(value)) fail(field, "must be finite (got " + describe(node) + ")");
-    return value;
-  }
-
-  bool flag(const YAML::Node& node, const std::string& field) const {
-    if (node.IsScalar()) {
-      // map_server reads negate as an int; nav2 also accepts a YAML boolean.
-      const std::string& text = node.Scalar();
-      if (text == "0") return false;
-      if (text == "1") return true;
-      bool value = false;
-      if (YAML::convert<bool>::decode(node, value)) return value;
-    }
-    fail(field, "must be 0, 1, true or false (got " + describe(node) + ")");
-  }
-
- private:
-  std::string file_;
-  YAML::Node root_;
-};
-
-MapSpec readSpec(const std::string& yaml_file) {
-  std::error_code ec;
-  if (fs::is_directory(yaml_file, ec)) fail(yaml_file, "file", "cannot read (a directory)");
-  // A FIFO or a device (/dev/stdin, /dev/zero) would block or never end.
-  if (fs::exists(yaml_file, ec) && !fs::is_regular_file(yaml_file, ec))
-    fail(yaml_file, "file", "cannot read (not a regular file)");
-  std::ifstream in(yaml_file, std::ios::binary);
-  if (!in) fail(yaml_file, "file", "cannot read (" + std::string(std::strerror(errno)) + ")");
-  const std::uintmax_t size = fs::file_size(yaml_file, ec);
-  if (!ec && size > kMaxYamlBytes)
-    fail(yaml_file, "file", "too large for a map YAML (" + std::to_string(size) + " bytes)");
-  std::ostringstream text;
-  text << in.rdbuf();
-
-  YAML::Node root;
-  try {
-    root = YAML::Load(text.str());
-  } catch (const YAML::Exception& e) {
-    if (e.mark.is_null()) fail(yaml_file, "YAML", "syntax error: " + e.msg);
-    fail(yaml_file, "line " + std::to_string(e.mark.line + 1),
-         "YAML syntax error at column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
-  if (root.IsNull()) fail(yaml_file, "image", "missing (the file is empty)");
-  if (!root.IsMap())
-    fail(yaml_file, "(top level)", "must be a mapping (got " + describe(root) + ")");
-
-  const YamlReader yaml(yaml_file, root);
-  MapSpec spec;
-  try {
-    // Keys we do not know are ignored: map files in the wild carry extra ones.
-    const YAML::Node image = yaml.require("image");
-    if (!image.IsScalar() || image.Scalar().empty())
-      yaml.fail("image", "must be a file name (got " + describe(image) + ")");
-    spec.image = fs::path(image.Scalar());
-    if (spec.image.is_relative()) spec.image = fs::path(yaml_file).parent_path() / spec.image;
-
-    spec.resolution = yaml.number(yaml.require("resolution"), "resolution");
-    if (spec.resolution <= 0.0)
-      yaml.fail("resolution", "must be positive (got " + formatNumber(spec.resolution) + ")");
-    if (spec.resolution < kMinResolution || spec.resolution > kMaxResolution)
-      yaml.fail("resolution", "must be in [1e-4, 100] m per cell (got " +
-                                  formatNumber(spec.resolution) + ")");
-
-    const YAML::Node origin = yaml.require("origin");
-    if (!origin.IsSequence())
-      yaml.fail("origin", "must be [x, y, yaw] (got " + describe(origin) + ")");
-    if (origin.size() < 2 || origin.size() > 3)
-      yaml.fail("origin",
-                "must be [x, y, yaw] (got " + std::to_string(origin.size()) + " numbers)");
-    spec.origin.origin.x() = yaml.number(origin[0], "origin[0]");
-    spec.origin.origin.y() = yaml.number(origin[1], "origin[1]");
-    spec.origin.heading = origin.size() == 3 ? yaml.number(origin[2], "origin[2]") : 0.0;
-    for (int i = 0; i < 2; ++i)
-      if (std::abs(spec.origin.origin[i]) > kMaxOrigin)
-        yaml.fail("origin[" + std::to_string(i) + "]",
-                  "must be in [-1e6, 1e6] m (got " + formatNumber(spec.origin.origin[i]) + ")");
-    if (std::abs(spec.origin.heading) > kMaxOriginYaw)
-      yaml.fail("origin[2]",
-                "must be in [-1000, 1000] rad (got " + formatNumber(spec.origin.heading) + ")");
-
-    Thresholds& t = spec.thresholds;
-    t.negate = yaml.flag(yaml.require("negate"), "negate");
-    t.occupied = yaml.number(yaml.require("occupied_thresh"), "occupied_thresh");
-    t.free = yaml.number(yaml.require("free_thresh"), "free_thresh");
-    if (t.occupied < 0.0 || t.occupied > 1.0)
-      yaml.fail("occupied_thresh", "must be in [0, 1] (got " + formatNumber(t.occupied) + ")");
-    if (t.free < 0.0 || t.free > 1.0)
-      yaml.fail("free_thresh", "must be in [0, 1] (got " + formatNumber(t.free) + ")");
-    if (!(t.free < t.occupied))
-      yaml.fail("free_thresh", "must be below occupied_thresh (" + formatNumber(t.occupied) +
-                                   "), got " + formatNumber(t.free));
-
-    if (const YAML::Node mode = yaml.optional("mode")) {
-      const std::string name = mode.IsScalar() ? mode.Scalar() : "";
-      if (name == "trinary")
-        t.mode = Mode::Trinary;
-      else if (name == "scale")
-        t.mode = Mode::Scale;
-      else if (name == "raw")
-        t.mode = Mode::Raw;
-      else
-        yaml.fail("mode", "must be trinary, scale or raw (got " + describe(mode) + ")");
-    }
-  } catch (const YAML::Exception& e) {  // conversions we did not foresee
-    fail(yaml_file, "YAML", e.msg);
-  }
-  return spec;
 }
 
 // --- pixels to cells -------------------------------------------------------------------------
@@ -576,23 +397,23 @@ Raster readPng(const fs::path& file, const Thresholds& t, const ImageFail& bad) 
   return {buffers.width, buffers.height, raster.takeCells(), raster.takeOccupancy()};
 }
 
-Raster readImage(const std::string& yaml_file, const MapSpec& spec) {
-  const ImageFail bad(yaml_file, spec.image);
+Raster readImage(const std::string& source, const fs::path& image, const Thresholds& rule) {
+  const ImageFail bad(source, image);
   std::error_code ec;
-  if (!fs::exists(spec.image, ec)) bad("file not found");
-  if (fs::is_directory(spec.image, ec)) bad("cannot read (a directory)");
-  if (!fs::is_regular_file(spec.image, ec)) bad("cannot read (not a regular file)");
+  if (!fs::exists(image, ec)) bad("file not found");
+  if (fs::is_directory(image, ec)) bad("cannot read (a directory)");
+  if (!fs::is_regular_file(image, ec)) bad("cannot read (not a regular file)");
   std::array<unsigned char, 8> magic{};
   {
-    std::ifstream in(spec.image, std::ios::binary);
+    std::ifstream in(image, std::ios::binary);
     if (!in) bad("cannot read");
     in.read(reinterpret_cast<char*>(magic.data()), magic.size());
     if (in.gcount() == 0) bad("empty file");
   }
   if (magic[0] == 'P' && (magic[1] == '2' || magic[1] == '5'))
-    return readPgm(spec.image, spec.thresholds, bad);
+    return readPgm(image, rule, bad);
   if (png_sig_cmp(magic.data(), 0, magic.size()) == 0)
-    return readPng(spec.image, spec.thresholds, bad);
+    return readPng(image, rule, bad);
   bad("unsupported image format (expected PGM P2/P5 or PNG)");
 }
 
@@ -683,11 +504,11 @@ Eigen::Vector4d OccupancyMap::bounds() const {
   return box;
 }
 
-OccupancyMap loadMap(const std::string& yaml_file) {
-  const MapSpec spec = readSpec(yaml_file);
-  Raster raster = readImage(yaml_file, spec);
-  return OccupancyMap(raster.width, raster.height, spec.resolution, spec.origin,
-                      std::move(raster.cells), std::move(raster.occupancy));
+OccupancyMap readMapImage(const std::string& image_file, double resolution, const Pose2& origin,
+                          const PixelRule& rule, const std::string& source) {
+  Raster raster = readImage(source, fs::path(image_file), rule);
+  return OccupancyMap(raster.width, raster.height, resolution, origin, std::move(raster.cells),
+                      std::move(raster.occupancy));
 }
 
 }  // namespace pathdeform::maps

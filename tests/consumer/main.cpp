@@ -10,6 +10,7 @@
 #ifdef PATHDEFORM_CONSUMER_ALL_LAYERS
 #include <pathdeform/app/run.hpp>
 #include <pathdeform/io/scenario.hpp>
+#include <pathdeform/io/map_file.hpp>
 #include <pathdeform/maps/occupancy_map.hpp>
 #include <pathdeform/planning/planner.hpp>
 #include <pathdeform/sim/world.hpp>
@@ -86,7 +87,7 @@ int main() {
   const ObstaclePoints known = app::knownObstacles(demo);                     // app
   const std::string yaml = io::scenarioYaml(demo);
   try {
-    maps::loadMap("/nonexistent/map.yaml");  // maps
+    io::loadMap("/nonexistent/map.yaml");  // io + maps
     return fail("loadMap accepted a missing file");
   } catch (const maps::MapError&) {
   }

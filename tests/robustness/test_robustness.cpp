@@ -21,6 +21,7 @@
 
 #include "pathdeform/deformer.hpp"
 #include "pathdeform/io/scenario.hpp"
+#include "pathdeform/io/map_file.hpp"
 #include "pathdeform/maps/occupancy_map.hpp"
 
 namespace pathdeform {
@@ -179,7 +180,7 @@ TEST(Maps, NotARegularFileIsRefusedWithoutBlocking) {
   fs::remove(fifo);
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   try {
-    maps::loadMap(fifo.string());
+    io::loadMap(fifo.string());
     ADD_FAILURE() << "a FIFO was loaded";
   } catch (const maps::MapError& e) {
     EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
@@ -192,7 +193,7 @@ TEST(Maps, NotARegularFileIsRefusedWithoutBlocking) {
   std::ofstream(yaml) << "image: image.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: 0\n"
                          "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
   try {
-    maps::loadMap(yaml.string());
+    io::loadMap(yaml.string());
     ADD_FAILURE() << "a FIFO image was loaded";
   } catch (const maps::MapError& e) {
     EXPECT_NE(std::string(e.what()).find("image: "), std::string::npos) << e.what();
@@ -209,7 +210,7 @@ TEST(Maps, HeaderPromisingMorePixelsThanTheFileHoldsIsTruncated) {
                                    "P5\n20000 20000\n65535\n"}) {
     std::ofstream(dir / "image.pgm", std::ios::binary) << header << "\x01\x02\x03";
     try {
-      maps::loadMap(yaml.string());
+      io::loadMap(yaml.string());
       ADD_FAILURE() << "loaded";
     } catch (const maps::MapError& e) {
       EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();

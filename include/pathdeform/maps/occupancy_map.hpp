@@ -62,10 +62,22 @@ class OccupancyMap {
   std::vector<std::int8_t> occupancy_;  // idem
 };
 
-/// Loads a map_server YAML (image, resolution, origin [x, y, yaw], negate, occupied_thresh,
-/// free_thresh, mode: trinary | scale | raw) and its PGM (P2/P5, 8 or 16 bit) or PNG image
-/// (grey, grey+alpha, RGB, RGBA, palette; colour is averaged as map_server does). The image
-/// path is relative to the YAML file. Throws MapError.
-OccupancyMap loadMap(const std::string& yaml_file);
+/// How the pixels of a map image become cells: the map YAML's mode, negate and thresholds,
+/// as map_server / nav2_map_server read them.
+struct PixelRule {
+  enum class Mode { Trinary, Scale, Raw };
+  Mode mode = Mode::Trinary;
+  bool negate = false;
+  double occupied = 0.65;  ///< occupied_thresh, on p in [0, 1]
+  double free = 0.196;     ///< free_thresh, on p in [0, 1], below occupied
+};
+
+/// Reads a map image, PGM (P2/P5, 8 or 16 bit) or PNG (grey, grey+alpha, RGB, RGBA, palette;
+/// colour is averaged as map_server does), into a grid of `resolution` [m / cell] whose cell
+/// (0, 0) corner is at `origin`. Throws MapError "<source>: image: <image_file>: <reason>";
+/// `source` is the map's YAML file. Most callers want io::loadMap (io/map_file.hpp), which
+/// reads the YAML sidecar first.
+OccupancyMap readMapImage(const std::string& image_file, double resolution, const Pose2& origin,
+                          const PixelRule& rule, const std::string& source);
 
 }  // namespace pathdeform::maps
