@@ -156,13 +156,6 @@ struct ObstaclePoints::Index {
     if (bands == 0 || !(qylo <= qyhi)) return;
     const int b0 = static_cast<int>(std::clamp(std::floor((qylo - y0) * inv_band), 0.0, bands - 1.0));
     const int b1 = static_cast<int>(std::clamp(std::floor((qyhi - y0) * inv_band), 0.0, bands - 1.0));
-    // More bands than points in them (as in visitLayer): all those points in one run, a
-    // superset in the same order, cheaper than walking the empty bands.
-    if (static_cast<std::uint32_t>(b1 - b0 + 1) > start[b1 + 1] - start[b0]) {
-      if (start[b0] != start[b1 + 1])
-        run(xs.data() + start[b0], ys.data() + start[b0], start[b1 + 1] - start[b0]);
-      return;
-    }
     for (int b = b0; b <= b1; ++b) {
       if (start[b] == start[b + 1]) continue;
       // The band's y-range with the allowance of visitLayer (the top band reaches ytop).
