@@ -90,7 +90,7 @@ if(PATHDEFORM_BUILD_CLI)
   # --- sim: true world, laser, localisation error, the closed loop around the controller ---
   add_library(pathdeform_sim src/sim/world.cpp src/sim/sensor.cpp src/sim/simulation.cpp)
   add_library(pathdeform::sim ALIAS pathdeform_sim)
-  target_link_libraries(pathdeform_sim PUBLIC pathdeform_reactive)
+  target_link_libraries(pathdeform_sim PUBLIC pathdeform_reactive pathdeform_check)
   target_compile_options(pathdeform_sim PRIVATE ${PATHDEFORM_WARNINGS})
   set_target_properties(pathdeform_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -159,17 +159,17 @@ endif()
 # Every installed header belongs to an installed, exported library: the core's headers
 # (include/pathdeform/*.hpp) go with pathdeform::pathdeform, the folder include/pathdeform/<layer>
 # with pathdeform::<layer> (target pathdeform_<layer>, EXPORT_NAME <layer>, one export file
-# each). bench, campaign, check and render are the project's own tools (the CLI's benchmarks
-# and campaigns, the independent checker, the figures): neither their libraries nor their
-# headers are installed. The config file (cmake/pathdeformConfig.cmake.in) finds each layer's
+# each). bench, campaign and render are the project's own tools (the CLI's benchmarks,
+# campaigns and figures): neither their libraries nor their headers are installed. check (the
+# ground-truth geometry and the independent checker) is installed: sim stands on it. The config file (cmake/pathdeformConfig.cmake.in) finds each layer's
 # dependencies, the private ones of these static libraries too.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-set(PATHDEFORM_PUBLIC_LAYERS reactive maps planning sim io app)  # bottom-up
-set(PATHDEFORM_PRIVATE_LAYERS bench campaign check render)
+set(PATHDEFORM_PUBLIC_LAYERS reactive check maps planning sim io app)  # bottom-up
+set(PATHDEFORM_PRIVATE_LAYERS bench campaign render)
 set(PATHDEFORM_INSTALLED_LAYERS reactive)
 if(PATHDEFORM_BUILD_CLI)
-  list(APPEND PATHDEFORM_INSTALLED_LAYERS maps planning sim io app)
+  list(APPEND PATHDEFORM_INSTALLED_LAYERS check maps planning sim io app)
 endif()
 # A new folder of headers is sorted into one list or the other before anything installs it.
 file(GLOB _pathdeform_header_dirs LIST_DIRECTORIES true RELATIVE ${PROJECT_SOURCE_DIR}/include/pathdeform

@@ -38,13 +38,11 @@ double pointSegmentDistance(const Vec2& p, const Vec2& a, const Vec2& b);
 /// Exact, O(|a| |b|).
 double signedPolygonDistance(const Polygon& convex, const Polygon& simple);
 
-/// Why a polygon cannot be an obstacle outline, or "": a repeated vertex ("vertex 2 repeats
-/// vertex 1"), no area ("zero area"), or edges that meet other than adjacent ones at their
-/// shared vertex ("not a simple polygon (edges 0 and 2 cross)", "... overlap)").
-std::string polygonProblem(const Polygon& polygon);
+/// Why a polygon's vertices cannot outline a body: a repeated vertex ("vertex 2 repeats
+/// vertex 1") or no area ("zero area"), or "". (Obstacle outlines, which may be non-convex,
+/// are the ground-truth geometry's: check::polygonProblem.)
 std::string repeatedVertexProblem(const Polygon& polygon);
 std::string zeroAreaProblem(const Polygon& polygon);
-std::string simplicityProblem(const Polygon& polygon);
 /// Why a polygon cannot be a body ("vertex ... repeats", "zero area", "not convex"), or "";
 /// a clockwise convex polygon is reversed to counter-clockwise.
 std::string convexBodyProblem(Polygon& polygon);

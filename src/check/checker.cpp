@@ -90,7 +90,7 @@ class SampleTester {
  public:
   SampleTester(const Robot& robot, const World& world, double cap)
       : robot_(robot), world_(world), cap_(cap) {
-    for (const Polygon2& p : world.polygons) boxes_.push_back(boundingBox(p));
+    for (const Polygon2& p : world.polygons) outlines_.emplace_back(p);
   }
 
   struct Result {
@@ -108,34 +108,31 @@ class SampleTester {
       Polygon2 placed;
       placed.reserve(fp.polygon.size());
       for (const Vec2& v : fp.polygon) placed.push_back(X.apply(v));
-      const Box fb = boundingBox(placed);
-      for (std::size_t k = 0; k < world_.polygons.size(); ++k) {
-        const double gap = fb.gap(boxes_[k]);
-        if (gap > r.distance) continue;
-        if (polygonsIntersect(placed, world_.polygons[k])) {
+      const Outline outline(placed);
+      const Box& fb = outline.box();
+      for (std::size_t k = 0; k < outlines_.size(); ++k) {
+        if (fb.gap(outlines_[k].box()) > r.distance) continue;
+        // Boost.Geometry: 0 when they share a point, touching included.
+        const double d = outline.distance(outlines_[k]);
+        if (d == 0.0) {
           r.what = describe(f, "polygon", k);
           r.collides = true;
           r.distance = 0.0;
           return r;
         }
-        if (gap < r.distance) {
-          r.distance = std::min(r.distance, polygonDistance(placed, world_.polygons[k]));
-        }
+        r.distance = std::min(r.distance, d);
       }
       for (std::size_t k = 0; k < world_.points.size(); ++k) {
         const Vec2& p = world_.points[k];
-        const Box pb{p.x(), p.y(), p.x(), p.y()};
-        const double gap = fb.gap(pb);
-        if (gap > r.distance) continue;
-        if (pointInOrOnPolygon(placed, p)) {
+        if (fb.gap(Box{p.x(), p.y(), p.x(), p.y()}) > r.distance) continue;
+        const double d = outline.distance(p);  // 0 inside or on the footprint
+        if (d == 0.0) {
           r.what = describe(f, "point", k);
           r.collides = true;
           r.distance = 0.0;
           return r;
         }
-        if (gap < r.distance) {
-          r.distance = std::min(r.distance, pointPolygonDistance(placed, p));
-        }
+        r.distance = std::min(r.distance, d);
       }
     }
     return r;
@@ -151,7 +148,7 @@ class SampleTester {
   const Robot& robot_;
   const World& world_;
   double cap_;
-  std::vector<Box> boxes_;
+  std::vector<Outline> outlines_;  // the world's polygons, prepared once
 };
 
 std::string format(double v) {

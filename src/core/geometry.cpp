@@ -24,30 +24,6 @@ double scale2(const Polygon& polygon) {
   return (hi - lo).squaredNorm();
 }
 
-/// Plain-double 2-D point: the simplicity sweep runs on thousands of edges, also in debug
-/// builds where Eigen expressions are slow.
-struct P2 {
-  double x, y;
-};
-
-double cross3(const P2& o, const P2& a, const P2& b) {  // (a - o) x (b - o)
-  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-}
-
-/// True when segments [a, b] and [c, d] share a point.
-bool segmentsMeet(const P2& a, const P2& b, const P2& c, const P2& d) {
-  const double d1 = cross3(a, b, c), d2 = cross3(a, b, d);
-  const double d3 = cross3(c, d, a), d4 = cross3(c, d, b);
-  if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
-    return true;
-  auto onSegment = [](const P2& p, const P2& q, const P2& r) {  // r on [p, q], collinear
-    return std::min(p.x, q.x) <= r.x && r.x <= std::max(p.x, q.x) && std::min(p.y, q.y) <= r.y &&
-           r.y <= std::max(p.y, q.y);
-  };
-  return (d1 == 0 && onSegment(a, b, c)) || (d2 == 0 && onSegment(a, b, d)) ||
-         (d3 == 0 && onSegment(c, d, a)) || (d4 == 0 && onSegment(c, d, b));
-}
-
 }  // namespace
 
 double signedArea(const Polygon& polygon) {
@@ -209,42 +185,6 @@ std::string zeroAreaProblem(const Polygon& polygon) {
   return std::abs(signedArea(polygon)) <= 1e-12 * scale2(polygon) ? "zero area" : "";
 }
 
-/// A simple polygon: no two edges meet except adjacent ones at their shared vertex. Edges are
-/// swept in order of their smallest x, so only pairs whose x ranges overlap are tested.
-std::string simplicityProblem(const Polygon& polygon) {
-  const std::size_t m = polygon.size();
-  std::vector<P2> v(m);
-  for (std::size_t i = 0; i < m; ++i) v[i] = {polygon[i].x(), polygon[i].y()};
-  auto next = [m](std::size_t i) { return (i + 1) % m; };
-  auto fault = [&](std::size_t i, std::size_t j, const char* what) {
-    return "not a simple polygon (edges " + std::to_string(std::min(i, j)) + " and " +
-           std::to_string(std::max(i, j)) + " " + what + ")";
-  };
-  for (std::size_t i = 0; i < m; ++i) {
-    // Adjacent edges that fold back on themselves (a zero-width spike).
-    const P2 &a = v[i], &b = v[next(i)], &c = v[next(next(i))];
-    if (cross3(a, b, c) == 0 && (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y) < 0)
-      return fault(i, next(i), "overlap");
-  }
-  std::vector<std::size_t> order(m);
-  for (std::size_t i = 0; i < m; ++i) order[i] = i;
-  auto xmin = [&](std::size_t i) { return std::min(v[i].x, v[next(i)].x); };
-  auto xmax = [&](std::size_t i) { return std::max(v[i].x, v[next(i)].x); };
-  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return xmin(a) < xmin(b); });
-  for (std::size_t r = 0; r < m; ++r) {
-    const std::size_t i = order[r];
-    const double y0 = std::min(v[i].y, v[next(i)].y), y1 = std::max(v[i].y, v[next(i)].y);
-    for (std::size_t t = r + 1; t < m && xmin(order[t]) <= xmax(i); ++t) {
-      const std::size_t j = order[t];
-      if (next(i) == j || next(j) == i) continue;  // adjacent: they share a vertex
-      if (std::max(v[j].y, v[next(j)].y) < y0 || std::min(v[j].y, v[next(j)].y) > y1) continue;
-      if (segmentsMeet(v[i], v[next(i)], v[j], v[next(j)])) return fault(i, j, "cross");
-    }
-  }
-  return {};
-}
-
-
 std::string convexBodyProblem(Polygon& polygon) {
   if (std::string why = repeatedVertexProblem(polygon); !why.empty()) return why;
   if (std::string why = zeroAreaProblem(polygon); !why.empty()) return why;
@@ -264,10 +204,5 @@ std::string convexBodyProblem(Polygon& polygon) {
   return {};
 }
 
-std::string polygonProblem(const Polygon& polygon) {
-  if (std::string why = repeatedVertexProblem(polygon); !why.empty()) return why;
-  if (std::string why = zeroAreaProblem(polygon); !why.empty()) return why;
-  return simplicityProblem(polygon);
-}
 
 }  // namespace pathdeform

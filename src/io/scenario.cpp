@@ -3,6 +3,7 @@
 
 #include "pathdeform/io/scenario.hpp"
 
+#include "pathdeform/check/geometry.hpp"
 #include "pathdeform/io/map_file.hpp"
 
 #include <fcntl.h>
@@ -198,10 +199,10 @@ Polygon toPolygon(const YAML::Node& node, const std::string& field, std::size_t 
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-/// Fails with the geometry's reason when the polygon has a repeated vertex, no area, or edges
-/// that cross (pathdeform::polygonProblem).
+/// Fails with the ground-truth geometry's reason when an obstacle outline has a repeated
+/// vertex, no area, or edges that cross (check::polygonProblem, Boost.Geometry).
 void checkPolygon(const Polygon& polygon, const std::string& field) {
-  if (std::string why = polygonProblem(polygon); !why.empty()) fail(field, why);
+  if (std::string why = check::polygonProblem(polygon); !why.empty()) fail(field, why);
 }
 
 /// A body polygon: convex, counter-clockwise after reversing a clockwise one.

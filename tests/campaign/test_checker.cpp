@@ -123,6 +123,63 @@ TEST(CheckGeometry, DistancesAgreeWithBruteForce) {
   }
 }
 
+// Outlines prepared once give the same answers as the one-shot functions, either orientation.
+TEST(CheckGeometry, PreparedOutlinesAgreeWithTheOneShotFunctions) {
+  std::mt19937 rng(seed() + 3);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int trial = 0; trial < 300; ++trial) {
+    Polygon2 a = randomStar(rng, Vec2(u(rng), u(rng)), 0.2, 1.0, 3 + trial % 9);
+    const Polygon2 b = randomStar(rng, Vec2(u(rng), u(rng)), 0.2, 1.0, 3 + trial % 5);
+    if (trial % 2) std::reverse(a.begin(), a.end());
+    const Outline A(a), B(b);
+    const double d = A.distance(B);
+    EXPECT_EQ(d, B.distance(A)) << "trial " << trial;
+    EXPECT_EQ(d, polygonDistance(a, b)) << "trial " << trial;
+    EXPECT_EQ(d == 0.0, polygonsIntersect(a, b)) << "trial " << trial;
+    const Vec2 p(u(rng), u(rng));
+    EXPECT_NEAR(A.distance(p), pointPolygonDistance(a, p), 1e-15) << "trial " << trial;
+    EXPECT_EQ(A.distance(p) == 0.0, pointInOrOnPolygon(a, p)) << "trial " << trial;
+  }
+  // Touching along an edge, at a vertex, and one inside the other: distance 0.
+  const Outline unit(box(0, 0, 1, 1));
+  EXPECT_EQ(unit.distance(Outline(box(1, 0, 2, 1))), 0.0);
+  EXPECT_EQ(unit.distance(Outline(box(1, 1, 2, 2))), 0.0);
+  EXPECT_EQ(unit.distance(Outline(box(0.4, 0.4, 0.6, 0.6))), 0.0);
+  EXPECT_EQ(Outline(box(0.4, 0.4, 0.6, 0.6)).distance(unit), 0.0);
+  EXPECT_NEAR(unit.distance(Outline(box(1.5, 2, 3, 3))), std::hypot(0.5, 1.0), 1e-15);
+}
+
+// Why an outline is refused, with the edges named; random vertex sets agree with a brute-force
+// test of every pair of non-adjacent edges.
+TEST(CheckGeometry, PolygonProblemsNameTheirCause) {
+  EXPECT_EQ(polygonProblem({{0, 0}, {1, 0}, {1, 1}, {0, 1}}), "");
+  EXPECT_EQ(polygonProblem({{0, 0}, {1, 0}}), "fewer than 3 vertices");
+  EXPECT_EQ(polygonProblem({{0, 0}, {1, 0}, {1, 0}, {0, 1}}), "vertex 2 repeats vertex 1");
+  EXPECT_EQ(polygonProblem({{0, 0}, {1, 0}, {2, 0}}), "zero area");
+  EXPECT_EQ(polygonProblem({{0, 0}, {2, 2}, {2, 0}, {0, 1}}),
+            "not a simple polygon (edges 0 and 2 cross)");
+  EXPECT_EQ(polygonProblem({{0, 0}, {2, 0}, {1, 0}, {1, 1}}),
+            "not a simple polygon (edges 0 and 1 overlap)");
+  std::mt19937 rng(seed() + 4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int simple = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    Polygon2 p(static_cast<std::size_t>(4 + trial % 5));
+    for (Vec2& v : p) v = Vec2(u(rng), u(rng));
+    bool crossing = false;
+    const std::size_t m = p.size();
+    for (std::size_t i = 0; i < m; ++i)
+      for (std::size_t j = i + 2; j < m; ++j)
+        if (!(i == 0 && j == m - 1) &&
+            segmentSegmentDistance(p[i], p[(i + 1) % m], p[j], p[(j + 1) % m]) == 0.0)
+          crossing = true;
+    EXPECT_EQ(isSimplePolygon(p), !crossing) << "trial " << trial << ": " << polygonProblem(p);
+    simple += !crossing;
+  }
+  EXPECT_GT(simple, 50);  // both kinds were drawn
+  EXPECT_LT(simple, 450);
+}
+
 // The checker's own poses match the models' frames (which it never calls itself).
 TEST(Checker, PosesMatchTheModelsFrames) {
   std::mt19937 rng(seed() + 1);

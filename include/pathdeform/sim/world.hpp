@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "pathdeform/check/geometry.hpp"
 #include "pathdeform/geometry.hpp"
 #include "pathdeform/potential.hpp"
 
@@ -35,6 +36,7 @@ class World {
  private:
   std::vector<Polygon> obstacles_;
   std::vector<Eigen::Vector4d> boxes_;  // bounding boxes of the obstacles
+  std::vector<check::Outline> outlines_;  // the obstacles for the ground-truth geometry
   std::shared_ptr<const Grid> grid_;
   std::unique_ptr<ObstaclePoints> grid_points_;
 };
