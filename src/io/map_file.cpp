@@ -4,12 +4,8 @@
 
 #include "pathdeform/io/map_file.hpp"
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "yaml_reader.hpp"
 
@@ -62,31 +58,11 @@ YAML::Node require(const YAML::Node& root, const std::string& key) {
   return node;
 }
 
-std::string readText(const std::string& yaml_file) {
-  std::error_code ec;
-  if (fs::is_directory(yaml_file, ec)) fail("file", "cannot read (a directory)");
-  // A FIFO or a device (/dev/stdin, /dev/zero) would block or never end.
-  if (fs::exists(yaml_file, ec) && !fs::is_regular_file(yaml_file, ec))
-    fail("file", "cannot read (not a regular file)");
-  std::ifstream in(yaml_file, std::ios::binary);
-  if (!in) fail("file", "cannot read (" + std::string(std::strerror(errno)) + ")");
-  const std::uintmax_t size = fs::file_size(yaml_file, ec);
-  if (!ec && size > kMaxYamlBytes)
-    fail("file", "too large for a map YAML (" + std::to_string(size) + " bytes)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 maps::OccupancyMap readMap(const std::string& yaml_file) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(readText(yaml_file));
-  } catch (const YAML::Exception& e) {
-    if (e.mark.is_null()) fail("YAML", "syntax error: " + e.msg);
-    fail("line " + std::to_string(e.mark.line + 1),
-         "YAML syntax error at column " + std::to_string(e.mark.column + 1) + ": " + e.msg);
-  }
+  // Map files in the wild are not always UTF-8 (a comment in Latin-1): not required here.
+  const YAML::Node root =
+      loadDocument(readFile(yaml_file, kMaxYamlBytes, "file", "a map YAML"), "YAML", false,
+                   "a map YAML");
   if (root.IsNull()) fail("image", "missing (the file is empty)");
   if (!root.IsMap()) fail("(top level)", "must be a mapping (got " + describe(root) + ")");
 

@@ -2,17 +2,198 @@
 
 #include "yaml_reader.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <string_view>
 
-namespace pathdeform::io::yaml {
+namespace pathdeform::io {
+
+bool isValidUtf8(std::string_view text, std::size_t* bad_offset) {
+  // RFC 3629: shortest forms only, no surrogates (U+D800..U+DFFF), at most U+10FFFF.
+  const auto* p = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t size = text.size();
+  std::size_t i = 0;
+  while (i < size) {
+    const unsigned char c = p[i];
+    std::size_t length = 0;
+    unsigned char lo = 0x80, hi = 0xbf;  // range of the second byte
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if (c >= 0xc2 && c <= 0xdf) {
+      length = 2;
+    } else if (c >= 0xe0 && c <= 0xef) {
+      length = 3;
+      if (c == 0xe0) lo = 0xa0;
+      if (c == 0xed) hi = 0x9f;
+    } else if (c >= 0xf0 && c <= 0xf4) {
+      length = 4;
+      if (c == 0xf0) lo = 0x90;
+      if (c == 0xf4) hi = 0x8f;
+    }
+    bool ok = length > 0 && i + length <= size;
+    for (std::size_t j = 1; ok && j < length; ++j) {
+      const unsigned char b = p[i + j];
+      ok = j == 1 ? b >= lo && b <= hi : b >= 0x80 && b <= 0xbf;
+    }
+    if (!ok) {
+      if (bad_offset) *bad_offset = i;
+      return false;
+    }
+    i += length;
+  }
+  return true;
+}
+
+namespace yaml {
+
+namespace {
+
+/// Counts the documents of a YAML stream without building them, and finds the token that
+/// yaml-cpp 0.7 cannot consume: a ',' outside brackets where a node or a document should
+/// start (", a", "- a\n, b", "[a], b"). There its parser reports an empty document forever
+/// without advancing, so YAML::LoadAll never returns: a new document starting where the
+/// previous one started is that token.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (documents_ > 0 && mark.pos == last_start_.pos) stuck_ = true;
+    last_start_ = mark;
+    ++documents_;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+  int documents() const { return documents_; }
+  bool stuck() const { return stuck_; }
+  const YAML::Mark& lastStart() const { return last_start_; }
+
+ private:
+  int documents_ = 0;
+  bool stuck_ = false;
+  YAML::Mark last_start_;
+};
+
+}  // namespace
+
+/// The text with every byte of an invalid UTF-8 sequence replaced by '?', for messages.
+std::string printable(const std::string& text) {
+  std::string out;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t bad = 0;
+    if (isValidUtf8(std::string_view(text).substr(at), &bad)) {
+      out += text.substr(at);
+      break;
+    }
+    out += text.substr(at, bad) + "?";
+    at += bad + 1;
+  }
+  return out;
+}
+
+std::string readFile(const std::string& file, std::size_t max_bytes, const std::string& field,
+                     const std::string& kind) {
+  // O_NONBLOCK: opening a FIFO without a writer would block forever; it is refused below
+  // with everything else that is not a regular file (a directory, a device, a socket).
+  const int fd = ::open(file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) fail(field, std::string("cannot read file (") + std::strerror(errno) + ")");
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  struct stat info {};
+  if (::fstat(fd, &info) != 0)
+    fail(field, std::string("cannot read file (") + std::strerror(errno) + ")");
+  if (!S_ISREG(info.st_mode)) {
+    const char* what = S_ISDIR(info.st_mode)    ? "a directory"
+                       : S_ISFIFO(info.st_mode) ? "a FIFO"
+                       : S_ISCHR(info.st_mode)  ? "a character device"
+                       : S_ISBLK(info.st_mode)  ? "a block device"
+                       : S_ISSOCK(info.st_mode) ? "a socket"
+                                                : "not a regular file";
+    fail(field, std::string("cannot read file (") + what + "; " + kind + " is a regular file)");
+  }
+  if (static_cast<std::uintmax_t>(info.st_size) > max_bytes)
+    fail(field, "file too large (more than " + std::to_string(max_bytes >> 20) + " MiB)");
+  std::string text;
+  text.reserve(static_cast<std::size_t>(info.st_size));
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t got = ::read(fd, buffer, sizeof buffer);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      fail(field, std::string("cannot read file (") + std::strerror(errno) + ")");
+    }
+    if (got == 0) break;
+    text.append(buffer, static_cast<std::size_t>(got));
+    if (text.size() > max_bytes)
+      fail(field, "file too large (more than " + std::to_string(max_bytes >> 20) + " MiB)");
+  }
+  return text;
+}
+
+YAML::Node loadDocument(const std::string& text, const std::string& field, bool utf8,
+                        const std::string& kind) {
+  if (std::size_t bad = 0; utf8 && !isValidUtf8(text, &bad)) {
+    const auto line_start = text.rfind('\n', bad == 0 ? 0 : bad - 1);
+    const std::size_t line = 1 + std::size_t(std::count(text.begin(), text.begin() + std::ptrdiff_t(bad), '\n'));
+    const std::size_t column = line_start == std::string::npos ? bad + 1 : bad - line_start;
+    fail(field, "not valid UTF-8 at line " + std::to_string(line) + ", column " +
+                    std::to_string(column) + " (byte " + std::to_string(bad) + "); " + kind +
+                    " is UTF-8 text");
+  }
+  std::vector<YAML::Node> documents;
+  try {
+    std::istringstream stream(text);
+    YAML::Parser parser(stream);
+    DocumentCounter counter;
+    constexpr int kMaxDocuments = 1000;  // only one is allowed: counting further is pointless
+    while (counter.documents() < kMaxDocuments && parser.HandleNextDocument(counter) &&
+           !counter.stuck()) {
+    }
+    if (counter.stuck()) {
+      const YAML::Mark& at = counter.lastStart();
+      const char c = at.pos >= 0 && std::size_t(at.pos) < text.size() ? text[std::size_t(at.pos)] : '?';
+      fail(field, "YAML syntax error at line " + std::to_string(at.line + 1) + ", column " +
+                       std::to_string(at.column + 1) + ": unexpected '" + oneLine(std::string(1, c)) +
+                       "' outside a flow collection");
+    }
+    if (counter.documents() > 1)
+      fail(field, "expected one YAML document (got " +
+                       (counter.documents() >= kMaxDocuments ? "at least " : std::string()) +
+                       std::to_string(counter.documents()) + ")");
+    if (counter.documents() == 1) documents.push_back(YAML::Load(text));
+  } catch (const YAML::Exception& e) {
+    // yaml-cpp's message may quote the offending character, a newline included.
+    if (e.mark.is_null()) fail(field, "YAML syntax error: " + oneLineMessage(e.msg));
+    fail(field, "YAML syntax error at line " + std::to_string(e.mark.line + 1) + ", column " +
+                     std::to_string(e.mark.column + 1) + ": " + oneLineMessage(e.msg));
+  }
+  return documents.empty() ? YAML::Node() : documents.front();
+}
+
 
 [[noreturn]] void fail(const std::string& field, const std::string& reason) {
   throw ScenarioError(field + ": " + reason);
@@ -230,4 +411,5 @@ Vec2 toPoint(const YAML::Node& node, const std::string& field, double limit) {
   return {xy[0], xy[1]};
 }
 
-}  // namespace pathdeform::io::yaml
+}  // namespace yaml
+}  // namespace pathdeform::io

@@ -80,6 +80,24 @@ Vec toVec(const YAML::Node& node, const std::string& field, int count, const std
 /// A point [x, y] with |x|, |y| <= limit [m].
 Vec2 toPoint(const YAML::Node& node, const std::string& field, double limit);
 
+// --- YAML files -------------------------------------------------------------------------------
+
+/// The bytes of the regular file `file`, at most max_bytes. A FIFO, a directory or a device
+/// is refused without blocking: ScenarioError "<field>: cannot read file (a FIFO; <kind> is a
+/// regular file)", "<field>: cannot read file (<errno text>)", "<field>: file too large ...".
+std::string readFile(const std::string& file, std::size_t max_bytes, const std::string& field,
+                     const std::string& kind);
+
+/// The one document of a YAML text, or a null node when it holds none. ScenarioError
+/// "<field>: YAML syntax error at line L, column C: ...", "<field>: expected one YAML document
+/// (got N)"; with `utf8`, also "<field>: not valid UTF-8 at line L, column C (byte B); <kind>
+/// is UTF-8 text".
+YAML::Node loadDocument(const std::string& text, const std::string& field, bool utf8,
+                        const std::string& kind);
+
+/// The text with every byte of an invalid UTF-8 sequence replaced by '?', for messages.
+std::string printable(const std::string& text);
+
 /// A mapping's entries after checking that every key is known and given once.
 class Fields {
  public:

@@ -183,7 +183,9 @@ TEST(Maps, NotARegularFileIsRefusedWithoutBlocking) {
     io::loadMap(fifo.string());
     ADD_FAILURE() << "a FIFO was loaded";
   } catch (const maps::MapError& e) {
-    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("file: cannot read file (a FIFO; a map YAML is a regular file)"),
+              std::string::npos)
+        << e.what();
   }
   // The image a FIFO too.
   const fs::path image = dir / "image.pgm";
