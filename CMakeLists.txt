@@ -95,7 +95,7 @@ if(PATHDEFORM_BUILD_CLI)
   set_target_properties(pathdeform_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
   # --- io: scenario files (YAML) and result files (JSON) ---------------------------------
-  add_library(pathdeform_io src/io/files.cpp src/io/map_file.cpp src/io/scenario.cpp src/io/yaml_reader.cpp src/io/scenario_writer.cpp src/io/demo_scenario.cpp src/io/result.cpp
+  add_library(pathdeform_io src/io/files.cpp src/io/map_file.cpp src/io/scenario.cpp src/io/scenario_path.cpp src/io/yaml_reader.cpp src/io/scenario_writer.cpp src/io/demo_scenario.cpp src/io/result.cpp
     src/io/trace.cpp src/io/settings_schema.cpp)
   add_library(pathdeform::io ALIAS pathdeform_io)
   target_link_libraries(pathdeform_io PUBLIC pathdeform pathdeform_maps pathdeform_planning pathdeform_sim
