@@ -14,6 +14,7 @@
 
 #include "pathdeform/app/run.hpp"
 #include "pathdeform/io/map_file.hpp"
+#include "pathdeform/models.hpp"
 #include "pathdeform/maps/occupancy_map.hpp"
 
 namespace pathdeform::campaign {
@@ -25,11 +26,6 @@ std::string to_string(CaseKind kind) {
     case CaseKind::RealMap: return "real_map";
   }
   return "unknown";
-}
-
-const std::vector<std::string>& campaignModels() {
-  static const std::vector<std::string> models = {"unicycle", "trailer", "car"};
-  return models;
 }
 
 namespace {
@@ -87,39 +83,71 @@ Polygon chamferedBox(Rng& rng, double x0, double y0, double x1, double y1) {
           {x1 - c, y1}, {x0 + c, y1}, {x0, y1 - c}, {x0, y0 + c}};
 }
 
-RobotDraw drawRobot(const std::string& model, Rng& rng) {
+/// The registry's model `name` made from its parameter values (models.hpp).
+std::shared_ptr<const KinematicModel> makeModel(const std::string& name,
+                                                const std::vector<double>& values) {
+  return findModel(name)->make(values);
+}
+
+// How the generator draws a robot of each model it knows: the model's parameters and bodies
+// in the ranges of docs/reliability.md. A model of the registry without a drawer here is not
+// in campaigns (campaignModels).
+RobotDraw drawUnicycle(Rng& rng) {
   RobotDraw r;
-  if (model == "unicycle") {
-    const double L = rng.uniform(0.5, 1.0), W = rng.uniform(0.4, 0.7), c = rng.uniform(-0.1, 0.1);
-    r.model = std::make_shared<Unicycle>();
-    r.bodies = {Body(0, chamferedBox(rng, c - L / 2, -W / 2, c + L / 2, W / 2))};
-    r.half_width = W / 2;
-    r.front = c + L / 2;
-  } else if (model == "trailer") {
-    const double l_r = rng.uniform(0.5, 0.8), l_t = rng.uniform(0.7, 1.1);
-    const double hitch = rng.uniform(1.05, 1.25);
-    const double L = rng.uniform(0.6, 0.9), W = rng.uniform(0.5, 0.7);
-    const double front_gap = rng.uniform(0.15, 0.3), overhang = rng.uniform(0.2, 0.45);
-    const double TW = rng.uniform(0.5, 0.8);
-    r.model = std::make_shared<Trailer>(l_r, l_t, hitch);
-    r.bodies = {Body(0, chamferedBox(rng, -L / 2, -W / 2, L / 2, W / 2)),
-                Body(1, chamferedBox(rng, -(l_t + overhang), -TW / 2, -front_gap, TW / 2))};
-    r.half_width = std::max(W, TW) / 2;
-    r.front = L / 2;
-    r.rear = -(l_t + overhang);
-  } else if (model == "car") {
-    const double wheelbase = rng.uniform(0.28, 0.42), steering = rng.uniform(0.35, 0.5);
-    const double rear = rng.uniform(0.08, 0.15), ahead = rng.uniform(0.08, 0.15);
-    const double W = rng.uniform(0.25, 0.36);
-    r.model = std::make_shared<Car>(wheelbase, steering);
-    r.bodies = {Body(0, chamferedBox(rng, -rear, -W / 2, wheelbase + ahead, W / 2))};
-    r.half_width = W / 2;
-    r.front = wheelbase + ahead;
-  } else {
-    throw std::invalid_argument("campaign: unknown model \"" + model +
-                                "\" (expected unicycle, trailer or car)");
-  }
+  const double L = rng.uniform(0.5, 1.0), W = rng.uniform(0.4, 0.7), c = rng.uniform(-0.1, 0.1);
+  r.model = makeModel("unicycle", {});
+  r.bodies = {Body(0, chamferedBox(rng, c - L / 2, -W / 2, c + L / 2, W / 2))};
+  r.half_width = W / 2;
+  r.front = c + L / 2;
   return r;
+}
+
+RobotDraw drawTrailer(Rng& rng) {
+  RobotDraw r;
+  const double l_r = rng.uniform(0.5, 0.8), l_t = rng.uniform(0.7, 1.1);
+  const double hitch = rng.uniform(1.05, 1.25);
+  const double L = rng.uniform(0.6, 0.9), W = rng.uniform(0.5, 0.7);
+  const double front_gap = rng.uniform(0.15, 0.3), overhang = rng.uniform(0.2, 0.45);
+  const double TW = rng.uniform(0.5, 0.8);
+  r.model = makeModel("trailer", {l_r, l_t, hitch});
+  r.bodies = {Body(0, chamferedBox(rng, -L / 2, -W / 2, L / 2, W / 2)),
+              Body(1, chamferedBox(rng, -(l_t + overhang), -TW / 2, -front_gap, TW / 2))};
+  r.half_width = std::max(W, TW) / 2;
+  r.front = L / 2;
+  r.rear = -(l_t + overhang);
+  return r;
+}
+
+RobotDraw drawCar(Rng& rng) {
+  RobotDraw r;
+  const double wheelbase = rng.uniform(0.28, 0.42), steering = rng.uniform(0.35, 0.5);
+  const double rear = rng.uniform(0.08, 0.15), ahead = rng.uniform(0.08, 0.15);
+  const double W = rng.uniform(0.25, 0.36);
+  r.model = makeModel("car", {wheelbase, steering});
+  r.bodies = {Body(0, chamferedBox(rng, -rear, -W / 2, wheelbase + ahead, W / 2))};
+  r.half_width = W / 2;
+  r.front = wheelbase + ahead;
+  return r;
+}
+
+using RobotDrawer = RobotDraw (*)(Rng&);
+
+RobotDrawer robotDrawer(const std::string& model) {
+  if (model == "unicycle") return drawUnicycle;
+  if (model == "trailer") return drawTrailer;
+  if (model == "car") return drawCar;
+  return nullptr;
+}
+
+RobotDraw drawRobot(const std::string& model, Rng& rng) {
+  const RobotDrawer draw = findModel(model) ? robotDrawer(model) : nullptr;
+  if (!draw) {
+    std::string names;
+    for (const std::string& m : campaignModels()) names += (names.empty() ? "" : ", ") + m;
+    throw std::invalid_argument("campaign: unknown model \"" + model + "\" (expected one of " +
+                                names + ")");
+  }
+  return draw(rng);
 }
 
 double boundOf(const KinematicModel& m) {
@@ -1234,6 +1262,17 @@ check::World checkedWorld(const GeneratedCase& generated, const check::Robot& ro
   for (const Polygon2& wall : *generated.map_walls)
     if (check::boundingBox(wall).gap(span) <= 0.0) world.polygons.push_back(wall);
   return world;
+}
+
+const std::vector<std::string>& campaignModels() {
+  // The registry's models, in its order, that the generator draws robots for.
+  static const std::vector<std::string> models = [] {
+    std::vector<std::string> out;
+    for (const ModelDescription& d : builtInModels())
+      if (robotDrawer(d.name)) out.push_back(d.name);
+    return out;
+  }();
+  return models;
 }
 
 }  // namespace pathdeform::campaign
