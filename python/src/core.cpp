@@ -12,6 +12,7 @@
 #include "pathdeform/deformer.hpp"
 #include "pathdeform/geometry.hpp"
 #include "pathdeform/model.hpp"
+#include "pathdeform/models.hpp"
 #include "pathdeform/path.hpp"
 #include "pathdeform/potential.hpp"
 #include "pathdeform/record.hpp"
@@ -305,31 +306,124 @@ void bindCore(py::module_& m) {
       });
   m.def("findFrame", &findFrame, "model"_a, "name"_a, "Index of a frame by name, or -1.");
 
+  // The built-in models: their docstrings, parameter names and defaults from the registry
+  // (models.hpp), which the scenario format, the docs and the campaign read too.
+  auto described = [](const char* name) -> const ModelDescription& { return *findModel(name); };
+  auto parameterDoc = [](const ModelDescription& d) {
+    std::string doc;
+    for (const ModelParameter& p : d.parameters)
+      doc += (doc.empty() ? "" : "; ") + p.key + ": " + p.meaning + " [" + p.unit + "]";
+    return doc;
+  };
+  auto defaultOf = [](const ModelDescription& d, std::size_t i) {
+    return d.parameters.at(i).default_value;
+  };
+  const ModelDescription& unicycle = described("unicycle");
+  const ModelDescription& trailer = described("trailer");
+  const ModelDescription& car = described("car");
   py::class_<Unicycle, KinematicModel, std::shared_ptr<Unicycle>>(
-      m, "Unicycle",
-      "Unicycle (Hilare 2 alone): q = (x [m], y [m], theta [rad]); u_1 speed [m/s], u_2 "
-      "turning rate [rad/s]. Extra field X_3 = (-sin theta, cos theta, 0).")
+      m, "Unicycle", (unicycle.summary + "; u_1 speed [m/s], u_2 turning rate [rad/s].").c_str())
       .def(py::init<>());
   py::class_<Trailer, KinematicModel, std::shared_ptr<Trailer>>(
       m, "Trailer",
-      "Hilare 2 towing a trailer, q = (x [m], y [m], theta [rad], phi [rad]), spec §9. phi is "
-      "the trailer angle relative to the robot; frame 1, 'trailer', has its origin at the hitch "
-      "and its x axis along theta + phi.")
-      .def(py::init<double, double, double>(), "l_r"_a = 0.65, "l_t"_a = 0.90,
-           "max_hitch_angle"_a = 1.2217304763960306,
-           "l_r: robot centre to hitch [m]; l_t: hitch to trailer axle [m]; max_hitch_angle: "
-           "bound on |phi| [rad].")
+      (trailer.summary + ". phi is the trailer angle relative to the robot; frame 1, "
+                         "'trailer', has its origin at the hitch and its x axis along theta + phi.")
+          .c_str())
+      .def(py::init<double, double, double>(), py::arg(trailer.parameters.at(0).key.c_str()) = defaultOf(trailer, 0),
+           py::arg(trailer.parameters.at(1).key.c_str()) = defaultOf(trailer, 1),
+           py::arg(trailer.parameters.at(2).key.c_str()) = defaultOf(trailer, 2),
+           parameterDoc(trailer).c_str())
       .def("l_r", &Trailer::l_r, "[m]")
       .def("l_t", &Trailer::l_t, "[m]")
       .def("maxHitchAngle", &Trailer::maxHitchAngle, "[rad]");
   py::class_<Car, KinematicModel, std::shared_ptr<Car>>(
       m, "Car",
-      "Car-like robot, q = (x [m], y [m], theta [rad], phi [rad]) with phi the steering angle, "
-      "spec §10; origin at the rear-axle midpoint; u_1 speed [m/s], u_2 steering rate [rad/s].")
-      .def(py::init<double, double>(), "wheelbase"_a = 0.3302, "max_steering"_a = 0.4189,
-           "wheelbase [m]; max_steering: bound on |phi| [rad].")
+      (car.summary + "; origin at the rear-axle midpoint; u_1 speed [m/s], u_2 steering rate "
+                     "[rad/s].")
+          .c_str())
+      .def(py::init<double, double>(), py::arg(car.parameters.at(0).key.c_str()) = defaultOf(car, 0),
+           py::arg(car.parameters.at(1).key.c_str()) = defaultOf(car, 1), parameterDoc(car).c_str())
       .def("wheelbase", &Car::wheelbase, "[m]")
       .def("maxSteering", &Car::maxSteering, "[rad]");
+
+  // The registry itself.
+  m.def(
+      "models",
+      [] {
+        py::list out;
+        for (const ModelDescription& d : builtInModels()) {
+          py::list parameters;
+          for (const ModelParameter& p : d.parameters) {
+            py::dict entry;
+            entry["key"] = p.key;
+            entry["unit"] = p.unit;
+            entry["default"] = p.default_value;
+            entry["min"] = p.min;
+            entry["max"] = p.max;
+            entry["open_max"] = p.kind == ModelParameter::Kind::AngleBound;
+            entry["meaning"] = p.meaning;
+            parameters.append(entry);
+          }
+          py::dict entry;
+          entry["name"] = d.name;
+          entry["summary"] = d.summary;
+          entry["parameters"] = parameters;
+          entry["coordinates"] = d.coordinates;
+          py::list inputs;
+          for (const auto& [meaning, unit] : d.inputs) inputs.append(py::make_tuple(meaning, unit));
+          entry["inputs"] = inputs;
+          entry["planned"] = d.planning != PlanningKind::None;
+          out.append(entry);
+        }
+        return out;
+      },
+      "The built-in models as the registry describes them (models.hpp): name, summary, "
+      "parameters (key, unit, default, min, max, open_max, meaning), coordinates, inputs, "
+      "planned.");
+  m.def(
+      "makeModel",
+      [](const std::string& name, const py::dict& parameters) -> std::shared_ptr<KinematicModel> {
+        const ModelDescription* d = findModel(name);
+        if (!d)
+          throw std::invalid_argument("unknown model \"" + name + "\" (expected " + modelNames() +
+                                      ")");
+        std::vector<double> values;
+        std::size_t used = 0;
+        for (const ModelParameter& p : d->parameters) {
+          double v = p.default_value;
+          if (parameters.contains(p.key.c_str())) {
+            v = parameters[p.key.c_str()].cast<double>();
+            ++used;
+          }
+          const bool open = p.kind == ModelParameter::Kind::AngleBound;
+          if (!(v >= p.min && (open ? v < p.max : v <= p.max)))
+            throw std::invalid_argument(name + "." + p.key + ": must be in [" + std::to_string(p.min) +
+                                        ", " + (p.max_text.empty() ? std::to_string(p.max) : p.max_text) +
+                                        (open ? ")" : "]") + " " + p.unit);
+          values.push_back(v);
+        }
+        if (used != parameters.size())
+          for (const auto& item : parameters) {
+            const std::string key = py::str(item.first);
+            bool known = false;
+            for (const ModelParameter& p : d->parameters) known = known || p.key == key;
+            if (!known) throw std::invalid_argument(name + ": unknown parameter \"" + key + "\"");
+          }
+        return std::const_pointer_cast<KinematicModel>(
+            std::shared_ptr<const KinematicModel>(d->make(values)));
+      },
+      "name"_a, "parameters"_a = py::dict(),
+      "A built-in model by its scenario name, from a dict of its parameters (the others take "
+      "their defaults). Raises ValueError for an unknown name or parameter, or a value out of "
+      "range.");
+  m.def(
+      "modelName",
+      [](const KinematicModel& model) -> std::optional<std::string> {
+        const ModelDescription* d = describeModel(model);
+        if (!d) return std::nullopt;
+        return d->name;
+      },
+      "model"_a, "The scenario name of a built-in model, or None (a FieldModel).");
 
   py::class_<PythonFieldModel, KinematicModel, std::shared_ptr<PythonFieldModel>> field_model(
       m, "FieldModel",

@@ -21,6 +21,23 @@ def test_module_imports_and_names_mirror_cpp():
     assert isinstance(pd.__version__, str)
 
 
+def test_the_model_registry():
+    models = pd.models()
+    assert [m["name"] for m in models] == ["unicycle", "trailer", "car"]
+    trailer = next(m for m in models if m["name"] == "trailer")
+    keys = [p["key"] for p in trailer["parameters"]]
+    assert keys == ["l_r", "l_t", "max_hitch_angle"]
+    # The classes' defaults are the registry's.
+    assert (pd.Trailer().l_r(), pd.Trailer().l_t()) == tuple(p["default"] for p in trailer["parameters"][:2])
+    made = pd.makeModel("trailer", {"l_t": 1.3})
+    assert pd.modelName(made) == "trailer" and made.l_t() == 1.3 and made.l_r() == 0.65
+    assert pd.modelName(pd.makeModel("car")) == "car"
+    for bad in [("truck", {}), ("car", {"wheelbase": -1.0}), ("car", {"max_steering": 2.0}),
+                ("unicycle", {"l_r": 1.0})]:
+        with pytest.raises(ValueError):
+            pd.makeModel(*bad)
+
+
 def test_builtin_models():
     uni, trailer, car = pd.Unicycle(), pd.Trailer(), pd.Car()
     assert (uni.name(), uni.n(), uni.k()) == ("unicycle", 3, 2)
