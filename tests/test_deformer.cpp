@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "pathdeform/models.hpp"
 #include "test_support.hpp"
 
 namespace pathdeform {
@@ -101,15 +102,18 @@ struct RandomCase {
   double l_r = 0.0;
 };
 
+/// Every built-in model of the registry, at its default parameters with its default bodies
+/// (a model added to models.cpp is tested here without touching this file).
 std::vector<RandomCase> randomCases() {
-  return {{"unicycle", std::make_shared<Unicycle>(), {Body(0, test::box(-0.4, -0.3, 0.4, 0.3))}},
-          {"trailer",
-           std::make_shared<Trailer>(0.65, 0.90),
-           {Body(0, test::box(-0.4, -0.3, 0.4, 0.3)), Body(1, test::box(-1.3, -0.35, -0.2, 0.35))},
-           0.65},
-          {"car",
-           std::make_shared<Car>(0.33, 0.42),
-           {Body(0, test::box(-0.125, -0.155, 0.455, 0.155))}}};
+  std::vector<RandomCase> cases;
+  for (const ModelDescription& d : builtInModels()) {
+    std::vector<double> values;
+    for (const ModelParameter& p : d.parameters) values.push_back(p.default_value);
+    RandomCase c{d.name, d.make(values), d.default_bodies};
+    if (d.name == "trailer") c.l_r = modelParameter(*c.model, "l_r");
+    cases.push_back(std::move(c));
+  }
+  return cases;
 }
 
 // Random paths with turns (forward), random obstacle boxes on and near them. After every
