@@ -48,8 +48,13 @@ Subcommand addCampaignCommand(CLI::App& app) {
       "DIR/failures/. Exit 0 when there is no false success, no invariant violation and no "
       "closed-loop run that collided, 1 otherwise (docs/reliability.md)");
   CLI::App* c = sub.command;
-  c->add_option("--model,-m", options->model, "unicycle, trailer, car or all")
-      ->check(CLI::IsMember({"unicycle", "trailer", "car", "all"}))
+  // The models the campaign draws robots for (the registry's, campaignModels()), or all.
+  std::vector<std::string> models = campaign::campaignModels();
+  std::string model_help;
+  for (const std::string& m : models) model_help += m + ", ";
+  models.push_back("all");
+  c->add_option("--model,-m", options->model, model_help + "or all")
+      ->check(CLI::IsMember(models))
       ->capture_default_str();
   c->add_option("--count,-n", options->count, "Scenarios per model")
       ->check(CLI::Range(1, 10'000'000))
