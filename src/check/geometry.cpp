@@ -4,7 +4,9 @@
 #include "pathdeform/check/geometry.hpp"
 
 // Boost 1.74's rescale policy trips GCC 12's -Wmaybe-uninitialized in its own templates.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <boost/geometry.hpp>
 #include <boost/geometry/geometries/point_xy.hpp>
 #include <boost/geometry/geometries/polygon.hpp>
