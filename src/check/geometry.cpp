@@ -27,7 +27,6 @@ namespace {
 using Point = bg::model::d2::point_xy<double>;
 using Segment = bg::model::segment<Point>;
 // Counter-clockwise, open (the last vertex is not repeated), as the project's polygons.
-using Ring = bg::model::ring<Point, false, false>;
 using Area = bg::model::polygon<Point, false, false>;
 
 Point point(const Vec2& v) { return {v.x(), v.y()}; }
