@@ -122,10 +122,15 @@ BarnRun runOne(const io::Scenario& robot, const BarnTask& task, int repeat) {
                                        sc.simulation.speed, settings);
     run.min_clearance = run.check.min_clearance;
     run.collision = tr.status == sim::SimStatus::Collision || !run.check.collision_free;
-    run.success = tr.status == sim::SimStatus::GoalReached && !run.collision;
+    // A success is one the checker accepts whole: no contact, and every invariant of the
+    // driven trajectory (finite, its start, no axle slip, the steering and hitch bounds).
+    run.invariant_violation = !run.check.invariantsHold();
+    run.success = barnSuccess(tr.status, run.check);
     run.status = run.collision ? "collision" : sim::to_string(tr.status);
     if (run.collision && tr.status != sim::SimStatus::Collision)
       run.message = "the checker found a contact the simulation did not report";
+    else if (run.invariant_violation)
+      run.message = "the checker rejects the trajectory: " + run.check.violations.front();
     if (run.success) run.traversal_time = tr.time_to_goal - clockStart(tr);
     run.score = barnScore(run.success, run.traversal_time, task.optimal_time);
   } catch (const std::exception& e) {
@@ -202,6 +207,10 @@ io::Scenario barnScenario(const io::Scenario& robot, const BarnTask& task) {
   return sc;
 }
 
+bool barnSuccess(sim::SimStatus status, const check::CheckReport& check) {
+  return status == sim::SimStatus::GoalReached && check.passed();
+}
+
 double barnScore(bool success, double traversal_time, double optimal_time) {
   if (!success || !(optimal_time > 0.0) || !std::isfinite(traversal_time)) return 0.0;
   return optimal_time / std::clamp(traversal_time, 2.0 * optimal_time, 8.0 * optimal_time);
@@ -253,6 +262,7 @@ json barnJson(const BarnResult& result) {
         {"message", r.message},
         {"success", r.success},
         {"collision", r.collision},
+        {"invariant_violation", r.invariant_violation},
         {"traversal_time", finite(r.traversal_time)},
         {"optimal_time", r.task.optimal_time},
         {"score", r.score},
@@ -275,6 +285,8 @@ json barnJson(const BarnResult& result) {
       {"repeats", result.repeats},
       {"success_rate", rate(runs, [](const BarnRun& r) { return r.success; })},
       {"collision_rate", rate(runs, [](const BarnRun& r) { return r.collision; })},
+      {"invariant_violation_rate",
+       rate(runs, [](const BarnRun& r) { return r.invariant_violation; })},
       {"timeout_rate", status_rate("timeout")},
       {"stopped_blocked_rate", status_rate("stopped_blocked")},
       {"no_path_rate", status_rate("no_path")},

@@ -72,6 +72,25 @@ TEST(Barn, TheScenarioOfAWorldIsTheRobotInThatWorld) {
   EXPECT_EQ(sc.bodies.at(0).polygon, robot.bodies.at(0).polygon);
 }
 
+// No false success: a goal reached counts only when the checker accepts the trajectory whole.
+TEST(Barn, AGoalTheCheckerRejectsIsNoSuccess) {
+  check::CheckReport clean;
+  EXPECT_TRUE(barnSuccess(sim::SimStatus::GoalReached, clean));
+  EXPECT_FALSE(barnSuccess(sim::SimStatus::Timeout, clean));
+  check::CheckReport contact = clean;
+  contact.collision_free = false;
+  EXPECT_FALSE(barnSuccess(sim::SimStatus::GoalReached, contact));
+  check::CheckReport slip = clean;
+  slip.deviation.passed = false;
+  EXPECT_FALSE(barnSuccess(sim::SimStatus::GoalReached, slip));
+  check::CheckReport nan = clean;
+  nan.finite = false;
+  EXPECT_FALSE(barnSuccess(sim::SimStatus::GoalReached, nan));
+  check::CheckReport moved = clean;
+  moved.endpoints.passed = false;
+  EXPECT_FALSE(barnSuccess(sim::SimStatus::GoalReached, moved));
+}
+
 // Three worlds, among them the hardest of the runs recorded in docs/reliability.md (150, 290):
 // each reaches the goal with no contact by the checker's exact distances, within the time
 // limit, and scores within (0, 0.5].
@@ -89,6 +108,8 @@ TEST(Barn, ThreeWorldsReachTheGoalWithoutContact) {
     EXPECT_TRUE(r.success);
     EXPECT_FALSE(r.collision);
     EXPECT_TRUE(r.check.collision_free);
+    EXPECT_FALSE(r.invariant_violation);  // a success is one the checker accepts whole
+    EXPECT_TRUE(r.check.passed()) << (r.check.violations.empty() ? "" : r.check.violations.front());
     EXPECT_GT(r.check.samples_checked, 100);
     EXPECT_GT(r.min_clearance, 0.0);
     EXPECT_GT(r.score, 0.0);
@@ -99,6 +120,7 @@ TEST(Barn, ThreeWorldsReachTheGoalWithoutContact) {
   EXPECT_EQ(j["summary"]["worlds"], 3);
   EXPECT_EQ(j["summary"]["success_rate"], 1.0);
   EXPECT_EQ(j["summary"]["collision_rate"], 0.0);
+  EXPECT_EQ(j["summary"]["invariant_violation_rate"], 0.0);
   EXPECT_EQ(j["worlds"].size(), 3u);
 }
 

@@ -46,6 +46,10 @@ const std::string& barnRobotText();
 /// radius as simulation.goal_tolerance. Named "world_NNN".
 io::Scenario barnScenario(const io::Scenario& robot, const BarnTask& task);
 
+/// A run is a success when the simulation reached the goal and the independent checker
+/// accepts the driven trajectory whole: no contact and every invariant (CheckReport::passed).
+bool barnSuccess(sim::SimStatus status, const check::CheckReport& check);
+
 /// The challenge's score of one run: success * OT / clip(T, 2 OT, 8 OT).
 double barnScore(bool success, double traversal_time, double optimal_time);
 
@@ -59,8 +63,11 @@ struct BarnRun {
   /// the checker finds a contact is a collision.
   std::string status;
   std::string message;
-  bool success = false;    ///< goal reached and no contact
+  bool success = false;    ///< goal reached, no contact, every checker invariant holds
   bool collision = false;  ///< the simulation or the checker found a contact
+  /// The checker rejects the driven trajectory for another reason than a contact (not finite,
+  /// moved start, axle slip, a steering or hitch bound): never a success.
+  bool invariant_violation = false;
   /// From the moment the robot has moved 0.1 m from its start (the challenge's clock) to the
   /// goal; the time limit when it was not reached [s].
   double traversal_time = 0.0;
