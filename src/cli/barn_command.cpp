@@ -148,14 +148,15 @@ Subcommand addBarnCommand(CLI::App& app) {
       track.failed = !r.success;
       grid.back().tracks.push_back(std::move(track));
     }
-    // Titles: the run's time and score, or its status; with repeats, successes and mean score.
+    // Titles (short: the panels are narrow): world, the run's time and score, or its status;
+    // with repeats, successes and mean score. The figure's title says so.
     for (std::size_t w = 0; w < grid.size(); ++w) {
       const auto first = result.runs.begin() + static_cast<std::ptrdiff_t>(w * result.repeats);
       const campaign::BarnRun& r = *first;
       char title[96];
       if (result.repeats == 1) {
         if (r.success)
-          std::snprintf(title, sizeof title, "%d: %.1f s, score %.2f", r.task.world,
+          std::snprintf(title, sizeof title, "%d: %.1f s, %.2f", r.task.world,
                         r.traversal_time, r.score);
         else
           std::snprintf(title, sizeof title, "%d: %s", r.task.world, r.status.c_str());
@@ -166,7 +167,7 @@ Subcommand addBarnCommand(CLI::App& app) {
           reached += it->success ? 1 : 0;
           score += it->score;
         }
-        std::snprintf(title, sizeof title, "%d: %d/%d, score %.2f", r.task.world, reached,
+        std::snprintf(title, sizeof title, "%d: %d/%d, %.2f", r.task.world, reached,
                       result.repeats, score / result.repeats);
       }
       grid[w].title = title;
@@ -182,7 +183,11 @@ Subcommand addBarnCommand(CLI::App& app) {
                   100.0 * s["collision_rate"].get<double>(),
                   100.0 * s["timeout_rate"].get<double>(), s["mean_score"].get<double>());
     if (!options->no_figure)
-      render::writeRunGrid(grid, line, out.string(), "barn");
+      render::writeRunGrid(grid,
+                           std::string(line) + (result.repeats == 1
+                                                    ? "; panels: world: time, score"
+                                                    : "; panels: world: goals reached, mean score"),
+                           out.string(), "barn");
     std::cout << line << "\n-> " << (out / "barn.json").string() << std::endl;
     return ok ? 0 : 1;
   };

@@ -29,6 +29,8 @@ std::vector<std::string> writeRunGrid(const std::vector<GridRun>& runs, const st
   plot::Figure fig(cols * kPanelWidth + 200, rows * kPanelHeight + 60, rows, cols);
   fig.title = title;
   fig.side_legend_panel = 0;
+  // The cells past the last run stay empty (no axes).
+  for (int i = static_cast<int>(runs.size()); i < rows * cols; ++i) fig.panel(i).visible = false;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const GridRun& run = runs[i];
     plot::Panel& panel = fig.panel(static_cast<int>(i));
