@@ -182,12 +182,18 @@ Subcommand addBarnCommand(CLI::App& app) {
                   s["worlds"].get<int>(), s["repeats"].get<int>(), 100.0 * s["success_rate"].get<double>(),
                   100.0 * s["collision_rate"].get<double>(),
                   100.0 * s["timeout_rate"].get<double>(), s["mean_score"].get<double>());
-    if (!options->no_figure)
-      render::writeRunGrid(grid,
-                           std::string(line) + (result.repeats == 1
-                                                    ? "; panels: world: time, score"
-                                                    : "; panels: world: goals reached, mean score"),
-                           out.string(), "barn");
+    if (!options->no_figure) {
+      // The figure's title: the summary without the baseline, and what the panels say.
+      char heading[256];
+      std::snprintf(heading, sizeof heading,
+                    "BARN, %d worlds x %d: success %.1f %%, collision %.1f %%, mean score %.3f; "
+                    "panels: %s",
+                    s["worlds"].get<int>(), s["repeats"].get<int>(),
+                    100.0 * s["success_rate"].get<double>(),
+                    100.0 * s["collision_rate"].get<double>(), s["mean_score"].get<double>(),
+                    result.repeats == 1 ? "world: time, score" : "world: goals reached, mean score");
+      render::writeRunGrid(grid, heading, out.string(), "barn");
+    }
     std::cout << line << "\n-> " << (out / "barn.json").string() << std::endl;
     return ok ? 0 : 1;
   };
