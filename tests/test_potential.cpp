@@ -94,6 +94,21 @@ TEST(ObstaclePotential, InsideModes) {
   EXPECT_GT(grad[1], 0.0);  // descent moves the robot to -y: the point leaves through y = +0.3
 }
 
+/// Signed clearance by brute force: every point against every body's polygon.
+double bruteClearance(const KinematicModel& model, const std::vector<Body>& bodies,
+                      const std::vector<Vec2>& raw, const Vec& q) {
+  Mat3X J(3, model.n());
+  double brute = 1e300;
+  for (const Body& b : bodies) {
+    const Pose2 X = model.framePose(b.frame, q, J);
+    for (const Vec2& p : raw) {
+      const BoundaryPoint bp = closestBoundaryPoint(b.polygon, X.inverseApply(p));
+      brute = std::min(brute, bp.inside ? -bp.distance : bp.distance);
+    }
+  }
+  return brute;
+}
+
 TEST(ObstaclePotential, ClearanceMatchesBruteForce) {
   std::mt19937 rng(test::seed() + 7);
   const Trailer model(0.5, 1.0);
@@ -102,26 +117,18 @@ TEST(ObstaclePotential, ClearanceMatchesBruteForce) {
   std::vector<Vec2> raw;
   for (int i = 0; i < 3000; ++i) raw.emplace_back(test::randomVector(rng, 2, -10.0, 10.0));
   const ObstaclePoints pts(raw);
-  Mat3X J(3, 4);
   for (int trial = 0; trial < 100; ++trial) {
     Vec q = test::randomVector(rng, 4, -8.0, 8.0);
     q[3] = test::randomVector(rng, 1, -1.0, 1.0)[0];
-    double brute = 1e300;
-    for (const Body& b : bodies) {
-      const Pose2 X = model.framePose(b.frame, q, J);
-      for (const Vec2& p : raw) {
-        const BoundaryPoint bp = closestBoundaryPoint(b.polygon, X.inverseApply(p));
-        brute = std::min(brute, bp.inside ? -bp.distance : bp.distance);
-      }
-    }
+    const double brute = bruteClearance(model, bodies, raw, q);
     EXPECT_NEAR(U.clearance(pts, q, std::numeric_limits<double>::infinity()), brute, 1e-12);
     EXPECT_NEAR(U.clearance(pts, q, 0.3), std::min(brute, 0.3), 1e-12);
   }
 }
 
-// A few points over a huge, sparse extent (a million bands, nearly all empty): the rectangle
-// queries read the points, not the bands (a fuzz input spent 14 s under ASan in clearance()),
-// and the clearance is still the brute-force one, near a point and far from all.
+// A few points over a huge, sparse extent (a million bands, nearly all empty; a fuzz input of
+// this kind spent 14 s under ASan in the success test's clearance queries): the clearance is
+// still the brute-force one, near a point and far from all.
 TEST(ObstaclePotential, ClearanceOverASparseHugeExtentMatchesBruteForce) {
   std::mt19937 rng(test::seed() + 11);
   const Trailer model(0.5, 1.0);
@@ -131,21 +138,13 @@ TEST(ObstaclePotential, ClearanceOverASparseHugeExtentMatchesBruteForce) {
     std::vector<Vec2> raw;
     for (int i = 0; i < count; ++i) raw.emplace_back(test::randomVector(rng, 2, -1e6, 1e6));
     const ObstaclePoints pts(raw);
-    Mat3X J(3, 4);
     for (int trial = 0; trial < 40; ++trial) {
       Vec q = test::randomVector(rng, 4, -1e6, 1e6);
       if (trial % 2) q.head<2>() = raw[static_cast<std::size_t>(trial) % raw.size()] +
                                    test::randomVector(rng, 2, -2.0, 2.0);
       q[2] = test::randomVector(rng, 1, -3.0, 3.0)[0];
       q[3] = test::randomVector(rng, 1, -1.0, 1.0)[0];
-      double brute = 1e300;
-      for (const Body& b : bodies) {
-        const Pose2 X = model.framePose(b.frame, q, J);
-        for (const Vec2& p : raw) {
-          const BoundaryPoint bp = closestBoundaryPoint(b.polygon, X.inverseApply(p));
-          brute = std::min(brute, bp.inside ? -bp.distance : bp.distance);
-        }
-      }
+      const double brute = bruteClearance(model, bodies, raw, q);
       const double tolerance = 1e-9 * (1.0 + std::abs(brute));
       EXPECT_NEAR(U.clearance(pts, q, std::numeric_limits<double>::infinity()), brute, tolerance)
           << "count " << count << ", trial " << trial;

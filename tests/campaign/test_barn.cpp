@@ -77,18 +77,20 @@ TEST(Barn, AGoalTheCheckerRejectsIsNoSuccess) {
   check::CheckReport clean;
   EXPECT_TRUE(barnSuccess(sim::SimStatus::GoalReached, clean));
   EXPECT_FALSE(barnSuccess(sim::SimStatus::Timeout, clean));
-  check::CheckReport contact = clean;
-  contact.collision_free = false;
-  EXPECT_FALSE(barnSuccess(sim::SimStatus::GoalReached, contact));
-  check::CheckReport slip = clean;
-  slip.deviation.passed = false;
-  EXPECT_FALSE(barnSuccess(sim::SimStatus::GoalReached, slip));
-  check::CheckReport nan = clean;
-  nan.finite = false;
-  EXPECT_FALSE(barnSuccess(sim::SimStatus::GoalReached, nan));
-  check::CheckReport moved = clean;
-  moved.endpoints.passed = false;
-  EXPECT_FALSE(barnSuccess(sim::SimStatus::GoalReached, moved));
+  // Each failed check alone makes a reached goal no success.
+  const std::vector<std::pair<const char*, void (*)(check::CheckReport&)>> failures = {
+      {"contact", [](check::CheckReport& c) { c.collision_free = false; }},
+      {"axle slip", [](check::CheckReport& c) { c.deviation.passed = false; }},
+      {"not finite", [](check::CheckReport& c) { c.finite = false; }},
+      {"moved start", [](check::CheckReport& c) { c.endpoints.passed = false; }},
+      {"steering bound", [](check::CheckReport& c) { c.steering.passed = false; }},
+      {"hitch bound", [](check::CheckReport& c) { c.hitch.passed = false; }},
+  };
+  for (const auto& [name, fail] : failures) {
+    check::CheckReport report = clean;
+    fail(report);
+    EXPECT_FALSE(barnSuccess(sim::SimStatus::GoalReached, report)) << name;
+  }
 }
 
 // Three worlds, among them the hardest of the runs recorded in docs/reliability.md (150, 290):
