@@ -34,10 +34,13 @@ double number(const YAML::Node& node, const std::string& field) {
   return toNumber(node, field);
 }
 
-double numberIn(const YAML::Node& node, const std::string& field, const Bounds& range) {
-  const double value = number(node, field);
+double inRange(double value, const std::string& field, const Bounds& range) {
   if (!(value >= range.lo && value <= range.hi)) failRange(field, range, formatNumber(value));
   return value;
+}
+
+double numberIn(const YAML::Node& node, const std::string& field, const Bounds& range) {
+  return inRange(number(node, field), field, range);
 }
 
 /// negate: map_server reads it as an int; nav2 also accepts a YAML boolean.
@@ -73,10 +76,9 @@ maps::OccupancyMap readMap(const std::string& yaml_file) {
   fs::path image(image_node.Scalar());
   if (image.is_relative()) image = fs::path(yaml_file).parent_path() / image;
 
-  const YAML::Node resolution_node = require(root, "resolution");
-  const double resolution = number(resolution_node, "resolution");
+  const double resolution = number(require(root, "resolution"), "resolution");
   if (resolution <= 0.0) fail("resolution", "must be positive (got " + formatNumber(resolution) + ")");
-  numberIn(resolution_node, "resolution", kResolution);
+  inRange(resolution, "resolution", kResolution);
 
   const YAML::Node origin_node = require(root, "origin");
   if (!origin_node.IsSequence())
