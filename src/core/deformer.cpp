@@ -707,8 +707,8 @@ int Deformer::unprovenCells(const Path& path, const ObstaclePoints& obstacles,
     constexpr int kMaxQueries = 4096;
     int queries = 0;
     // The whole test has a budget too (fuzz_deformer again: 256 grazing cells of 4,096
-    // queries each took 11 s under ASan): once spent, every cell still to halve is unproven.
-    if (budget <= 0) proven = false;
+    // queries each took 11 s under ASan): once spent, every cell that needs another query
+    // is unproven (the check below).
     while (top > 0 && proven) {
       const Piece piece = stack[--top];
       const double c = std::min(piece.ca, piece.cb);
