@@ -227,6 +227,46 @@ TEST(Controller, RetriesAFailedReplanAfterTheSameWaitThenReportsBlocked) {
   for (std::size_t i = 1; i < times.size(); ++i) EXPECT_GE(times[i] - times[i - 1], 1.0 - 1e-9);
 }
 
+// A unicycle whose path backs up 3 m with its laser looking forward: after the start margin
+// every step backward sweeps space no sensor has observed. With no replanner, it turns on the
+// spot to look (once, out by 2 pi - 270 degrees + 0.1 rad and back), sees the corridor behind
+// it, and backs up to the goal. Without look_around it waits unseen_wait and is blocked.
+TEST(Controller, TurnsOnTheSpotToLookBeforeBackingIntoUnobservedSpace) {
+  for (const bool look_around : {true, false}) {
+    SCOPED_TRACE(look_around ? "look_around" : "without");
+    Corridor c(false);
+    Vec start(3);
+    start << 5.0, 0.0, 0.0;
+    c.path = integrateInputs(c.model, start, {{Vec2(-1.0, 0.0), 3.0}}, 0.04);
+    c.config.reactive.look_around = look_around;
+    Controller controller(c.model, c.bodies, c.config, c.path, c.known(), 0.05);
+    double most = 0.0, angle = 0.0;
+    Hold last_hold = Hold::None;
+    bool held_unseen_before_look = false;
+    const ControllerStatus status = drive(c, controller, 1200, 2, [&](int, const ControllerOutput& out) {
+      if (out.looking != 0.0) {
+        angle = out.looking;
+        EXPECT_EQ(out.status, ControllerStatus::Working);
+        EXPECT_EQ(out.u[0], 0.0) << "a look turns on the spot";
+        if (last_hold == Hold::Unseen) held_unseen_before_look = true;
+      }
+      most = std::max(most, std::abs(out.looking));
+      last_hold = out.hold;
+    });
+    if (look_around) {
+      EXPECT_EQ(status, ControllerStatus::GoalReached);
+      EXPECT_EQ(controller.looks(), 1);
+      EXPECT_NEAR(std::abs(angle), 2.0 * M_PI - 4.71239 + 0.1, 1e-3);
+      EXPECT_TRUE(held_unseen_before_look);
+    } else {
+      EXPECT_EQ(status, ControllerStatus::Blocked);
+      EXPECT_EQ(controller.looks(), 0);
+      EXPECT_EQ(most, 0.0);
+    }
+    EXPECT_EQ(controller.replans(), 0);
+  }
+}
+
 #ifdef PATHDEFORM_COUNT_MALLOC
 // After warm-up, update allocates nothing (style.md §3, Drake's hot-loop test): cycles with
 // and without a scan, while the deformation works on its intervals. Warm-up is the scan memory

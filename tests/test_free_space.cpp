@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "pathdeform/reactive/free_space.hpp"
 
@@ -133,6 +136,91 @@ TEST(FreeSpace, CoversAPolygonOnlyWhenEveryCellUnderItWasObservedRecently) {
   EXPECT_FALSE(seen.covers(square(-1.0, 0.0, 0.4), 6.0));
   seen.addPolygon(7.0, square(-1.0, 0.0, 0.3), 0.1);
   EXPECT_TRUE(seen.covers(square(-1.0, 0.0, 0.37), 7.0));  // corners 0.099 away
+}
+
+// Exact ranges of a fan of beams against an axis-aligned box (no return: infinity).
+std::vector<double> rangesAgainstBox(const Vec2& o, double a0, double da, int beams,
+                                     const Vec2& lo, const Vec2& hi) {
+  std::vector<double> r(static_cast<std::size_t>(beams), std::numeric_limits<double>::infinity());
+  for (int i = 0; i < beams; ++i) {
+    const Vec2 d(std::cos(a0 + i * da), std::sin(a0 + i * da));
+    double t0 = 0.0, t1 = 1e9;
+    bool hit = true;
+    for (int k = 0; k < 2 && hit; ++k) {
+      if (std::abs(d[k]) < 1e-15) {
+        hit = o[k] >= lo[k] && o[k] <= hi[k];
+        continue;
+      }
+      double ta = (lo[k] - o[k]) / d[k], tb = (hi[k] - o[k]) / d[k];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta), t1 = std::min(t1, tb);
+      hit = t0 <= t1;
+    }
+    if (hit) r[static_cast<std::size_t>(i)] = t0;
+  }
+  return r;
+}
+
+// The hazard the margin closes (issue 12, a campaign collision on Willow Garage): beams that
+// pass just above a box's face mark the cells the face runs through as observed, although
+// the box fills part of them. A footprint 4 mm above the face then lies on observed cells
+// only. The box's interior, where no beam goes, is within the margin of that footprint; no
+// point the sensor hit lies near it, so the footprint is refused. 10 cm above the face, and
+// 5 cm above a face the beams did hit, the footprint is accepted.
+TEST(FreeSpace, AMarginRefusesAFootprintOnCellsABoxPartlyFills) {
+  const Vec2 lo(0.0, 0.0), hi(0.5, 0.42);  // the face y = 0.42 runs through the cells' middle
+  const Vec2 o(-3.0, 0.3);  // a sensor to the west, a little below the face: the beams that
+                            // miss the box rise over its face, none hits it
+  const double a0 = -0.1, da = 0.4 / 4000;
+  std::vector<double> r = rangesAgainstBox(o, a0, da, 4001, lo, hi);
+  LaserScan scan;
+  scan.pose = Pose2{o, 0.0};
+  scan.angle_min = a0;
+  scan.angle_increment = da;
+  scan.range_max = 8.0;
+  scan.ranges = r;
+  FreeSpace seen(0.05, 10.0);
+  seen.addScan(1.0, scan, 8.0);
+  std::vector<Vec2> hits;
+  for (std::size_t i = 0; i < r.size(); ++i)
+    if (std::isfinite(r[i])) {
+      const double a = a0 + double(i) * da;
+      hits.push_back(o + r[i] * Vec2(std::cos(a), std::sin(a)));
+    }
+  const auto explained = [&hits](const Vec2& c) {
+    for (const Vec2& h : hits)
+      if ((h - c).norm() <= 0.15) return true;
+    return false;
+  };
+  const auto footprint = [](double x0, double y0) {
+    return std::vector<Vec2>{{x0, y0}, {x0 + 0.5, y0}, {x0 + 0.5, y0 + 0.43}, {x0, y0 + 0.43}};
+  };
+  const std::vector<Vec2> grazing = footprint(0.1, 0.424);
+  EXPECT_TRUE(seen.covers(grazing, 0.0)) << "the hazard: every cell under it reads observed";
+  EXPECT_FALSE(seen.covers(grazing, 0.0, 0.075, explained));
+  EXPECT_FALSE(seen.covers(grazing, 0.0, 0.075, nullptr));
+  EXPECT_TRUE(seen.covers(footprint(0.1, 0.52), 0.0, 0.075, explained)) << "10 cm above";
+
+  // Seen from above, the face is hit along its length: the unobserved cells beside a
+  // footprint 5 cm above it are explained by the hits.
+  const Vec2 top(0.25, 3.0);
+  std::vector<double> r2 = rangesAgainstBox(top, -M_PI / 2 - 0.6, 1.2 / 600, 601, lo, hi);
+  scan.pose = Pose2{top, 0.0};
+  scan.angle_min = -M_PI / 2 - 0.6;
+  scan.angle_increment = 1.2 / 600;
+  scan.ranges = r2;
+  FreeSpace above(0.05, 10.0);
+  above.addScan(1.0, scan, 8.0);
+  hits.clear();
+  for (std::size_t i = 0; i < r2.size(); ++i)
+    if (std::isfinite(r2[i])) {
+      const double a = scan.angle_min + double(i) * scan.angle_increment;
+      hits.push_back(top + r2[i] * Vec2(std::cos(a), std::sin(a)));
+    }
+  const std::vector<Vec2> beside = footprint(0.0, 0.47);
+  EXPECT_FALSE(above.covers(beside, 0.0, 0.075, nullptr)) << "the face's cells are unobserved";
+  EXPECT_TRUE(above.covers(beside, 0.0, 0.075, explained));
+  EXPECT_TRUE(above.covers(beside, 0.0, 0.0, nullptr));
 }
 
 TEST(FreeSpace, AFarCellOverwritesItsSlotAndTheNearCellReadsUnobserved) {

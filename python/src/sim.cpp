@@ -155,12 +155,15 @@ void bindMapsPlanningSim(py::module_& root) {
       .def_readwrite("segments", &planning::PlanResult::segments,
                      "the inputs that integrate to path from the start")
       .def_readwrite("planning_time", &planning::PlanResult::planning_time, "[s]")
+      .def_readwrite("iterations", &planning::PlanResult::iterations,
+                     "iterations of the searches over all attempts (settings.iterations)")
       .def_readwrite("min_clearance", &planning::PlanResult::min_clearance, "[m]")
       .def_readwrite("motion", &planning::PlanResult::motion,
                      "PathMotion of the path when Planned: length, reversed length, cusps, ...")
       .def_readwrite("message", &planning::PlanResult::message);
   addStructProtocol<planning::PlanResult>(
-      pr, {"status", "path", "segments", "planning_time", "min_clearance", "motion", "message"});
+      pr, {"status", "path", "segments", "planning_time", "iterations", "min_clearance", "motion",
+           "message"});
 
   plan_m.def(
       "plan",
@@ -392,6 +395,13 @@ void bindMapsPlanningSim(py::module_& root) {
       .def_readonly("message", &sim::ReplanEvent::message)
       .def_readonly("position", &sim::ReplanEvent::position, "the robot's true position [m]");
 
+  py::class_<sim::LookEvent>(sim_m, "LookEvent",
+                             "A turn on the spot to look where no sensor had (reactive.look_around).")
+      .def_readonly("start", &sim::LookEvent::start, "[s]")
+      .def_readonly("end", &sim::LookEvent::end, "[s]")
+      .def_readonly("angle", &sim::LookEvent::angle, "signed, out and then back [rad]")
+      .def_readonly("position", &sim::LookEvent::position, "the robot's true position [m]");
+
   py::class_<sim::Trace>(sim_m, "Trace",
                          "The record of a closed-loop run. Arrays are read-only views (no copy).")
       .def_readonly("status", &sim::Trace::status)
@@ -420,6 +430,7 @@ void bindMapsPlanningSim(py::module_& root) {
           "(T,) estimated position to the reference [m]")
       .def_readonly("holds", &sim::Trace::holds, "every hold or wait, with its reason")
       .def_readonly("replans", &sim::Trace::replans, "every replan")
+      .def_readonly("looks", &sim::Trace::looks, "every turn on the spot to look")
       .def_readonly("planned", &sim::Trace::planned)
       .def_readonly("final_path", &sim::Trace::final_path)
       .def_readonly("deformations", &sim::Trace::deformations)

@@ -331,6 +331,8 @@ void checkSettings(const CampaignSettings& settings) {
     throw std::invalid_argument("campaign: closed_loop_every and real_map_every must be >= 0");
   if (!(g.real_map_plan_time > 0.0 && g.real_map_plan_time <= 3600.0))
     throw std::invalid_argument("campaign: real_map_plan_time must be in (0, 3600] s");
+  if (g.real_map_plan_iterations < 0 || g.real_map_plan_iterations > 1'000'000'000)
+    throw std::invalid_argument("campaign: real_map_plan_iterations must be in [0, 1e9]");
   if (g.real_map_every > 0 && g.maps.empty())
     throw std::invalid_argument("campaign: real-map cases (real_map_every " +
                                 std::to_string(g.real_map_every) + ") need maps");
@@ -595,6 +597,7 @@ CampaignSettings settingsFrom(const json& j) {
   s.generator.maps_dir = j.value("maps_dir", std::string());
   s.generator.maps = j.value("maps", std::vector<std::string>());
   s.generator.real_map_plan_time = j.value("real_map_plan_time", GeneratorSettings().real_map_plan_time);
+  s.generator.real_map_plan_iterations = j.value("real_map_plan_iterations", 0);
   s.max_failure_files = j.at("max_failure_files").get<int>();
   s.verify_reproduction = j.at("verify_reproduction").get<bool>();
   s.strict = j.at("strict").get<bool>();
@@ -962,6 +965,7 @@ json campaignJson(const CampaignResult& result) {
     doc["settings"]["maps_dir"] = s.generator.maps_dir;
     doc["settings"]["maps"] = s.generator.maps;
     doc["settings"]["real_map_plan_time"] = s.generator.real_map_plan_time;
+    doc["settings"]["real_map_plan_iterations"] = s.generator.real_map_plan_iterations;
   }
 
   json models = json::object();

@@ -985,8 +985,8 @@ constexpr double kRoomMargin = 0.25;       // the room beside a box: robot width
 constexpr double kMaxPlannedLength = 20.0; // longer plans are redrawn (the run's time) [m]
 
 const char* generateRealMap(const std::string& model, const std::string& map_name,
-                            const std::string& map_file, double plan_time, Rng& rng,
-                            GeneratedCase& out) {
+                            const std::string& map_file, double plan_time,
+                            int plan_iterations, Rng& rng, GeneratedCase& out) {
   const std::shared_ptr<MapData> data = mapData(map_file);
   const maps::OccupancyMap& m = *data->map;
   const RealRobot rr = realRobot(model);
@@ -1036,14 +1036,16 @@ const char* generateRealMap(const std::string& model, const std::string& map_nam
   sc.map = data->map;
   sc.unknown_is_occupied = true;
   // The planner as `pathdeform simulate` runs it for a scenario with a goal: the model's
-  // default turning radius, Reeds-Shepp, defaults, but the budget `plan_time` (1 s, against
-  // the default 2 s): a draw the planner cannot solve costs all of it, and so does each
-  // failed replan of the run (the planned paths on these maps take 0.06 s at the median).
+  // default turning radius, Reeds-Shepp, defaults, but the budgets: `plan_iterations` of
+  // search (about 1 s here) capped by `plan_time`. A draw the planner cannot solve costs all
+  // of it, and so does each failed replan of the run (the planned paths on these maps take
+  // 0.06 s at the median).
   sc.planner = planning::PlannerSettings();
   // The trailer at the default 0.8 m jackknifes on every reversing turn (l_t = 0.9 m): it
   // gets the 1.5 m of the shipped Willow example.
   sc.planner.turning_radius = trailer ? 1.5 : planning::defaultTurningRadius(km);
   sc.planner.time_limit = plan_time;
+  sc.planner.iterations = plan_iterations;
   sc.planner.seed = static_cast<unsigned>(rng.bits() & 0x7fffffffU);
   sc.start = start;
   sc.goal = goal;
@@ -1192,7 +1194,8 @@ GeneratedCase generateCase(const std::string& model, std::uint64_t seed, int ind
   for (int attempt = 0; attempt < 50; ++attempt) {
     GeneratedCase c = out;
     const char* why = out.kind == CaseKind::RealMap
-                          ? generateRealMap(model, map_name, map_file, settings.real_map_plan_time, rng, c)
+                          ? generateRealMap(model, map_name, map_file, settings.real_map_plan_time,
+                                            settings.real_map_plan_iterations, rng, c)
                       : out.kind == CaseKind::ClosedLoop ? generateClosedLoop(model, rng, c)
                                                          : generateDeform(model, rng, c);
     if (!why) {

@@ -25,6 +25,7 @@ struct CampaignOptions {
   std::string maps;
   int real_map_every = -1;  // -1: not given (10 with --maps, none without)
   double real_map_plan_time = campaign::GeneratorSettings().real_map_plan_time;
+  int real_map_plan_iterations = campaign::GeneratorSettings().real_map_plan_iterations;
   bool no_verify = false;
   bool strict = false;
   bool quiet = false;
@@ -83,8 +84,13 @@ Subcommand addCampaignCommand(CLI::App& app) {
                 "One case in this many (index % K == 0) is a real-map run; needs --maps "
                 "(default with --maps: 10; 1: every case)")
       ->check(CLI::Range(1, 1'000'000));
+  c->add_option("--real-map-plan-iterations", options->real_map_plan_iterations,
+                "The planner's work budget in real-map cases (first plan and replans): "
+                "iterations of its searches (path.planner.iterations); 0: the time alone")
+      ->check(CLI::Range(0, 1'000'000'000))
+      ->capture_default_str();
   c->add_option("--real-map-plan-time", options->real_map_plan_time,
-                "The planner's time budget in real-map cases (first plan and replans) [s]")
+                "The planner's wall-clock cap in real-map cases (first plan and replans) [s]")
       ->check(CLI::Range(1e-3, 3600.0))
       ->capture_default_str();
   c->add_flag("--no-verify", options->no_verify,
@@ -121,6 +127,7 @@ Subcommand addCampaignCommand(CLI::App& app) {
       settings.generator.real_map_every = options->real_map_every > 0 ? options->real_map_every : 10;
       settings.generator.maps_dir = options->maps;
       settings.generator.real_map_plan_time = options->real_map_plan_time;
+      settings.generator.real_map_plan_iterations = options->real_map_plan_iterations;
       try {
         settings.generator.maps = campaign::findMaps(options->maps);
         for (const std::string& name : settings.generator.maps)  // bad maps: exit 2, before any output

@@ -177,6 +177,13 @@ const Section<PlannerSettings>& schema<PlannerSettings>() {
             .range = {.hi = 3600, .sign = Sign::Positive, .hi_limit = true},
             .meaning = "wall-clock budget of the planner (status `no_path` when exceeded)"},
            &S::time_limit},
+          {{.key = "iterations",
+            .range = {.lo = 0, .hi = 1e9, .sign = Sign::NonNegative, .zero_off = true},
+            .meaning = "[I] work budget: the searches (RRT, RRTConnect) stop after this many "
+                       "iterations over all attempts, or at `time_limit`, whichever comes "
+                       "first; the same settings then give the same path on any machine, "
+                       "loaded or not, whenever the time limit does not bind"},
+           &S::iterations},
           {{.key = "turning_radius",
             .unit = "m",
             .range = {.lo = 0, .sign = Sign::NonNegative},
@@ -373,6 +380,14 @@ const Section<ReactiveSettings>& schema<ReactiveSettings>() {
             .range = {.lo = 0.1, .hi = 50, .sign = Sign::Positive},
             .meaning = "beams mark space observed up to this far from the sensor"},
            &S::seen_range},
+          {{.key = "seen_margin",
+            .unit = "m",
+            .range = {.lo = 0, .hi = 1, .sign = Sign::NonNegative},
+            .meaning = "[I] cells within this of a footprint must be observed too, unless a "
+                       "known or remembered obstacle point lies within twice this of them (a "
+                       "beam passing beside an obstacle marks cells it partly fills); 0: the "
+                       "footprint's cells alone"},
+           &S::seen_margin},
           {{.key = "start_margin",
             .unit = "m",
             .range = {.lo = 0, .hi = 2, .sign = Sign::NonNegative},
@@ -385,6 +400,13 @@ const Section<ReactiveSettings>& schema<ReactiveSettings>() {
             .range = {.lo = 0, .hi = 1e4, .sign = Sign::NonNegative},
             .meaning = "waiting this long before space no sensor has observed starts a replan"},
            &S::unseen_wait},
+          {{.key = "look_around",
+            .meaning = "[I] a robot that can turn on the spot (the unicycle), having waited "
+                       "unseen_wait before unobserved space, first turns on the spot to look "
+                       "(by 2 pi minus its widest sensor's field of view, at most pi, and back) "
+                       "where the turn sweeps only observed space, once per place; then it "
+                       "replans"},
+           &S::look_around},
       }};
   return section;
 }

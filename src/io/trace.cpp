@@ -99,6 +99,7 @@ json planningJson(const Scenario& scenario, const planning::PlanResult& plan) {
       {"status", planning::to_string(plan.status)},
       {"message", plan.message},
       {"planning_time", number(plan.planning_time)},
+      {"iterations", plan.iterations},
       {"min_clearance", planned ? number(plan.min_clearance) : json(nullptr)},
       {"path_motion", std::move(motion)},
       {"start", scenario.start ? vectorJson(*scenario.start) : json(nullptr)},
@@ -159,6 +160,13 @@ json traceJson(const Scenario& scenario, const sim::Trace& trace,
                        {"message", r.message},
                        {"position", {fine(r.position.x()), fine(r.position.y())}}});
 
+  json looks = json::array();
+  for (const auto& l : trace.looks)
+    looks.push_back({{"start", fine(l.start)},
+                     {"end", fine(l.end)},
+                     {"angle", fine(l.angle)},
+                     {"position", {fine(l.position.x()), fine(l.position.y())}}});
+
   json trajectory = trajectoryJson(trace.t, trace.q);
   trajectory["speed_scale"] = std::move(speed);
   trajectory["clearance"] = std::move(clearance);
@@ -178,6 +186,7 @@ json traceJson(const Scenario& scenario, const sim::Trace& trace,
       {"deformations", std::move(deformations)},
       {"holds", std::move(holds)},
       {"replans", std::move(replans)},
+      {"looks", std::move(looks)},
       {"metrics",
        {{"min_clearance", number(trace.min_clearance)},
         {"time_to_goal", reached ? fine(trace.time_to_goal) : json(nullptr)},

@@ -1029,8 +1029,14 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
     // streams, shortened by the cost-aware shortcut pass; the cheapest is returned. Only the
     // time limit can end this early, so the result depends on the seed and settings alone
     // whenever it does not bind.
-    for (std::uint64_t attempt = 0;
-         (attempt < kAttempts || !best) && !coincide && remaining() > 0.0; ++attempt) {
+    // The work budget (settings.iterations): iterations of the searches over all attempts.
+    const std::uint64_t work = settings.iterations > 0
+                                   ? static_cast<std::uint64_t>(settings.iterations)
+                                   : std::numeric_limits<std::uint64_t>::max();
+    std::uint64_t worked = 0;
+    for (std::uint64_t attempt = 0; (attempt < kAttempts || !best) && !coincide &&
+                                    remaining() > 0.0 && worked < work;
+         ++attempt) {
       // Random streams of this attempt: planner, shortcut, then one per sampler.
       auto stream = [seed = settings.seed, attempt](std::uint64_t id) {
         return mixSeed(seed, (attempt << 20) + id);
@@ -1095,9 +1101,17 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
         setup.setPlanner(std::make_shared<Seeded<og::RRT>>(si, stream(0)));
       setup.setup();
 
-      const double budget = alternate && !best && forward ? 0.5 * remaining() : remaining();
-      const ob::PlannerStatus solved =
-          setup.solve(ob::timedPlannerTerminationCondition(std::max(budget, 1e-3)));
+      const bool half = alternate && !best && forward;
+      const double budget = half ? 0.5 * remaining() : remaining();
+      // Evaluated once per iteration of RRT and RRTConnect (OMPL 1.5), on this thread.
+      const std::uint64_t share = half ? std::max<std::uint64_t>((work - worked) / 2, 1)
+                                       : work - worked;
+      std::uint64_t used = 0;
+      const ob::PlannerTerminationCondition counted([&used, share] { return ++used > share; });
+      const ob::PlannerStatus solved = setup.solve(ob::plannerOrTerminationCondition(
+          ob::timedPlannerTerminationCondition(std::max(budget, 1e-3)), counted));
+      worked += std::min(used, share);
+      result.iterations = static_cast<long long>(worked);
       if (solved != ob::PlannerStatus::EXACT_SOLUTION) {
         // Out of its share of the time (RRT then reports its nearest approach): the other
         // search, with the time left.
@@ -1180,6 +1194,7 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
   std::ostringstream msg;
   msg << "no collision-free admissible path within the time limit of " << settings.time_limit
       << " s";
+  if (settings.iterations > 0) msg << " or " << settings.iterations << " iterations";
   if (rejected == 0)
     msg << " (" << (alternate ? "RRT and RRTConnect" : plannerName(!settings.reverse))
         << " found none)";

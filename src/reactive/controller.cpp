@@ -118,6 +118,11 @@ Controller::Controller(const KinematicModel& model, std::vector<Body> bodies,
   if (nav_.path().sampleCount() < 2 || nav_.path().n() != model.n())
     throw std::invalid_argument("controller: the path needs at least two samples of size n");
   goal_ = nav_.path().back();
+  // An unobserved cell beside a footprint is the inside of a surface the robot knows (a wall
+  // of the map, a face its sensors hit) when a point of that surface lies near it.
+  explained_ = [this, r = 2.0 * reactive_.seen_margin](const Vec2& c) {
+    return nav_.pointWithin(c, r);
+  };
   nav_.setKnownShapes(std::move(known.solids), known.point_extent);
   recoverInputs(model_, nav_.path(), inputs_);
   // A bounded coordinate that no control field drives alone (the trailer's hitch angle, unlike
@@ -139,26 +144,47 @@ Controller::Controller(const KinematicModel& model, std::vector<Body> bodies,
   std::size_t most = 0;
   for (const Body& b : nav_.bodies()) most = std::max(most, b.polygon.size());
   corners_.reserve(most);
+  look_q_.resize(n);
+  // The input that turns the robot on the spot: a field with a single non-zero coordinate
+  // (turnRate checks at each look that it moves no body's frame origin).
+  for (int j = 0; j < model_.k() && turn_input_ < 0; ++j) {
+    if ((B0.col(j).array() != 0.0).count() != 1) continue;
+    turn_input_ = j;
+    if (turnRate(nav_.path().front()) == 0.0) turn_input_ = -1;
+  }
+  if (turn_input_ >= 0) {
+    const Pose2 X0 = model_.framePose(0, nav_.path().front(), J_);
+    for (const Body& b : nav_.bodies()) {
+      const Pose2 X = model_.framePose(b.frame, nav_.path().front(), J_);
+      for (const Vec2& v : b.polygon) reach_ = std::max(reach_, (X.apply(v) - X0.origin).norm());
+    }
+  }
 }
 
 // Whether every body's footprint at q lies in space observed at or after `since`.
 bool Controller::observed(ConstVecRef q, double since) {
+  return observed(q, since, reactive_.seen_margin);
+}
+
+bool Controller::observed(ConstVecRef q, double since, double margin) {
   for (const Body& b : nav_.bodies()) {
     const Pose2 X = model_.framePose(b.frame, q, J_);
     corners_.clear();
     for (const Vec2& v : b.polygon) corners_.push_back(X.apply(v));
-    if (!seen_.covers(corners_, since)) return false;
+    if (!seen_.covers(corners_, since, margin, explained_)) return false;
   }
   return true;
 }
 
 // The robot's own bodies fill their footprints: observed free (grown by margin at the start).
-void Controller::markBody(double t, ConstVecRef q, double margin) {
+// What was observed within seen_margin of them stays observed while they stand there.
+void Controller::markBody(double t, ConstVecRef q, double margin, double since) {
   for (const Body& b : nav_.bodies()) {
     const Pose2 X = model_.framePose(b.frame, q, J_);
     corners_.clear();
     for (const Vec2& v : b.polygon) corners_.push_back(X.apply(v));
     seen_.addPolygon(t, corners_, margin);
+    if (reactive_.seen_margin > margin) seen_.refresh(t, corners_, reactive_.seen_margin, since);
   }
 }
 
@@ -183,7 +209,99 @@ void Controller::resetPath() {
   blocked_ = stopped_ = false;
   stopped_since_ = held_since_ = unseen_since_ = -1.0;
   last_hold_ = Hold::None;
+  look_.active = false;
   last_hold_coordinate_ = -1;
+}
+
+// Frame 0's turn rate per unit of the turning input at q when that input turns every body on
+// the spot about frame 0's origin (no frame origin moves, every heading turns alike), else 0.
+double Controller::turnRate(ConstVecRef q) {
+  if (turn_input_ < 0) return 0.0;
+  model_.fields(q, B_);
+  const auto b = B_.col(turn_input_);
+  model_.framePose(0, q, J_);
+  const double w = J_.row(2).dot(b);
+  if (!(std::abs(w) > 1e-12) || !std::isfinite(w)) return 0.0;
+  for (const Body& body : nav_.bodies()) {
+    model_.framePose(body.frame, q, J_);
+    const Eigen::Vector3d v = J_ * b;
+    if (std::abs(v[0]) > 1e-12 || std::abs(v[1]) > 1e-12 || std::abs(v[2] - w) > 1e-12 * std::abs(w))
+      return 0.0;
+  }
+  return w;
+}
+
+// Starts a look (reactive.look_around) when the robot can turn on the spot here, has a sensor
+// that does not see all round, has not looked from here yet, and a turn sweeps only observed
+// space that keeps safety_distance from every point it knows: out to one side by 2 pi minus
+// the widest field of view (a sensor ahead of the turning centre leaves a blind wedge beside
+// the robot after one turn, so to the other side as well when that side is clear), then back.
+bool Controller::startLook(const Vec& q_est, double since) {
+  if (!reactive_.look_around || !reactive_.require_seen || !(fov_ > 0.0)) return false;
+  constexpr double kPi = 3.14159265358979323846;
+  const double angle = std::min(2.0 * kPi - fov_ + 0.1, kPi - 0.05);
+  if (!(angle > 0.05)) return false;  // the sensors see all round
+  if (looked_ && (look_q_ - q_est).cwiseAbs().maxCoeff() < 0.05)
+    return false;  // looked from here already
+  look_q_ = q_est, looked_ = true;
+  const double w = turnRate(q_est);
+  if (w == 0.0) return false;
+  // Frame 0's heading turns by w per unit of the input; the footprint's farthest vertex moves
+  // at most half a grid cell between two checked headings.
+  const double dalpha = std::min(0.05, 0.5 * seen_.cell() / std::max(reach_, 1e-3));
+  const int steps = static_cast<int>(std::ceil(angle / dalpha));
+  Eigen::Index i = 0;
+  B_.col(turn_input_).cwiseAbs().maxCoeff(&i);
+  const double per_radian = B_(i, turn_input_) / w;  // coordinate i per radian of heading
+  const double keep = std::max(settings_.safety_distance, 0.0);
+  const auto clear = [&](double dir) {
+    for (int m = 1; m <= steps; ++m) {
+      x_ = q_est;
+      x_[i] += dir * angle * double(m) / double(steps) * per_radian;
+      if (!observed(x_, since, 0.0) || !(nav_.clearance(x_, keep + 0.05) > keep)) return false;
+    }
+    return true;
+  };
+  look_ = Look{};
+  for (const double dir : {1.0, -1.0})
+    if (clear(dir)) look_.targets[look_.count++] = dir * angle;
+  if (look_.count == 0) return false;
+  look_.targets[look_.count++] = 0.0;
+  look_.active = true;
+  look_.start = model_.framePose(0, q_est, J_).heading;
+  look_.angle = look_.targets[0];
+  ++looks_;
+  return true;
+}
+
+// One cycle of the look under way: the turning input towards each target heading in turn
+// (relative to where it began), the last one the heading it began at. False when it is over
+// (or cut short by the collision monitor or unobserved space); the caller then goes on as
+// usual.
+bool Controller::look(const Vec& q_est, double since, ControllerOutput& out) {
+  const double w = turnRate(q_est);
+  const double turned = model_.framePose(0, q_est, J_).heading - look_.start;
+  double remaining = look_.targets[look_.next] - turned;
+  while (std::abs(remaining) < 1e-3 && look_.next + 1 < look_.count)
+    remaining = look_.targets[++look_.next] - turned;
+  if (w == 0.0 || std::abs(remaining) < 1e-3) {
+    look_.active = false;
+    return false;
+  }
+  const double rate = std::min(follower_.settings().turn_rate, std::abs(remaining) / period_);
+  out.u.setZero();
+  out.u[turn_input_] = std::copysign(rate, remaining) / w;
+  step(q_est, out.u, period_, ahead_);
+  if (approaches(q_est, ahead_) || !observed(ahead_, since, 0.0)) {
+    out.u.setZero();
+    look_.active = false;
+    return false;
+  }
+  out.looking = look_.angle;
+  out.status = ControllerStatus::Working;
+  out.hold = Hold::None;
+  out.speed_scale = 0.0;
+  return true;
 }
 
 // Asks the replanner for a path from q_est to the goal on what the robot knows; installs it.
@@ -273,6 +391,7 @@ ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput&
   out.hold = Hold::None;
   out.hold_coordinate = -1;
   out.cycle = CycleReport{};
+  out.looking = 0.0;
   out.replan.ran = out.replan.planned = false;
   out.replan.planning_time = 0.0;
   out.replan.message.clear();
@@ -299,6 +418,10 @@ ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput&
         return refuse("scans: a scan's pose, angles or range_max is not finite");
   }
   last_t_ = in.t;
+  if (in.has_scan)
+    for (const LaserScan& scan : in.scans)
+      if (scan.ranges.size() > 1)
+        fov_ = std::max(fov_, std::abs(scan.angle_increment) * double(scan.ranges.size() - 1));
   const double t = in.t;
   const Vec& q_est = in.q;
   const double since = t - reactive_.memory;  // observed space older than this is forgotten
@@ -343,6 +466,11 @@ ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput&
     } else {
       stuck = false;
     }
+    // Waiting before unobserved space: a robot that can turns on the spot to look first.
+    if (stuck && reason == ReplanReason::Unseen && !look_.active && startLook(q_est, since)) {
+      stuck = false;
+      unseen_since_ = -1.0;
+    }
     if (stuck) {
       if (!replan(t, q_est, reason, out)) {
         if (!replanner_ || replans_ >= reactive_.max_replans) return blocked(hold, since_when);
@@ -367,11 +495,16 @@ ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput&
   const double S = path.length();
 
   // What the sensors observe: the space their beams crossed, and the robot's own bodies (at
-  // the start grown by start_margin).
+  // the start grown by start_margin, and by the margin kept beyond a footprint, so that the
+  // robot may sweep start_margin around where it was put).
   if (reactive_.require_seen) {
     if (in.has_scan)
       for (const LaserScan& scan : in.scans) seen_.addScan(t, scan, reactive_.seen_range);
-    markBody(t, q_est, started_ ? 0.0 : reactive_.start_margin);
+    markBody(t, q_est,
+             started_ || reactive_.start_margin == 0.0
+                 ? 0.0
+                 : reactive_.start_margin + reactive_.seen_margin,
+             since);
   }
   started_ = true;
 
@@ -383,6 +516,16 @@ ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput&
       recoverInputs(model_, path, inputs_);
       interpolate(path, sigma_, out.reference);
     }
+  }
+
+  if (look_.active) {
+    if (look(q_est, since, out)) {
+      stopped_ = false;
+      held_since_ = unseen_since_ = -1.0;
+      last_hold_ = Hold::None;
+      return out.status;
+    }
+    // Over, or cut short: a robot still before unobserved space replans after unseen_wait.
   }
 
   // The reference advances unless an interval still in collision lies ahead, or space no

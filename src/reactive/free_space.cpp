@@ -146,21 +146,51 @@ void FreeSpace::addPolygon(double t, std::span<const Vec2> poly, double margin) 
     }
 }
 
+void FreeSpace::refresh(double t, std::span<const Vec2> poly, double margin, double since) {
+  if (poly.empty()) return;
+  Vec2 lo = poly[0], hi = poly[0];
+  for (const Vec2& v : poly) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  if (!lo.allFinite() || !hi.allFinite() || (hi - lo).maxCoeff() > 2.0 * reach_) return;
+  lo.array() -= margin, hi.array() += margin;
+  for (std::int64_t iy = index(lo.y()); iy <= index(hi.y()); ++iy)
+    for (std::int64_t ix = index(lo.x()); ix <= index(hi.x()); ++ix) {
+      const std::size_t s = slot(ix, iy);
+      if (keys_[s] != pack(ix, iy) || !(times_[s] >= since)) continue;
+      const Vec2 c((double(ix) + 0.5) * cell_, (double(iy) + 0.5) * cell_);
+      if (distanceToConvex(poly, c) <= margin) times_[s] = std::max(times_[s], t);
+    }
+}
+
 bool FreeSpace::covers(std::span<const Vec2> poly, double since) const {
+  return covers(poly, since, 0.0, nullptr);
+}
+
+bool FreeSpace::covers(std::span<const Vec2> poly, double since, double margin,
+                       const std::function<bool(const Vec2&)>& explained) const {
   if (poly.empty()) return true;
   Vec2 lo = poly[0], hi = poly[0];
   for (const Vec2& v : poly) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   if (!lo.allFinite() || !hi.allFinite() || (hi - lo).maxCoeff() > 2.0 * reach_) return false;
+  const Vec2 mid = 0.5 * (lo + hi);
+  const bool band = margin > 0.0;
+  if (band) lo.array() -= margin, hi.array() += margin;
+  const auto seen = [&](std::int64_t ix, std::int64_t iy) {
+    const std::size_t s = slot(ix, iy);
+    return keys_[s] == pack(ix, iy) && times_[s] >= since;
+  };
   bool any = false;
   for (std::int64_t iy = index(lo.y()); iy <= index(hi.y()); ++iy)
     for (std::int64_t ix = index(lo.x()); ix <= index(hi.x()); ++ix) {
       const Vec2 c((double(ix) + 0.5) * cell_, (double(iy) + 0.5) * cell_);
-      if (!insideConvex(poly, c)) continue;
-      any = true;
-      const std::size_t s = slot(ix, iy);
-      if (keys_[s] != pack(ix, iy) || !(times_[s] >= since)) return false;
+      if (insideConvex(poly, c)) {
+        any = true;
+        if (!seen(ix, iy)) return false;
+      } else if (band && !seen(ix, iy) && distanceToConvex(poly, c) <= margin &&
+                 !(explained && explained(c))) {
+        return false;
+      }
     }
-  if (!any) return observed(0.5 * (lo + hi)) >= since;
+  if (!any) return observed(mid) >= since;
   return true;
 }
 

@@ -132,6 +132,12 @@ Path& ReactiveNavigator::localPath(int samples) {
 
 // Detection uses the clearance margin; deformation aims at margin + headroom, so a deformed
 // interval is not picked again at once and tracking errors stay above the margin.
+bool ReactiveNavigator::pointWithin(const Vec2& p, double r) const {
+  bool found = false;
+  index_->forEachWithin(p, r, [&found](std::size_t) { found = true; });
+  return found;
+}
+
 bool ReactiveNavigator::collides(int j) const {
   const auto q = path_.sample(j);
   if (potential_.clearance(*index_, q, deformation_.d1) < detection_clearance_) return true;

@@ -131,6 +131,13 @@ Trace simulate(const SimulationInput& in, const std::function<void(double, doubl
       if (output.replan.planned) kept.emplace_back(t, controller.path());
     }
     if (status == reactive::ControllerStatus::Held) noteHold(output.hold);
+    if (output.looking != 0.0) {
+      if (!tr.looks.empty() && tr.looks.back().end >= t - 1e-12 &&
+          tr.looks.back().angle == output.looking)
+        tr.looks.back().end = t + cfg.dt;
+      else
+        tr.looks.push_back({t, t + cfg.dt, output.looking, q.head<2>()});
+    }
     if (status == reactive::ControllerStatus::GoalReached) {
       tr.status = SimStatus::GoalReached;
       tr.message.clear();

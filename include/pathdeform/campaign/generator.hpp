@@ -49,11 +49,13 @@ struct GeneratorSettings {
   /// The map_server YAML files of the real-map cases, relative to maps_dir; the real-map
   /// cases of a model take them in turn (case index / real_map_every, modulo their number).
   std::vector<std::string> maps;
-  /// The planner's time budget in real-map cases (path.planner.time_limit: the first plan and
-  /// every replan) [s]. The planner's result is the same for the same seed only when its
-  /// attempts end before the budget does: a budget cut short by a loaded machine can change a
-  /// case (campaign.json's timing counts the plans that came within 5 % of it).
-  double real_map_plan_time = 1.0;
+  /// The planner's budgets in real-map cases (the first plan and every replan): its work,
+  /// path.planner.iterations (about 1 s of search on a 2-core machine of 2026), and its
+  /// wall-clock cap, path.planner.time_limit [s]. A case is a function of (seed, model,
+  /// index) alone while the cap does not bind (campaign.json's timing counts the plans that
+  /// came within 5 % of it); 0 iterations: the time alone, which a loaded machine cuts short.
+  int real_map_plan_iterations = 20000;
+  double real_map_plan_time = 10.0;
 };
 
 /// The kind of case `index`: real map when real_map_every > 0 and index % real_map_every == 0,

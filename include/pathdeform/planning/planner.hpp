@@ -19,6 +19,11 @@ namespace pathdeform::planning {
 /// Every parameter of the planner, with its unit and default.
 struct PlannerSettings {
   double time_limit = 2.0;  ///< wall-clock budget [s], honoured by every loop of plan()
+  /// [I] Work budget: the searches (RRT, RRTConnect) stop after this many iterations over all
+  /// attempts, or at time_limit, whichever comes first; 0: the time limit alone. The same
+  /// settings then give the same path on any machine, loaded or not, whenever the time limit
+  /// does not bind.
+  int iterations = 0;
   /// Minimum turning radius of the reference point [m]. The scenario reader's default is
   /// defaultTurningRadius(model) (the car's own minimum). Lower bounds, refused as
   /// invalid_input: turningRadiusLowerBound(). 0, for the unicycle only: it turns on the spot
@@ -124,6 +129,8 @@ struct PlanResult {
   Path path;                           ///< N+1 samples, step <= settings.step, when Planned
   std::vector<InputSegment> segments;  ///< the inputs that integrate to `path` from the start
   double planning_time = 0.0;          ///< [s]
+  /// Iterations of the searches over all attempts (what settings.iterations bounds).
+  long long iterations = 0;
   double min_clearance = 0.0;  ///< of the returned path, over its checked configurations [m]
   /// pathMotion(model, path) when Planned: length, reversed length, cusps, turns on the spot,
   /// largest curvature of the robot's frame.

@@ -148,6 +148,9 @@ struct ControllerOutput {
   double held_since = -1.0;   ///< [s] while held, else -1
   CycleReport cycle;          ///< this call's perception cycle (`ran` false without a scan)
   ReplanReport replan;        ///< a replan made this call (`ran` false otherwise)
+  /// Turning on the spot to look where no sensor has (reactive.look_around): the signed angle
+  /// of this look [rad] while it lasts, else 0. The status is Working.
+  double looking = 0.0;
   const char* message = "";   ///< for InvalidInput: the field and the reason
 };
 
@@ -177,6 +180,8 @@ class Controller {
   bool atGoal(ConstVecRef q_est) const;
   /// Times the robot was brought to a stop (waiting or held).
   int stops() const { return stops_; }
+  /// Times the robot turned on the spot to look (reactive.look_around).
+  int looks() const { return looks_; }
   const ReactiveNavigator& navigator() const { return nav_; }
   const KinematicModel& model() const { return model_; }
   double period() const { return period_; }
@@ -184,9 +189,13 @@ class Controller {
  private:
   bool approaches(ConstVecRef q_est, ConstVecRef ahead) const;
   bool observed(ConstVecRef q, double since);
+  bool observed(ConstVecRef q, double since, double margin);
   double observedUntil(double since);
-  void markBody(double t, ConstVecRef q, double margin);
+  void markBody(double t, ConstVecRef q, double margin, double since);
   bool replan(double t, const Vec& q_est, ReplanReason reason, ControllerOutput& out);
+  double turnRate(ConstVecRef q);
+  bool startLook(const Vec& q_est, double since);
+  bool look(const Vec& q_est, double since, ControllerOutput& out);
   void resetPath();
   int pastABound(ConstVecRef q_est, ConstVecRef ahead) const;
   void step(ConstVecRef q, const Vec& u, double dt, Vec& out);
@@ -209,11 +218,27 @@ class Controller {
   int stops_ = 0;
   // Never blind: the observed space, and how long the robot has waited before unseen space.
   FreeSpace seen_;
+  std::function<bool(const Vec2&)> explained_;  // see the constructor
   bool started_ = false, terminal_ = false;  // terminal: Blocked for good
   double blocked_since_ = -1.0;
   double unseen_since_ = -1.0;
   Replanner replanner_;
   int replans_ = 0;
+  // Looking around (reactive.look_around): the input that turns every body on the spot about
+  // frame 0 (-1: none), the widest field of view of the scans so far, and the look under way.
+  int turn_input_ = -1;
+  double reach_ = 0.0;  // farthest body vertex from frame 0's origin [m]
+  double fov_ = 0.0;
+  struct Look {
+    bool active = false;
+    double start = 0.0;            // frame 0's heading when it began [rad]
+    double angle = 0.0;            // its first target, signed [rad]
+    double targets[3] = {};        // headings to turn to, relative to start [rad]
+    int count = 0, next = 0;
+  } look_;
+  Vec look_q_;  // where the last look was made, if looked_
+  bool looked_ = false;
+  int looks_ = 0;
   Vec goal_;
   // Workspace, sized once.
   Vec ahead_, k1_, k2_, k3_, k4_, x_;

@@ -10,6 +10,7 @@
 /// moved or reallocated, and a slot overwritten by a far cell simply reads as unobserved.
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -52,6 +53,17 @@ class FreeSpace {
   /// Whether every cell whose centre lies inside the convex counter-clockwise polygon was
   /// observed at or after `since` (a polygon smaller than a cell asks for its centre's cell).
   bool covers(std::span<const Vec2> convex_ccw, double since) const;
+  /// The same, and every cell whose centre lies within `margin` outside the polygon was
+  /// observed too, or is `explained` (given its centre): a beam that passes beside an
+  /// obstacle marks cells the obstacle partly fills, so the polygon may touch an obstacle
+  /// whose cells all read observed; the obstacle's interior, where no beam goes, lies within
+  /// a cell's diagonal of any point of it (for an obstacle at least two cells thick).
+  bool covers(std::span<const Vec2> convex_ccw, double since, double margin,
+              const std::function<bool(const Vec2&)>& explained) const;
+  /// Every cell whose centre lies within `margin` of the convex counter-clockwise polygon and
+  /// that was observed at or after `since` is observed at t again: what a robot stands next
+  /// to, and saw, stays observed while it stays there (its sensors may not look there now).
+  void refresh(double t, std::span<const Vec2> convex_ccw, double margin, double since);
 
  private:
   std::size_t slot(std::int64_t ix, std::int64_t iy) const;

@@ -36,10 +36,21 @@ struct ReactiveSettings {
   bool require_seen = true;
   double seen_cell = 0.05;     ///< cell of the observed-space grid [m]
   double seen_range = 5.0;     ///< beams mark space observed up to this far from the sensor [m]
+  /// [I] Cells within this of a footprint must be observed too, unless an obstacle point the
+  /// robot knows or remembers lies within twice this of them (the cells behind a surface a
+  /// sensor saw): a beam passing beside an obstacle marks cells the obstacle partly fills, and
+  /// the obstacle's unobserved interior lies within a cell's diagonal of its faces [m].
+  /// 0: the footprint's own cells alone.
+  double seen_margin = 0.075;
   double start_margin = 0.3;   ///< at the start, the space within this of the robot's bodies
                                ///< counts as observed (whoever put the robot there saw it) [m]
   double unseen_wait = 1.0;    ///< waiting before unobserved space this long starts a replan
                                ///< [s]
+  /// [I] A robot that can turn on the spot (every body turning about frame 0's origin: the
+  /// unicycle), having waited unseen_wait before unobserved space, first turns on the spot to
+  /// look (by 2 pi minus its widest sensor's field of view, at most pi, and back) where the
+  /// turn sweeps only observed space clear of what it knows, once per place; then it replans.
+  bool look_around = true;
 };
 
 /// What one perception cycle did.
@@ -106,6 +117,8 @@ class ReactiveNavigator {
   /// The obstacle points in use (static and remembered scan points).
   const std::vector<Vec2>& points() const { return index_->points(); }
   /// Signed clearance of configuration q to those points, capped at `cap` [m].
+  /// Whether an obstacle point in use lies within r of p.
+  bool pointWithin(const Vec2& p, double r) const;
   double clearance(ConstVecRef q, double cap) const {
     return potential_.clearance(*index_, q, cap);
   }

@@ -53,6 +53,13 @@ struct HoldEvent {
   reactive::Hold reason = reactive::Hold::None;
 };
 
+/// A turn on the spot to look where no sensor had (reactive.look_around).
+struct LookEvent {
+  double start = 0.0, end = 0.0;  ///< [s]
+  double angle = 0.0;             ///< signed, out and then back [rad]
+  Vec2 position = Vec2::Zero();   ///< the robot's true position [m]
+};
+
 struct SimulationInput {
   std::shared_ptr<const KinematicModel> model;
   std::vector<Body> bodies;
@@ -82,6 +89,7 @@ struct Trace {
   std::vector<double> tracking_error;  ///< per step: estimated position to the reference [m]
   std::vector<HoldEvent> holds;        ///< every hold or wait, with its reason
   std::vector<ReplanEvent> replans;    ///< every replan
+  std::vector<LookEvent> looks;        ///< every turn on the spot to look
   Path planned;
   Path final_path;
   std::vector<DeformationEvent> deformations;
