@@ -332,21 +332,38 @@ TEST(SafeNavigation, NeverBacksBlindIntoABoxItHasNotSeen) {
   const sim::Trace paper = app::simulateScenario(blind).trace;
   EXPECT_EQ(paper.status, sim::SimStatus::Collision) << "the test must be able to fail";
 
+  // The unicycle first turns on the spot to look (reactive.look_around); without it, it
+  // replans forward only.
+  for (const bool look : {true, false}) {
+    SCOPED_TRACE(look ? "look_around" : "without look_around");
+    io::Scenario scenario = io::parseScenario(kBlindReverse);
+    scenario.reactive.look_around = look;
+    const sim::Trace tr = app::simulateScenario(scenario).trace;
+    EXPECT_EQ(tr.status, sim::SimStatus::GoalReached) << tr.message;
+    EXPECT_GT(tr.min_clearance, 0.0);
+    ASSERT_FALSE(tr.holds.empty());
+    EXPECT_EQ(tr.holds.front().reason, reactive::Hold::Unseen);
+    double first = 0.0;  // when it looked, or replanned
+    if (look) {
+      ASSERT_FALSE(tr.looks.empty());
+      first = tr.looks.front().start;
+      EXPECT_GE(first, tr.holds.front().end - 1e-9) << "it looks after waiting unseen_wait";
+    } else {
+      EXPECT_TRUE(tr.looks.empty());
+      ASSERT_FALSE(tr.replans.empty());
+      EXPECT_EQ(tr.replans.front().reason, reactive::ReplanReason::Unseen);
+      EXPECT_TRUE(tr.replans.front().planned) << tr.replans.front().message;
+      first = tr.replans.front().t;
+    }
+    // Before it the robot backed up no farther than the space taken as seen at the start (to
+    // within a cell).
+    for (std::size_t i = 0; i < tr.t.size() && tr.t[i] <= first; ++i)
+      EXPECT_GT(tr.q(0, static_cast<Eigen::Index>(i)),
+                -(scenario.reactive.start_margin + scenario.reactive.seen_cell))
+          << "t = " << tr.t[i];
+  }
   io::Scenario scenario = io::parseScenario(kBlindReverse);
   const sim::Trace tr = app::simulateScenario(scenario).trace;
-  EXPECT_EQ(tr.status, sim::SimStatus::GoalReached) << tr.message;
-  EXPECT_GT(tr.min_clearance, 0.0);
-  ASSERT_FALSE(tr.replans.empty());
-  EXPECT_EQ(tr.replans.front().reason, reactive::ReplanReason::Unseen);
-  EXPECT_TRUE(tr.replans.front().planned) << tr.replans.front().message;
-  ASSERT_FALSE(tr.holds.empty());
-  EXPECT_EQ(tr.holds.front().reason, reactive::Hold::Unseen);
-  // Before the replan the robot backed up no farther than the space taken as seen at the start
-  // (to within a cell).
-  for (std::size_t i = 0; i < tr.t.size() && tr.t[i] <= tr.replans.front().t; ++i)
-    EXPECT_GT(tr.q(0, static_cast<Eigen::Index>(i)),
-              -(scenario.reactive.start_margin + scenario.reactive.seen_cell))
-        << "t = " << tr.t[i];
   // Per step: the true clearance and the tracking error.
   ASSERT_EQ(tr.clearance.size(), tr.t.size());
   ASSERT_EQ(tr.tracking_error.size(), tr.t.size());

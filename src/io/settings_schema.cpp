@@ -178,11 +178,12 @@ const Section<PlannerSettings>& schema<PlannerSettings>() {
             .meaning = "wall-clock budget of the planner (status `no_path` when exceeded)"},
            &S::time_limit},
           {{.key = "iterations",
-            .range = {.lo = 0, .hi = 1e9, .sign = Sign::NonNegative, .zero_off = true},
+            .range = {.lo = 0, .hi = 1e9, .zero_off = true},
             .meaning = "[I] work budget: the searches (RRT, RRTConnect) stop after this many "
-                       "iterations over all attempts, or at `time_limit`, whichever comes "
-                       "first; the same settings then give the same path on any machine, "
-                       "loaded or not, whenever the time limit does not bind"},
+                       "iterations over all attempts (each attempt counts 500 more for its "
+                       "checks), or at `time_limit`, whichever comes first; the same settings "
+                       "then give the same path on any machine, loaded or not, whenever the "
+                       "time limit does not bind"},
            &S::iterations},
           {{.key = "turning_radius",
             .unit = "m",

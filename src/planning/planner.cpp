@@ -64,6 +64,10 @@ constexpr int kClockInterval = 64;
 /// cheapest that passes every check is returned); when none of them passes, the attempts go
 /// on until one does, as for the trailer, whose footprint the search does not see.
 constexpr int kAttempts = 3;
+// What an attempt's shortcut pass and checks count against settings.iterations besides its
+// search: a trailer's solutions are often all rejected by the checks, and the attempts that
+// follow would otherwise run until the time limit.
+constexpr std::uint64_t kAttemptWork = 500;
 /// A goal of two numbers [x, y] may be reached at this many headings, evenly spaced.
 constexpr int kFreeHeadings = 8;
 /// Turn-drive-turn distance: metres per radian of turn on the spot, at least this [m].
@@ -1110,7 +1114,7 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
       const ob::PlannerTerminationCondition counted([&used, share] { return ++used > share; });
       const ob::PlannerStatus solved = setup.solve(ob::plannerOrTerminationCondition(
           ob::timedPlannerTerminationCondition(std::max(budget, 1e-3)), counted));
-      worked += std::min(used, share);
+      worked += std::min(used, share) + kAttemptWork;
       result.iterations = static_cast<long long>(worked);
       if (solved != ob::PlannerStatus::EXACT_SOLUTION) {
         // Out of its share of the time (RRT then reports its nearest approach): the other

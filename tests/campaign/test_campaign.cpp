@@ -276,14 +276,17 @@ nlohmann::json readJson(const fs::path& file) {
 }
 
 // A small campaign with failures: one model with two failing cases or more, of which only the
-// first gets a file (max_failure_files 1). Seed 4 had two failing car cases (a closed-loop stop
-// and a stalled deformation) at 4b2ece3; the navigation work of issue 12 changes which seed
-// has them, so the test takes the first seed from 4 on that does.
+// first gets a file (max_failure_files 1). Real failures have become rare in 39 cases (no seed
+// from 4 to 63 had two in one model after issue 12's margin and look-around), so the checker's
+// slip bound is made strict enough (1e-3 m per m) that some successful results break it:
+// invariant violations, failing cases like any other. The test takes the first seed from 4 on
+// that gives a model two.
 CampaignSettings shardedCampaign(const fs::path& out, std::uint64_t campaign_seed) {
   CampaignSettings s;
   s.count = 13;
   s.seed = campaign_seed;
   s.generator.closed_loop_every = 6;
+  s.check.deviation_bound = 1e-3;
   s.max_failure_files = 1;
   s.out = out.string();
   return s;

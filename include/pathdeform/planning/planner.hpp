@@ -20,9 +20,9 @@ namespace pathdeform::planning {
 struct PlannerSettings {
   double time_limit = 2.0;  ///< wall-clock budget [s], honoured by every loop of plan()
   /// [I] Work budget: the searches (RRT, RRTConnect) stop after this many iterations over all
-  /// attempts, or at time_limit, whichever comes first; 0: the time limit alone. The same
-  /// settings then give the same path on any machine, loaded or not, whenever the time limit
-  /// does not bind.
+  /// attempts, each attempt counting 500 more for its checks, or at time_limit, whichever
+  /// comes first; 0: the time limit alone. The same settings then give the same path on any
+  /// machine, loaded or not, whenever the time limit does not bind.
   int iterations = 0;
   /// Minimum turning radius of the reference point [m]. The scenario reader's default is
   /// defaultTurningRadius(model) (the car's own minimum). Lower bounds, refused as
