@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace pathdeform::reactive {
@@ -238,7 +239,7 @@ double Controller::turnRate(ConstVecRef q) {
 // the robot after one turn, so to the other side as well when that side is clear), then back.
 bool Controller::startLook(const Vec& q_est, double since) {
   if (!reactive_.look_around || !reactive_.require_seen || !(fov_ > 0.0)) return false;
-  constexpr double kPi = 3.14159265358979323846;
+  constexpr double kPi = std::numbers::pi;
   const double angle = std::min(2.0 * kPi - fov_ + 0.1, kPi - 0.05);
   if (!(angle > 0.05)) return false;  // the sensors see all round
   if (looked_ && (look_q_ - q_est).cwiseAbs().maxCoeff() < 0.05)
@@ -280,7 +281,9 @@ bool Controller::startLook(const Vec& q_est, double since) {
 // usual.
 bool Controller::look(const Vec& q_est, double since, ControllerOutput& out) {
   const double w = turnRate(q_est);
-  const double turned = model_.framePose(0, q_est, J_).heading - look_.start;
+  // Every target lies within pi of the start: the turn so far, wrapped, is unambiguous.
+  const double turned =
+      std::remainder(model_.framePose(0, q_est, J_).heading - look_.start, 2.0 * std::numbers::pi);
   double remaining = look_.targets[look_.next] - turned;
   while (std::abs(remaining) < 1e-3 && look_.next + 1 < look_.count)
     remaining = look_.targets[++look_.next] - turned;

@@ -160,6 +160,9 @@ class Controller {
   /// monitor looks this far ahead). Throws std::invalid_argument on bad settings or sizes.
   Controller(const KinematicModel& model, std::vector<Body> bodies, const ControllerConfig& config,
              Path global, KnownObstacles known, double period);
+  // Not copied or moved: it keeps a function that refers to it (explained_).
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
 
   /// One control cycle. Returns output.status.
   ControllerStatus update(const ControllerInput& input, ControllerOutput& output);

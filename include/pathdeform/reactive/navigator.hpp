@@ -116,9 +116,9 @@ class ReactiveNavigator {
   double intervalStart() const { return sigma_a_; }
   /// The obstacle points in use (static and remembered scan points).
   const std::vector<Vec2>& points() const { return index_->points(); }
-  /// Signed clearance of configuration q to those points, capped at `cap` [m].
   /// Whether an obstacle point in use lies within r of p.
   bool pointWithin(const Vec2& p, double r) const;
+  /// Signed clearance of configuration q to those points, capped at `cap` [m].
   double clearance(ConstVecRef q, double cap) const {
     return potential_.clearance(*index_, q, cap);
   }
