@@ -298,6 +298,10 @@ namespace {
 // in one step, and the car, left 2.3 m behind its reference, drove into the wall.
 TEST(App, TheReferenceDoesNotRunAwayFromTheRobot) {
   io::Scenario scenario = io::loadScenario((app::kData / "car_reference_skip.yaml").string());
+  // Its replan on a work budget, not the default 2 s, which the sanitized build (several
+  // times slower) reached with another path: the same replan in every build.
+  scenario.planner.iterations = 20000;
+  scenario.planner.time_limit = 60.0;
   const sim::Trace tr = app::simulateScenario(scenario).trace;
   EXPECT_EQ(tr.status, sim::SimStatus::GoalReached) << tr.message;
   EXPECT_GT(tr.min_clearance, 0.0);
