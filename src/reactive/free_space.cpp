@@ -132,14 +132,23 @@ void FreeSpace::unmark(const Vec2& p) {
   if (keys_[s] == pack(ix, iy)) times_[s] = kNever;
 }
 
-void FreeSpace::addPolygon(double t, std::span<const Vec2> poly, double margin) {
-  if (poly.empty()) return;
+// The cells of the polygon's bounding box grown by margin; false for an empty polygon, a
+// non-finite one, or one wider than the grid's reach (nothing to mark or refresh).
+bool FreeSpace::cellBox(std::span<const Vec2> poly, double margin, Box& box) const {
+  if (poly.empty()) return false;
   Vec2 lo = poly[0], hi = poly[0];
   for (const Vec2& v : poly) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  if (!lo.allFinite() || !hi.allFinite() || (hi - lo).maxCoeff() > 2.0 * reach_) return;
+  if (!lo.allFinite() || !hi.allFinite() || (hi - lo).maxCoeff() > 2.0 * reach_) return false;
   lo.array() -= margin, hi.array() += margin;
-  for (std::int64_t iy = index(lo.y()); iy <= index(hi.y()); ++iy)
-    for (std::int64_t ix = index(lo.x()); ix <= index(hi.x()); ++ix) {
+  box = Box{index(lo.x()), index(lo.y()), index(hi.x()), index(hi.y())};
+  return true;
+}
+
+void FreeSpace::addPolygon(double t, std::span<const Vec2> poly, double margin) {
+  Box box;
+  if (!cellBox(poly, margin, box)) return;
+  for (std::int64_t iy = box.iy0; iy <= box.iy1; ++iy)
+    for (std::int64_t ix = box.ix0; ix <= box.ix1; ++ix) {
       const Vec2 c((double(ix) + 0.5) * cell_, (double(iy) + 0.5) * cell_);
       if (margin > 0.0 ? distanceToConvex(poly, c) <= margin : insideConvex(poly, c))
         mark(ix, iy, t);
@@ -147,13 +156,10 @@ void FreeSpace::addPolygon(double t, std::span<const Vec2> poly, double margin) 
 }
 
 void FreeSpace::refresh(double t, std::span<const Vec2> poly, double margin, double since) {
-  if (poly.empty()) return;
-  Vec2 lo = poly[0], hi = poly[0];
-  for (const Vec2& v : poly) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  if (!lo.allFinite() || !hi.allFinite() || (hi - lo).maxCoeff() > 2.0 * reach_) return;
-  lo.array() -= margin, hi.array() += margin;
-  for (std::int64_t iy = index(lo.y()); iy <= index(hi.y()); ++iy)
-    for (std::int64_t ix = index(lo.x()); ix <= index(hi.x()); ++ix) {
+  Box box;
+  if (!cellBox(poly, margin, box)) return;
+  for (std::int64_t iy = box.iy0; iy <= box.iy1; ++iy)
+    for (std::int64_t ix = box.ix0; ix <= box.ix1; ++ix) {
       const std::size_t s = slot(ix, iy);
       if (keys_[s] != pack(ix, iy) || !(times_[s] >= since)) continue;
       const Vec2 c((double(ix) + 0.5) * cell_, (double(iy) + 0.5) * cell_);

@@ -69,6 +69,10 @@ class FreeSpace {
   std::size_t slot(std::int64_t ix, std::int64_t iy) const;
   void mark(std::int64_t ix, std::int64_t iy, double t);
   void unmark(const Vec2& p);
+  struct Box {
+    std::int64_t ix0, iy0, ix1, iy1;
+  };
+  bool cellBox(std::span<const Vec2> poly, double margin, Box& box) const;
   std::int64_t index(double x) const;
   double cell_, reach_;
   std::int64_t side_ = 0;             // slots across
