@@ -36,6 +36,7 @@ set(PATHDEFORM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign
 # --- core: models, paths, basis, potential, deformer (Eigen only) ------------------------
 add_library(pathdeform
   src/core/types.cpp
+  src/core/articulated.cpp
   src/core/model.cpp
   src/core/models.cpp
   src/core/geometry.cpp

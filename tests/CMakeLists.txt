@@ -53,6 +53,12 @@ if(PATHDEFORM_BUILD_CLI)
   endif()
   gtest_discover_tests(pathdeform_controller_tests DISCOVERY_TIMEOUT 60)
 
+  # Trailers behind a unicycle or car (issue 16), from the model to the closed loop.
+  add_executable(pathdeform_articulated_tests test_articulated.cpp)
+  target_link_libraries(pathdeform_articulated_tests PRIVATE pathdeform_app GTest::gtest_main)
+  target_include_directories(pathdeform_articulated_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(pathdeform_articulated_tests DISCOVERY_TIMEOUT 60)
+
   add_executable(pathdeform_app_tests test_app.cpp test_demo_cusps.cpp)
   target_link_libraries(pathdeform_app_tests PRIVATE pathdeform_app GTest::gtest_main)
   target_compile_definitions(pathdeform_app_tests PRIVATE

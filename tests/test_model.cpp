@@ -43,7 +43,12 @@ std::vector<std::shared_ptr<KinematicModel>> allModels() {
   std::vector<std::shared_ptr<KinematicModel>> models{
       std::make_shared<Unicycle>(),        std::make_shared<Trailer>(0.65, 0.90),
       std::make_shared<Trailer>(0.5, 1.0), std::make_shared<Car>(0.3302, 0.4189),
-      std::make_shared<Car>(2.79, 0.70),   twoTrailers()};
+      std::make_shared<Car>(2.79, 0.70),   twoTrailers(),
+      // Trailers behind a unicycle or a car, off-axle, one hitch ahead of its axle.
+      std::make_shared<Articulated>(Articulated::Tractor::Unicycle,
+                                    std::vector<Articulated::Link>{{0.3, 0.8}, {-0.2, 0.7}}),
+      std::make_shared<Articulated>(Articulated::Tractor::Car,
+                                    std::vector<Articulated::Link>{{0.0, 8.1}}, 3.6, 0.55)};
   // Every model of the registry, with its defaults: a new model joins the battery.
   for (const ModelDescription& d : builtInModels()) {
     std::vector<double> values;

@@ -122,6 +122,64 @@ class Car final : public KinematicModel {
   double wheelbase_, max_steering_;
 };
 
+/// A tractor (a unicycle or a car) towing N >= 0 trailers with off-axle hitching, q = (x, y,
+/// theta, [steering], phi_1 ... phi_N) (issue 16). phi_i is trailer i's heading relative to
+/// the body before it; frame i ("trailer<i>") has its origin at trailer i's hitch and its x
+/// axis along trailer i's heading; trailer i's axle is `length` behind its hitch; the first
+/// hitch is `hitch` behind the tractor's frame origin (the unicycle's centre, the car's rear
+/// axle), each next one `hitch` behind the previous trailer's axle (a negative hitch lies
+/// ahead of it, as a semi-trailer's kingpin over a truck's fifth wheel).
+///
+/// Inputs: u_1 the speed of the tractor's frame origin, u_2 its turning rate (unicycle) or
+/// steering rate (car). Each trailer follows from the no-slip condition at its axle: with
+/// (v, w) the speed and turning rate of the body before it, v' = v cos phi - h w sin phi and
+/// w' = (-v sin phi - h w cos phi) / l. The extra fields (spec §2.2): the tractor's lateral
+/// slip, for the car a yaw rate not from the steering (the trailers following it), then for
+/// every trailer the transposed no-slip covector of its axle (spec §9.1); with one trailer
+/// behind a unicycle B is exactly the `Trailer` model's. Jacobians are exact, by forward-mode
+/// automatic differentiation (Eigen's AutoDiffScalar, no heap) of the same code.
+class Articulated final : public KinematicModel {
+ public:
+  enum class Tractor { Unicycle, Car };
+  struct Link {
+    double hitch = 0.65;   ///< previous axle (tractor: frame origin) to this hitch, behind [m]
+    double length = 0.90;  ///< hitch to this trailer's axle [m], > 0
+    double max_angle = 1.2217304763960306;  ///< bound on |phi_i| [rad], in (0, pi)
+  };
+  /// At most kMaxTrailers trailers; wheelbase and max_steering are the car's.
+  static constexpr int kMaxTrailers = 10;
+  Articulated(Tractor tractor, std::vector<Link> trailers, double wheelbase = 0.3302,
+              double max_steering = 0.4189);
+
+  /// "unicycle+2 trailers", "car+1 trailer".
+  std::string name() const override;
+  int n() const override { return first_trailer_ + trailerCount(); }
+  int k() const override { return 2; }
+  void fields(ConstVecRef q, MatRef B) const override;
+  void fieldJacobian(int i, ConstVecRef q, MatRef dX) const override;
+  void contractedJacobian(ConstVecRef q, ConstVecRef u, MatRef A) const override;
+  int frameCount() const override { return 1 + trailerCount(); }
+  std::string frameName(int frame) const override;
+  Pose2 framePose(int frame, ConstVecRef q, Mat3XRef J) const override;
+  std::vector<int> angleCoordinates() const override;
+  std::vector<CoordinateBound> bounds() const override;
+  std::vector<std::string> coordinateNames() const override;
+
+  Tractor tractor() const { return tractor_; }
+  const std::vector<Link>& trailers() const { return trailers_; }
+  int trailerCount() const { return static_cast<int>(trailers_.size()); }
+  /// Index in q of phi_1 (3 behind a unicycle, 4 behind a car).
+  int firstTrailerCoordinate() const { return first_trailer_; }
+  double wheelbase() const { return wheelbase_; }
+  double maxSteering() const { return max_steering_; }
+
+ private:
+  Tractor tractor_;
+  std::vector<Link> trailers_;
+  double wheelbase_, max_steering_;
+  int first_trailer_;
+};
+
 /// A model from user-supplied vector fields, with central finite-difference Jacobians, so
 /// that any driftless system (two trailers, ...) can be used without writing derivatives.
 /// Evaluations allocate; use a built-in model where a control loop must not.

@@ -34,7 +34,9 @@ struct ModelParameter {
 enum class PlanningKind {
   Unicycle,  ///< the robot's (x, y, theta) on Reeds-Shepp or Dubins curves, or turning on the spot
   Car,       ///< (x, y, theta) with the steering angle following the curvature
-  Trailer,   ///< the robot's path, the trailer angle integrated along it and checked
+  Trailer,   ///< the robot's path, the trailer angles integrated along it and checked (the
+             ///< trailer model, a unicycle towing trailers)
+  CarTrailer,  ///< the car's path, the trailer angles integrated along it and checked
   None,      ///< not planned
 };
 
@@ -44,7 +46,13 @@ struct ModelDescription {
   std::vector<ModelParameter> parameters;
   /// A model from one value per parameter (in `parameters` order; validated by the caller).
   std::function<std::shared_ptr<KinematicModel>(const std::vector<double>&)> make;
-  /// Whether `model` is one of these (its dynamic type).
+  /// For a tractor (unicycle, car): the model towing `trailers` (an Articulated), from one
+  /// value per parameter; empty for a model that cannot tow (the trailer model).
+  std::function<std::shared_ptr<KinematicModel>(const std::vector<double>&,
+                                                std::vector<Articulated::Link>)>
+      make_towing;
+  /// Whether `model` is one of these (its dynamic type; an Articulated of this tractor
+  /// included).
   std::function<bool(const KinematicModel&)> is;
   /// The parameter values of a model of this kind, in `parameters` order.
   std::function<std::vector<double>(const KinematicModel&)> values;
@@ -78,6 +86,15 @@ std::string modelNames(const std::string& last = " or ");
 
 /// How the planner plans for `model`: its description's, None for a model not built in.
 PlanningKind planningKind(const KinematicModel& model);
+
+/// The trailers a model tows: an Articulated's links, empty for any other model (the trailer
+/// model's one trailer is l_r and l_t).
+std::vector<Articulated::Link> trailersOf(const KinematicModel& model);
+
+/// The bodies a scenario gets without `robot.bodies`: the model's default bodies, and behind
+/// a tractor a box per trailer, from 0.4 m behind its axle to 0.2 m behind its hitch, 0.7 m
+/// wide (the trailer model's defaults); a model not built in gets the unicycle's box.
+std::vector<Body> defaultBodies(const KinematicModel& model);
 
 /// The value of parameter `key` of a built-in model (throws std::invalid_argument otherwise).
 double modelParameter(const KinematicModel& model, std::string_view key);

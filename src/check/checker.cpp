@@ -45,8 +45,11 @@ Robot describe(const KinematicModel& model, const std::vector<Body>& bodies) {
     throw std::invalid_argument("checker: model " + model.name() +
                                 " is not a built-in model (unicycle, trailer, car)");
   }
+  for (const Articulated::Link& link : trailersOf(model))
+    robot.trailers.push_back({link.hitch, link.length, link.max_angle});
+  const int frames = robot.kind == ModelKind::Trailer ? 1 : static_cast<int>(robot.trailers.size());
   for (const Body& b : bodies) {
-    if (b.frame < 0 || b.frame > (robot.kind == ModelKind::Trailer ? 1 : 0))
+    if (b.frame < 0 || b.frame > frames)
       throw std::invalid_argument("checker: body frame " + std::to_string(b.frame) +
                                   " does not exist for model " + model.name());
     robot.footprints.push_back({b.frame, b.polygon});
@@ -68,14 +71,36 @@ struct Pose {
 
 // Frame 0: (x, y, theta). Trailer frame 1: origin at the hitch, l_r behind the robot centre,
 // heading theta + phi.
+// Towed trailer i: walk the chain from the tractor's frame origin, axle to hitch to axle.
 Pose framePose(const Robot& robot, int frame, ConstVecRef q) {
   if (frame == 0) return {q[0], q[1], q[2]};
-  return {q[0] - robot.l_r * std::cos(q[2]), q[1] - robot.l_r * std::sin(q[2]), q[2] + q[3]};
+  if (robot.kind == ModelKind::Trailer)
+    return {q[0] - robot.l_r * std::cos(q[2]), q[1] - robot.l_r * std::sin(q[2]), q[2] + q[3]};
+  double axle_x = q[0], axle_y = q[1], heading = q[2];
+  Pose hitch;
+  for (int i = 0; i < frame; ++i) {
+    const TowedTrailer& t = robot.trailers[static_cast<std::size_t>(i)];
+    hitch.x = axle_x - t.hitch * std::cos(heading);
+    hitch.y = axle_y - t.hitch * std::sin(heading);
+    heading += q[robot.firstTrailer() + i];
+    hitch.heading = heading;
+    axle_x = hitch.x - t.length * std::cos(heading);
+    axle_y = hitch.y - t.length * std::sin(heading);
+  }
+  return hitch;
+}
+
+// Towed trailer i's axle midpoint.
+Vec2 trailerAxle(const Robot& robot, int frame, ConstVecRef q) {
+  const Pose hitch = framePose(robot, frame, q);
+  const double length = robot.trailers[static_cast<std::size_t>(frame - 1)].length;
+  return {hitch.x - length * std::cos(hitch.heading), hitch.y - length * std::sin(hitch.heading)};
 }
 
 // Coordinates that are angles, interpolated the short way round.
 bool isAngle(const Robot& robot, int i) {
-  return i == 2 || (i == 3 && robot.kind == ModelKind::Trailer);
+  return i == 2 || (i == 3 && robot.kind == ModelKind::Trailer) ||
+         (!robot.trailers.empty() && i >= robot.firstTrailer());
 }
 
 Vec difference(const Robot& robot, ConstVecRef a, ConstVecRef b) {
@@ -141,7 +166,9 @@ class SampleTester {
  private:
   std::string describe(std::size_t body, const char* kind, std::size_t index) const {
     const int frame = robot_.footprints[body].frame;
-    return "body " + std::to_string(body) + " (" + (frame == 0 ? "robot" : "trailer") +
+    return "body " + std::to_string(body) + " (" + (frame == 0                              ? "robot"
+                                    : robot_.kind == ModelKind::Trailer ? "trailer"
+                                                                        : "trailer" + std::to_string(frame)) +
            ") touches " + kind + " " + std::to_string(index);
   }
 
@@ -261,12 +288,36 @@ double stepSlip(const Robot& robot, ConstVecRef a, ConstVecRef b, double scale) 
     const Vec bq = a + d;
     slip = std::max(slip, lateral(mid[2] + mid[3], front(bq) - front(a)));
   }
+  if (!robot.trailers.empty()) {
+    const Vec bq = a + d;
+    for (int f = 1; f <= static_cast<int>(robot.trailers.size()); ++f)
+      slip = std::max(slip, lateral(framePose(robot, f, mid).heading,
+                                    trailerAxle(robot, f, bq) - trailerAxle(robot, f, a)));
+  }
   return slip / scale;
 }
 
 void checkBounds(const Robot& robot, const Mat& q, const CheckSettings& settings,
                  CheckReport& report) {
-  if (robot.kind == ModelKind::Unicycle || q.cols() == 0) return;
+  if (q.cols() == 0) return;
+  // Towed trailers: the one nearest its bound (or furthest past it).
+  double excess = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < robot.trailers.size(); ++i) {
+    const double value = q.row(robot.firstTrailer() + static_cast<int>(i)).cwiseAbs().maxCoeff();
+    const double bound = robot.trailers[i].max_angle;
+    if (!(value - bound <= excess)) {
+      excess = value - bound;
+      report.hitch.value = value;
+      report.hitch.bound = bound;
+    }
+  }
+  if (!robot.trailers.empty()) {
+    report.hitch.passed = report.hitch.value <= report.hitch.bound + settings.bound_tolerance;
+    if (!report.hitch.passed)
+      report.violations.push_back("hitch: max |phi| = " + format(report.hitch.value) +
+                                  " rad exceeds the bound " + format(report.hitch.bound) + " rad");
+  }
+  if (robot.kind == ModelKind::Unicycle) return;
   const double value = q.row(3).cwiseAbs().maxCoeff();
   Invariant& inv = robot.kind == ModelKind::Car ? report.steering : report.hitch;
   inv.bound = robot.kind == ModelKind::Car ? robot.max_steering : robot.max_hitch_angle;

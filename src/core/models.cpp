@@ -47,6 +47,22 @@ std::function<bool(const KinematicModel&)> isA() {
   return [](const KinematicModel& m) { return dynamic_cast<const M*>(&m) != nullptr; };
 }
 
+/// A model of type M, or an Articulated whose tractor is `tractor`.
+template <class M>
+std::function<bool(const KinematicModel&)> isTractor(Articulated::Tractor tractor) {
+  return [tractor](const KinematicModel& m) {
+    if (dynamic_cast<const M*>(&m) != nullptr) return true;
+    const auto* a = dynamic_cast<const Articulated*>(&m);
+    return a != nullptr && a->tractor() == tractor;
+  };
+}
+
+/// Behind a tractor: where a figure traces trailer f, its axle.
+double trailerAxle(const KinematicModel& m, int frame) {
+  const auto* a = dynamic_cast<const Articulated*>(&m);
+  return a && frame >= 1 && frame <= a->trailerCount() ? a->trailers()[frame - 1].length : 0.0;
+}
+
 const std::vector<std::pair<std::string, std::string>> kUnicycleInputs{
     {"linear speed", "m per unit s"},
     {"turning rate", "rad per unit s"},
@@ -59,12 +75,17 @@ std::vector<ModelDescription> makeRegistry() {
   unicycle.name = "unicycle";
   unicycle.summary = "Hilare 2 alone, q = (x, y, θ), n = 3";
   unicycle.make = [](const std::vector<double>&) { return std::make_shared<Unicycle>(); };
-  unicycle.is = isA<Unicycle>();
+  unicycle.make_towing = [](const std::vector<double>&, std::vector<Articulated::Link> links) {
+    return std::make_shared<Articulated>(Articulated::Tractor::Unicycle, std::move(links));
+  };
+  unicycle.is = isTractor<Unicycle>(Articulated::Tractor::Unicycle);
   unicycle.values = [](const KinematicModel&) { return std::vector<double>{}; };
   unicycle.default_bodies = {Body(0, box(-0.4, 0.4, -0.3, 0.3))};
   unicycle.inputs = kUnicycleInputs;
   unicycle.coordinates = {"robot heading"};
   unicycle.planning = PlanningKind::Unicycle;
+  unicycle.trace_offset = trailerAxle;
+  unicycle.trace_name = "trailer axle";
   models.push_back(std::move(unicycle));
 
   const Trailer trailer_defaults;
@@ -107,8 +128,14 @@ std::vector<ModelDescription> makeRegistry() {
                  "bound on |φ| (below 1 mrad the turning radius it implies is no longer a "
                  "usable number)")};
   car.make = [](const std::vector<double>& v) { return std::make_shared<Car>(v.at(0), v.at(1)); };
-  car.is = isA<Car>();
+  car.make_towing = [](const std::vector<double>& v, std::vector<Articulated::Link> links) {
+    return std::make_shared<Articulated>(Articulated::Tractor::Car, std::move(links), v.at(0),
+                                         v.at(1));
+  };
+  car.is = isTractor<Car>(Articulated::Tractor::Car);
   car.values = [](const KinematicModel& m) {
+    if (const auto* a = dynamic_cast<const Articulated*>(&m))
+      return std::vector<double>{a->wheelbase(), a->maxSteering()};
     const auto& c = dynamic_cast<const Car&>(m);
     return std::vector<double>{c.wheelbase(), c.maxSteering()};
   };
@@ -120,6 +147,8 @@ std::vector<ModelDescription> makeRegistry() {
   car.coordinates = {"robot heading", "steering angle"};
   car.bounded_name = "steering angle";
   car.planning = PlanningKind::Car;
+  car.trace_offset = trailerAxle;
+  car.trace_name = "trailer axle";
   car.min_turning_radius = [](const KinematicModel& m) {
     const auto& c = dynamic_cast<const Car&>(m);
     return c.wheelbase() / std::tan(c.maxSteering());
@@ -156,8 +185,25 @@ std::string modelNames(const std::string& last) {
 }
 
 PlanningKind planningKind(const KinematicModel& model) {
+  if (const auto* a = dynamic_cast<const Articulated*>(&model); a && a->trailerCount() > 0)
+    return a->tractor() == Articulated::Tractor::Car ? PlanningKind::CarTrailer
+                                                      : PlanningKind::Trailer;
   const ModelDescription* d = describeModel(model);
   return d ? d->planning : PlanningKind::None;
+}
+
+std::vector<Articulated::Link> trailersOf(const KinematicModel& model) {
+  const auto* a = dynamic_cast<const Articulated*>(&model);
+  return a ? a->trailers() : std::vector<Articulated::Link>{};
+}
+
+std::vector<Body> defaultBodies(const KinematicModel& model) {
+  const ModelDescription* d = describeModel(model);
+  std::vector<Body> bodies = (d ? *d : builtInModels().front()).default_bodies;
+  const std::vector<Articulated::Link> links = trailersOf(model);
+  for (std::size_t i = 0; i < links.size(); ++i)
+    bodies.emplace_back(static_cast<int>(i) + 1, box(-links[i].length - 0.4, -0.2, -0.35, 0.35));
+  return bodies;
 }
 
 double modelParameter(const KinematicModel& model, std::string_view key) {

@@ -98,6 +98,7 @@ void readRobot(const YAML::Node& node, Scenario& scenario) {
   std::vector<std::string> keys{"model"};
   for (const ModelDescription& d : builtInModels())
     for (const ModelParameter& p : d.parameters) keys.push_back(p.key);
+  keys.push_back("trailers");
   keys.push_back("bodies");
   const Fields fields(node, path, keys);
   const std::string model_field = fields.field("model");
@@ -129,10 +130,37 @@ void readRobot(const YAML::Node& node, Scenario& scenario) {
       }
     }
   scenario.model = description->make(values);
+  if (const auto trailers = fields.get("trailers")) {
+    const std::string trailers_field = fields.field("trailers");
+    if (!description->make_towing)
+      fail(trailers_field, "the " + model +
+                               " model tows its one trailer itself (l_r, l_t); for trailers, "
+                               "use model: unicycle or car");
+    if (trailers->IsSequence() && trailers->size() > Articulated::kMaxTrailers)
+      fail(trailers_field, "too many trailers (got " + std::to_string(trailers->size()) +
+                               ", at most " + std::to_string(Articulated::kMaxTrailers) + ")");
+    std::vector<Articulated::Link> links;
+    forEach(*trailers, trailers_field,
+            [&](const YAML::Node& trailer, const std::string& field, std::size_t) {
+              const Fields link_fields(trailer, field, {"hitch", "length", "max_angle"});
+              Articulated::Link link;
+              const YAML::Node hitch = link_fields.require("hitch");
+              link.hitch = checkRange(toNumber(hitch, link_fields.field("hitch")), hitch,
+                                      link_fields.field("hitch"), Bounds{-100.0, 100.0, "m"});
+              link.length = toPositiveIn(link_fields.require("length"),
+                                         link_fields.field("length"), Bounds{1e-3, 100.0, "m"});
+              if (const auto max_angle = link_fields.get("max_angle"))
+                link.max_angle = toOpenInterval(*max_angle, link_fields.field("max_angle"),
+                                                std::numbers::pi, "pi");
+              links.push_back(link);
+            });
+    if (links.empty()) fail(trailers_field, "needs at least one trailer (or leave it out)");
+    scenario.model = description->make_towing(values, std::move(links));
+  }
 
   const auto bodies = fields.get("bodies");
   if (!bodies) {
-    scenario.bodies = description->default_bodies;
+    scenario.bodies = pathdeform::defaultBodies(*scenario.model);
     return;
   }
   const std::string bodies_field = fields.field("bodies");
@@ -411,9 +439,7 @@ Scenario parse(const std::string& text, const std::string& source,
 }  // namespace
 
 std::vector<Body> defaultBodies(const KinematicModel& model) {
-  // A model that is not built in gets the unicycle's (Hilare 2's) box.
-  const ModelDescription* d = describeModel(model);
-  return (d ? *d : builtInModels().front()).default_bodies;
+  return pathdeform::defaultBodies(model);
 }
 
 std::vector<Vec2> Scenario::obstaclePoints() const {

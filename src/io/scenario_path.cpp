@@ -132,12 +132,11 @@ void readPlanner(const YAML::Node& node, Scenario& scenario) {
       fail(field, "must be positive, or 0 for a unicycle turning on the spot (got " +
                       value.Scalar() + ")");
     const KinematicModel& model = *scenario.model;
-    const ModelDescription* d = describeModel(model);
-    const PlanningKind planning = d ? d->planning : PlanningKind::None;
+    const PlanningKind planning = planningKind(model);
     if (radius == 0.0 && planning != PlanningKind::Unicycle) {
       std::string why = "0 (turning on the spot) is for the unicycle only; the " + model.name() +
                         " needs a positive radius";
-      if (planning == PlanningKind::Car)
+      if (planning == PlanningKind::Car || planning == PlanningKind::CarTrailer)
         why += " of at least wheelbase / tan(max_steering) = " +
                formatNumber(planning::defaultTurningRadius(model)) + " m";
       fail(field, why);

@@ -112,6 +112,13 @@ void writeRobot(std::ostream& out, const Scenario& scenario) {
   const std::vector<double> values = d->values(model);
   for (std::size_t i = 0; i < d->parameters.size(); ++i)
     out << "  " << d->parameters[i].key << ": " << number(values[i]) << "\n";
+  const std::vector<Articulated::Link> trailers = trailersOf(model);
+  if (!trailers.empty()) {
+    out << "  trailers:\n";
+    for (const Articulated::Link& link : trailers)
+      out << "    - {hitch: " << number(link.hitch) << ", length: " << number(link.length)
+          << ", max_angle: " << number(link.max_angle) << "}\n";
+  }
   out << "  bodies:\n";
   for (const Body& body : scenario.bodies)
     out << "    - {frame: " << model.frameName(body.frame)

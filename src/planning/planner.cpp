@@ -635,30 +635,65 @@ Path integrateToGoal(const KinematicModel& model, const Vec& start, const Vec& g
 // The final check of the sampled path.
 
 /// What bounds the displacement of body points along the linear interpolation between two
-/// configurations: a point of a frame-0 body at most reach0 from (x, y) moves at most
-/// |dxy| + reach0 |dtheta|; a trailer body point (origin at the hitch, l_r behind (x, y),
-/// heading theta + phi, at most reach1 from the hitch) at most |dxy| + l_r |dtheta| +
-/// reach1 (|dtheta| + |dphi|).
+/// configurations: a point of a frame-0 body at most reach_0 from (x, y) moves at most
+/// |dxy| + reach_0 |dtheta|. A point of trailer t (at most reach_t from its hitch H_t) turns
+/// about (x, y) with theta, about H_j with phi_j (j <= t): it moves at most |dxy| +
+/// |H_t - (x, y)| |dtheta| + sum_{j<t} |H_t - H_j| |dphi_j| + reach_t (|dtheta| + sum_{j<=t}
+/// |dphi_j|), the distances bounded by the chain's lengths (for the trailer model: |dxy| +
+/// l_r |dtheta| + reach_1 (|dtheta| + |dphi|)).
 struct CellMotion {
-  double reach0 = 0.0, reach1 = 0.0, l_r = 0.0;
-  bool trailer = false;
+  struct Trailer {
+    double reach = 0.0;  ///< of its bodies from its hitch [m]
+    double to_origin = 0.0;  ///< bound on |H_t - (x, y)| [m]
+    std::vector<double> to_hitch;  ///< j < t: bound on |H_t - H_j| [m]
+  };
+  double reach0 = 0.0;
+  int first = 3;  ///< index of phi_1 in q
+  std::vector<Trailer> trailers;
   double bound(ConstVecRef a, ConstVecRef b) const {
     const double dxy = (b.head<2>() - a.head<2>()).norm();
     const double dth = std::abs(b[2] - a[2]);
     double d = dxy + reach0 * dth;
-    if (trailer) d = std::max(d, dxy + l_r * dth + reach1 * (dth + std::abs(b[3] - a[3])));
+    double turns = dth;  // |dtheta| + sum_{j <= t} |dphi_j|
+    for (std::size_t t = 0; t < trailers.size(); ++t) {
+      const Trailer& tr = trailers[t];
+      turns += std::abs(b[first + static_cast<int>(t)] - a[first + static_cast<int>(t)]);
+      double levers = 0.0;
+      for (std::size_t j = 0; j < tr.to_hitch.size(); ++j)
+        levers += tr.to_hitch[j] * std::abs(b[first + static_cast<int>(j)] -
+                                            a[first + static_cast<int>(j)]);
+      d = std::max(d, dxy + tr.to_origin * dth + levers + tr.reach * turns);
+    }
     return d;
   }
 };
 
-CellMotion cellMotionOf(Kind kind, const KinematicModel& model, const std::vector<Body>& bodies) {
+CellMotion cellMotionOf(const KinematicModel& model, const std::vector<Body>& bodies) {
   CellMotion m;
-  for (const Body& b : bodies)
-    (b.frame == 0 ? m.reach0 : m.reach1) =
-        std::max(b.frame == 0 ? m.reach0 : m.reach1, b.center.norm() + b.radius);
-  if (kind == Kind::Trailer) {
-    m.trailer = true;
-    m.l_r = modelParameter(model, "l_r");
+  // The chain: (hitch, length) of every trailer.
+  std::vector<std::pair<double, double>> chain;
+  if (const auto* trailer = dynamic_cast<const Trailer*>(&model)) {
+    chain.push_back({trailer->l_r(), trailer->l_t()});
+  } else if (const auto* a = dynamic_cast<const Articulated*>(&model)) {
+    m.first = a->firstTrailerCoordinate();
+    for (const auto& link : a->trailers()) chain.push_back({link.hitch, link.length});
+  }
+  m.trailers.resize(chain.size());
+  // Hitch t's distance from (x, y), and from hitch j: the lengths between them.
+  for (std::size_t t = 0; t < chain.size(); ++t) {
+    double from_origin = 0.0;
+    for (std::size_t i = 0; i < t; ++i) from_origin += std::abs(chain[i].first) + chain[i].second;
+    m.trailers[t].to_origin = from_origin + std::abs(chain[t].first);
+    for (std::size_t j = 0; j < t; ++j) {
+      double between = chain[j].second;
+      for (std::size_t i = j + 1; i < t; ++i) between += std::abs(chain[i].first) + chain[i].second;
+      m.trailers[t].to_hitch.push_back(between + std::abs(chain[t].first));
+    }
+  }
+  for (const Body& b : bodies) {
+    const double reach = b.center.norm() + b.radius;
+    double& slot = b.frame == 0 ? m.reach0 : m.trailers.at(b.frame - 1).reach;
+    slot = std::max(slot, reach);
   }
   return m;
 }
@@ -758,12 +793,15 @@ std::string checkInputs(const KinematicModel& model, const std::vector<Body>& bo
     if (planningKind(model) == PlanningKind::Unicycle) return {};
     why << "planner.turning_radius: 0 (turning on the spot) is for the unicycle only; the "
         << model.name() << " needs a positive radius";
-    if (planningKind(model) == PlanningKind::Car)
+    const bool car = planningKind(model) == PlanningKind::Car ||
+                     planningKind(model) == PlanningKind::CarTrailer;
+    if (car)
       why << " of at least wheelbase / tan(max_steering) = " << defaultTurningRadius(model)
           << " m";
     return why.str();
   }
-  if (planningKind(model) == PlanningKind::Car) {
+  if (planningKind(model) == PlanningKind::Car ||
+      planningKind(model) == PlanningKind::CarTrailer) {
     const double r_min = defaultTurningRadius(model);
     if (settings.turning_radius < r_min) {
       why << "planner.turning_radius: must be at least wheelbase / tan(max_steering) = " << r_min
@@ -839,18 +877,23 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
 
   Kind kind;
   double wheelbase = 0.0, max_steering = 0.0;
-  if (planningKind(model) == PlanningKind::Unicycle) {
+  const PlanningKind planning_kind = planningKind(model);
+  // Trailers (the trailer model, a unicycle or car towing): only the tractor is searched, the
+  // trailers follow from the integration and are checked on the result.
+  const bool towing =
+      planning_kind == PlanningKind::Trailer || planning_kind == PlanningKind::CarTrailer;
+  if (planning_kind == PlanningKind::Unicycle) {
     kind = Kind::Unicycle;
-  } else if (planningKind(model) == PlanningKind::Car) {
+  } else if (planning_kind == PlanningKind::Car || planning_kind == PlanningKind::CarTrailer) {
     kind = Kind::Car;
     wheelbase = modelParameter(model, "wheelbase");
     max_steering = modelParameter(model, "max_steering");
-  } else if (planningKind(model) == PlanningKind::Trailer) {
+  } else if (planning_kind == PlanningKind::Trailer) {
     kind = Kind::Trailer;
   } else {
     return finish(PlanStatus::InvalidInput,
                   "model: the planner supports the unicycle, car and "
-                  "trailer models (got '" +
+                  "trailer models, and a unicycle or car towing trailers (got '" +
                       model.name() + "')");
   }
   // [x, y]: the heading is free (the other coordinates 0); the search may end at any of
@@ -886,7 +929,7 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
     if (free_heading)
       g[2] = wrapAngle(std::atan2(goal[1] - start[1], goal[0] - start[0]) +
                        2.0 * std::numbers::pi * h / kFreeHeadings);
-    if (std::string why = validity.explain(g, kind == Kind::Trailer); !why.empty()) {
+    if (std::string why = validity.explain(g, towing); !why.empty()) {
       if (goal_problem.empty()) goal_problem = why;
       continue;
     }
@@ -931,7 +974,7 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
   double reach = 0.0;
   for (const Body& b : bodies)
     if (b.frame == 0) reach = std::max(reach, b.center.norm() + b.radius);
-  const CellMotion motion = cellMotionOf(kind, model, bodies);
+  const CellMotion motion = cellMotionOf(model, bodies);
   const PoseTest pose_valid = [&validity, &configurationOf, margin,
                                q = Vec(n)](const SE2Pose& p) mutable {
     configurationOf(p, q);

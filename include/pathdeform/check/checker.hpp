@@ -29,8 +29,17 @@ enum class ModelKind { Unicycle, Trailer, Car };
 /// "unicycle", "trailer", "car".
 std::string to_string(ModelKind kind);
 
+/// A unicycle or a car may tow trailers (issue 16): then q = (x, y, theta, [steering], phi_1
+/// ... phi_N), phi_i trailer i's heading relative to the body before it; trailer i's hitch
+/// lies `hitch` behind the previous body's axle (the tractor's frame origin for the first),
+/// its axle `length` behind its hitch.
+struct TowedTrailer {
+  double hitch = 0.0, length = 1.0;  ///< [m]
+  double max_angle = 1.0;            ///< bound on |phi_i| [rad]
+};
+
 /// A footprint polygon fixed in a frame: 0 = robot (origin (x, y), x axis along theta),
-/// 1 = trailer (origin at the hitch, x axis along theta + phi).
+/// i >= 1 = trailer i (origin at its hitch, x axis along its heading).
 struct Footprint {
   int frame = 0;
   Polygon2 polygon;  ///< vertices in the frame [m], any orientation, convex or not
@@ -44,9 +53,14 @@ struct Robot {
   double max_hitch_angle = 1.2217305;  ///< trailer: bound on |phi| [rad]
   double wheelbase = 0.3302;           ///< car: rear to front axle [m]
   double max_steering = 0.4189;        ///< car: bound on |phi| [rad]
+  std::vector<TowedTrailer> trailers;  ///< unicycle, car: the trailers it tows
   std::vector<Footprint> footprints;
 
-  int n() const { return kind == ModelKind::Unicycle ? 3 : 4; }
+  /// Index of phi_1 behind a towing unicycle (3) or car (4).
+  int firstTrailer() const { return kind == ModelKind::Car ? 4 : 3; }
+  int n() const {
+    return (kind == ModelKind::Unicycle ? 3 : 4) + static_cast<int>(trailers.size());
+  }
 };
 
 /// Reads the kind and dimensions of a built-in model (Unicycle, Trailer, Car) and copies the
@@ -103,7 +117,8 @@ struct CheckReport {
   Invariant endpoints;    ///< value: largest endpoint change [m, rad]
   Invariant deviation;    ///< value: largest axle slip (see CheckSettings::deviation_bound)
   Invariant steering;     ///< car: value = max |phi| [rad]; others: 0, passed
-  Invariant hitch;        ///< trailer: value = max |phi| [rad]; others: 0, passed
+  Invariant hitch;        ///< trailers: value = max |phi| [rad] (several: of the trailer
+                          ///< nearest its bound, whose bound is `bound`); others: 0, passed
   /// One line per failed check, "collision: ...", "endpoints: ...", "finite: ...",
   /// "deviation: ...", "steering: ...", "hitch: ...".
   std::vector<std::string> violations;

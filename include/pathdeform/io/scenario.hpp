@@ -72,9 +72,10 @@ struct Scenario {
   std::vector<Vec2> obstaclePoints() const;
 };
 
-/// The bodies of a scenario without `robot.bodies` (docs/scenario.md): the registry's
-/// (models.hpp) default bodies of the model; for a model that is not built in, the
-/// unicycle's (Hilare 2's box [-0.4, 0.4] x [-0.3, 0.3] m).
+/// The bodies of a scenario without `robot.bodies` (docs/scenario.md): pathdeform::
+/// defaultBodies (models.hpp), the registry's default bodies of the model and a box per towed
+/// trailer; for a model that is not built in, the unicycle's (Hilare 2's box [-0.4, 0.4] x
+/// [-0.3, 0.3] m).
 std::vector<Body> defaultBodies(const KinematicModel& model);
 
 /// Parses scenario text. source: a name for messages; a relative `map` path is resolved

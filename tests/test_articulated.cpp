@@ -1,0 +1,293 @@
+// A unicycle or car towing trailers (issue 16): the model against the trailer and car models
+// it generalises and against the rolling constraints, the scenario format, the planner, the
+// deformation and the closed loop, each result re-checked by the independent checker.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "pathdeform/app/run.hpp"
+#include "pathdeform/check/checker.hpp"
+#include "pathdeform/io/scenario.hpp"
+#include "pathdeform/models.hpp"
+#include "test_support.hpp"
+
+#include <Eigen/SVD>
+
+namespace pathdeform {
+namespace {
+
+using Link = Articulated::Link;
+using Tractor = Articulated::Tractor;
+
+Vec randomConfiguration(std::mt19937& rng, int n) {
+  std::uniform_real_distribution<double> pos(-5.0, 5.0), angle(-1.0, 1.0), heading(-3.1, 3.1);
+  Vec q(n);
+  q[0] = pos(rng);
+  q[1] = pos(rng);
+  q[2] = heading(rng);
+  for (int i = 3; i < n; ++i) q[i] = angle(rng);
+  return q;
+}
+
+std::string summary(const check::CheckReport& report) {
+  std::string all;
+  for (const std::string& v : report.violations) all += v + "; ";
+  return all;
+}
+
+std::vector<Articulated> variants() {
+  return {Articulated(Tractor::Unicycle, {{0.65, 0.9}}),
+          Articulated(Tractor::Unicycle, {{0.3, 0.8}, {-0.2, 0.7, 1.0}, {0.0, 1.1}}),
+          Articulated(Tractor::Car, {{0.0, 8.1, 1.2}}, 3.6, 0.55),
+          Articulated(Tractor::Car, {{0.4, 1.0}, {0.5, 1.2}})};
+}
+
+TEST(Articulated, OneTrailerBehindAUnicycleIsTheTrailerModel) {
+  std::mt19937 rng(test::seed());
+  const Trailer trailer(0.65, 0.90);
+  const Articulated towing(Tractor::Unicycle, {{0.65, 0.90, trailer.maxHitchAngle()}});
+  ASSERT_EQ(towing.n(), 4);
+  EXPECT_EQ(towing.bounds().at(0).index, 3);
+  EXPECT_EQ(towing.bounds().at(0).max_abs, trailer.maxHitchAngle());
+  for (int trial = 0; trial < 100; ++trial) {
+    const Vec q = randomConfiguration(rng, 4);
+    const Vec u = test::randomVector(rng, 4, -2.0, 2.0);
+    Mat B1(4, 4), B2(4, 4), A1(4, 4), A2(4, 4), D1(4, 4), D2(4, 4);
+    trailer.fields(q, B1);
+    towing.fields(q, B2);
+    EXPECT_LT((B1 - B2).cwiseAbs().maxCoeff(), 1e-14);
+    trailer.contractedJacobian(q, u, A1);
+    towing.contractedJacobian(q, u, A2);
+    EXPECT_LT((A1 - A2).cwiseAbs().maxCoeff(), 1e-13);
+    for (int i = 0; i < 4; ++i) {
+      trailer.fieldJacobian(i, q, D1);
+      towing.fieldJacobian(i, q, D2);
+      EXPECT_LT((D1 - D2).cwiseAbs().maxCoeff(), 1e-14) << "field " << i;
+    }
+    Mat3X J1(3, 4), J2(3, 4);
+    const Pose2 X1 = trailer.framePose(1, q, J1), X2 = towing.framePose(1, q, J2);
+    EXPECT_LT((X1.origin - X2.origin).norm(), 1e-14);
+    EXPECT_NEAR(X1.heading, X2.heading, 1e-14);
+    EXPECT_LT((J1 - J2).cwiseAbs().maxCoeff(), 1e-14);
+  }
+}
+
+TEST(Articulated, ACarWithoutTrailersIsTheCarModel) {
+  std::mt19937 rng(test::seed() + 1);
+  const Car car(2.79, 0.70);
+  const Articulated alone(Tractor::Car, {}, 2.79, 0.70);
+  for (int trial = 0; trial < 50; ++trial) {
+    const Vec q = randomConfiguration(rng, 4);
+    const Vec u = test::randomVector(rng, 4, -2.0, 2.0);
+    Mat B1(4, 4), B2(4, 4), A1(4, 4), A2(4, 4);
+    car.fields(q, B1);
+    alone.fields(q, B2);
+    EXPECT_LT((B1 - B2).cwiseAbs().maxCoeff(), 1e-14);
+    car.contractedJacobian(q, u, A1);
+    alone.contractedJacobian(q, u, A2);
+    EXPECT_LT((A1 - A2).cwiseAbs().maxCoeff(), 1e-13);
+  }
+}
+
+// Along X_1 and X_2 no wheel axle slides sideways: the tractor's, every trailer's (positions
+// walked along the chain here, by the test's own arithmetic), and the car's front axle; the
+// extra fields are the trailers' rolling constraints, so they are orthogonal to X_1, X_2.
+TEST(Articulated, TheControlFieldsKeepEveryAxleRolling) {
+  std::mt19937 rng(test::seed() + 2);
+  for (const Articulated& m : variants()) {
+    const int n = m.n(), first = m.firstTrailerCoordinate();
+    // Axle t (0: the tractor's frame origin) and its heading.
+    auto axle = [&](const Vec& q, int t) {
+      Vec2 a(q[0], q[1]);
+      double heading = q[2];
+      for (int i = 0; i < t; ++i) {
+        const Link& link = m.trailers()[i];
+        a -= link.hitch * Vec2(std::cos(heading), std::sin(heading));
+        heading += q[first + i];
+        a -= link.length * Vec2(std::cos(heading), std::sin(heading));
+      }
+      return std::pair<Vec2, double>(a, heading);
+    };
+    for (int trial = 0; trial < 50; ++trial) {
+      const Vec q = randomConfiguration(rng, n);
+      Mat B(n, n);
+      m.fields(q, B);
+      for (int field = 0; field < 2; ++field) {
+        const double e = 1e-6;
+        for (int t = 0; t <= m.trailerCount(); ++t) {
+          const Vec2 v = (axle(q + e * B.col(field), t).first -
+                          axle(q - e * B.col(field), t).first) / (2 * e);
+          const double heading = axle(q, t).second;
+          EXPECT_LT(std::abs(v.dot(Vec2(-std::sin(heading), std::cos(heading)))), 1e-8)
+              << m.name() << " field " << field << " axle " << t;
+        }
+        if (m.tractor() == Tractor::Car) {
+          auto front = [&](const Vec& x) {
+            return Vec2(x[0] + m.wheelbase() * std::cos(x[2]),
+                        x[1] + m.wheelbase() * std::sin(x[2]));
+          };
+          const Vec2 v = (front(q + e * B.col(field)) - front(q - e * B.col(field))) / (2 * e);
+          const double heading = q[2] + q[3];
+          EXPECT_LT(std::abs(v.dot(Vec2(-std::sin(heading), std::cos(heading)))), 1e-8);
+        }
+        for (int t = 0; t < m.trailerCount(); ++t)
+          EXPECT_LT(std::abs(B.col(first + t).dot(B.col(field))), 1e-12) << m.name();
+      }
+      const Eigen::JacobiSVD<Mat> svd(B);
+      EXPECT_GT(svd.singularValues().minCoeff(), 1e-3) << m.name();
+    }
+  }
+}
+
+TEST(Articulated, JacobiansMatchFiniteDifferences) {
+  std::mt19937 rng(test::seed() + 3);
+  for (const Articulated& m : variants()) {
+    const int n = m.n();
+    for (int trial = 0; trial < 30; ++trial) {
+      const Vec q = randomConfiguration(rng, n);
+      const Vec u = test::randomVector(rng, n, -2.0, 2.0);
+      Mat A(n, n);
+      m.contractedJacobian(q, u, A);
+      const Mat A_fd = test::numericJacobian(
+          [&](const Vec& x) {
+            Mat B(n, n);
+            m.fields(x, B);
+            return Vec(B * u);
+          },
+          q, 1e-6);
+      EXPECT_LT((A - A_fd).cwiseAbs().maxCoeff(), 2e-7 * (1 + A_fd.cwiseAbs().maxCoeff()))
+          << m.name();
+      for (int f = 0; f < m.frameCount(); ++f) {
+        Mat3X J(3, n);
+        m.framePose(f, q, J);
+        const Mat J_fd = test::numericJacobian(
+            [&](const Vec& x) {
+              Mat3X scratch(3, n);
+              const Pose2 X = m.framePose(f, x, scratch);
+              return Vec(Eigen::Vector3d(X.origin.x(), X.origin.y(), X.heading));
+            },
+            q, 1e-6);
+        EXPECT_LT((J - J_fd).cwiseAbs().maxCoeff(), 1e-7) << m.name() << " frame " << f;
+      }
+    }
+  }
+}
+
+TEST(Articulated, RefusesImpossibleDimensions) {
+  EXPECT_THROW(Articulated(Tractor::Unicycle, {{0.5, 0.0}}), std::invalid_argument);
+  EXPECT_THROW(Articulated(Tractor::Unicycle, {{0.5, 1.0, 3.2}}), std::invalid_argument);
+  EXPECT_THROW(Articulated(Tractor::Car, {{0.5, 1.0}}, 0.0, 0.4), std::invalid_argument);
+  EXPECT_THROW(Articulated(Tractor::Unicycle, std::vector<Link>(11, Link{})),
+               std::invalid_argument);
+}
+
+// --- the scenario format ---------------------------------------------------------------------
+
+constexpr const char* kTwoTrailers = R"(
+robot:
+  model: unicycle
+  trailers:
+    - {hitch: 0.3, length: 0.8}
+    - {hitch: 0.2, length: 0.7, max_angle: 1.0}
+obstacles:
+  polygons:
+    - [[4.0, -0.6], [4.6, -0.6], [4.6, 0.3], [4.0, 0.3]]
+path:
+  start: [0.0, 0.0, 0.0, 0.0, 0.0]
+  goal: [9.0, 0.5, 0.0, 0.0, 0.0]
+  planner: {seed: 3, iterations: 20000, time_limit: 30}
+)";
+
+TEST(ArticulatedScenario, ReadsWritesAndReadsBackTheTrailers) {
+  const io::Scenario s = io::parseScenario(kTwoTrailers);
+  const auto* m = dynamic_cast<const Articulated*>(s.model.get());
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->name(), "unicycle+2 trailers");
+  ASSERT_EQ(m->trailerCount(), 2);
+  EXPECT_EQ(m->trailers()[1].hitch, 0.2);
+  EXPECT_EQ(m->trailers()[1].max_angle, 1.0);
+  EXPECT_NEAR(m->trailers()[0].max_angle, 70.0 * M_PI / 180.0, 1e-12);
+  ASSERT_EQ(s.bodies.size(), 3u);  // the tractor's box and one per trailer
+  EXPECT_EQ(s.bodies[2].frame, 2);
+  EXPECT_EQ(m->frameName(2), "trailer2");
+  const io::Scenario back = io::parseScenario(io::scenarioYaml(s));
+  const auto* b = dynamic_cast<const Articulated*>(back.model.get());
+  ASSERT_NE(b, nullptr);
+  ASSERT_EQ(b->trailerCount(), 2);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(b->trailers()[i].hitch, m->trailers()[i].hitch);
+    EXPECT_EQ(b->trailers()[i].length, m->trailers()[i].length);
+    EXPECT_EQ(b->trailers()[i].max_angle, m->trailers()[i].max_angle);
+  }
+  EXPECT_EQ(back.bodies.size(), 3u);
+}
+
+void expectError(const std::string& yaml, const std::string& field, const std::string& reason) {
+  try {
+    io::parseScenario(yaml);
+    FAIL() << "accepted: " << yaml;
+  } catch (const io::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(reason), std::string::npos) << e.what();
+  }
+}
+
+TEST(ArticulatedScenario, NamesTheFieldOfABadTrailer) {
+  const std::string tail = "path: {length: 1.0, samples: [[0,0,0,0], [1,0,0,0]]}\n";
+  expectError("robot: {model: trailer, trailers: [{hitch: 0.3, length: 0.8}]}\n" + tail,
+              "robot.trailers", "use model: unicycle or car");
+  expectError("robot: {model: unicycle, trailers: [{hitch: 0.3, length: -1}]}\n" + tail,
+              "robot.trailers[0].length", "positive");
+  expectError("robot: {model: unicycle, trailers: [{length: 1}]}\n" + tail,
+              "robot.trailers[0].hitch", "");
+  expectError("robot: {model: unicycle, trailers: [{hitch: 0, length: 1, max_angle: 4}]}\n" + tail,
+              "robot.trailers[0].max_angle", "(0, pi)");
+  expectError("robot: {model: unicycle, trailers: [{hitch: 0, length: 1, mass: 4}]}\n" + tail,
+              "robot.trailers[0].mass", "");
+  expectError("robot: {model: unicycle, trailers: []}\n" + tail, "robot.trailers",
+              "at least one trailer");
+  expectError("robot: {model: car, trailers: [{hitch: 0, length: 1}], bodies: [{frame: trailer2, "
+              "polygon: [[0,0],[1,0],[1,1]]}]}\n" + tail,
+              "frame", "trailer1");
+}
+
+// --- planning, deformation and the closed loop, judged by the checker --------------------------
+
+check::World checkWorld(const io::Scenario& s) {
+  check::World w;
+  w.points = s.obstaclePoints();
+  for (const Polygon& p : s.polygons) w.polygons.push_back(p);
+  return w;
+}
+
+TEST(ArticulatedScenario, TwoTrailersArePlannedDeformedAndDrivenAroundABox) {
+  io::Scenario s = io::parseScenario(kTwoTrailers);
+  const planning::PlanResult plan = app::planScenario(s);
+  ASSERT_EQ(plan.status, planning::PlanStatus::Planned) << plan.message;
+  const check::Robot robot = check::describe(*s.model, s.bodies);
+  const check::CheckReport planned =
+      check::checkPath(robot, checkWorld(s), plan.path, plan.path, check::CheckSettings{});
+  EXPECT_TRUE(planned.passed()) << summary(planned);
+  EXPECT_LE(planned.hitch.value, 1.0 + 1e-9);
+
+  // Deformation: the planned path, with a box put on it that the planner did not know.
+  io::Scenario d = s;
+  d.initial_path = plan.path;
+  d.goal.reset();
+  int middle = plan.path.sampleCount() / 2;
+  const Vec q_mid = plan.path.sample(middle);
+  for (int i = -3; i <= 3; ++i)
+    d.points.push_back(Vec2(q_mid[0] + 0.05 * i, q_mid[1] + 0.25));
+  const app::DeformOutcome deformed = app::deformScenario(d);
+  const Path& result = deformed.record.final;
+  ASSERT_GT(result.sampleCount(), 0);
+  const check::CheckReport after =
+      check::checkPath(robot, checkWorld(d), result, plan.path, check::CheckSettings{});
+  EXPECT_TRUE(after.passed()) << summary(after);
+  EXPECT_EQ(deformed.record.result.status, Status::CollisionFree) << deformed.record.result.message;
+}
+
+}  // namespace
+}  // namespace pathdeform
