@@ -81,7 +81,8 @@ if(PATHDEFORM_BUILD_CLI)
   # --- planning: initial paths with OMPL (Reeds-Shepp / Dubins) ----------------------------
   find_package(ompl REQUIRED)
   add_library(pathdeform_planning src/planning/planner.cpp src/planning/dubins.cpp
-                                src/planning/steering.cpp src/planning/shortcut.cpp)
+                                src/planning/steering.cpp src/planning/shortcut.cpp
+                                src/planning/search.cpp)
   add_library(pathdeform::planning ALIAS pathdeform_planning)
   target_include_directories(pathdeform_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
   target_link_libraries(pathdeform_planning PUBLIC pathdeform PRIVATE ${OMPL_LIBRARIES})
@@ -132,7 +133,8 @@ if(PATHDEFORM_BUILD_CLI)
 
   # --- the command-line tool --------------------------------------------------------------
   add_executable(pathdeform_cli src/cli/main.cpp src/cli/output.cpp src/cli/bench_command.cpp
-    src/cli/campaign_command.cpp src/cli/barn_command.cpp)
+    src/cli/campaign_command.cpp src/cli/barn_command.cpp
+    src/cli/plan_bench_command.cpp)
   set_target_properties(pathdeform_cli PROPERTIES OUTPUT_NAME pathdeform)
   target_compile_definitions(pathdeform_cli PRIVATE PATHDEFORM_VERSION="${PROJECT_VERSION}")
   target_link_libraries(pathdeform_cli PRIVATE pathdeform_app pathdeform_render pathdeform_bench

@@ -294,7 +294,7 @@ struct DocumentedKey {
 std::vector<DocumentedKey> documentedKeys() {
   std::istringstream in(readText(fs::path(PATHDEFORM_SOURCE_DIR) / "docs" / "scenario.md"));
   const std::regex heading(R"(^### (?:Top level|`([a-z_]+)`))"),
-      planner(R"(^\*\*`path\.planner`\*\*)");
+      planner(R"(^\*\*`path\.planner`\*\*)"), trailers(R"(^\*\*`robot\.trailers`\*\*)");
   const std::regex row(R"(^\| `([a-z_0-9]+)` \|[^|]*\| *([^|]*?) *\|)");
   std::vector<DocumentedKey> keys;
   std::string section, line;
@@ -306,6 +306,7 @@ std::vector<DocumentedKey> documentedKeys() {
     if (!in_file) continue;
     if (std::regex_search(line, m, heading)) section = m[1];
     if (std::regex_search(line, planner)) section = "path.planner";
+    if (std::regex_search(line, trailers)) section = "robot.trailers";
     if (line.rfind("### Errors", 0) == 0) section = "?";
     if (std::regex_search(line, m, row) && section != "?") keys.push_back({section, m[1], m[2]});
   }
@@ -331,6 +332,14 @@ std::vector<std::string> scenariosWith(const std::string& section, const std::st
     } else if (section == "robot") {
       robot = key == "model" ? "robot: {model: " + value + "}\n"
                              : "robot: {model: " + model + ", " + entry + "}\n";
+    } else if (section == "robot.trailers") {
+      if (model == "trailer") continue;  // the trailer model tows its own
+      std::string link = entry;
+      if (key != "hitch") link += ", hitch: 0.3";
+      if (key != "length") link += ", length: 0.8";
+      robot = "robot: {model: " + model + ", trailers: [{" + link + "}]}\n";
+      const std::string q = model == "unicycle" ? "[0, 0, 0, 0]" : "[0, 0, 0, 0, 0]";
+      path = "path: {start: " + q + ", segments: [{inputs: [1, 0], length: 2}]";
     } else if (section == "path") {
       path += ", " + entry;
     } else if (section == "path.planner") {

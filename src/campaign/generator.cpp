@@ -1156,6 +1156,46 @@ const char* generateRealMap(const std::string& model, const std::string& map_nam
 
 }  // namespace
 
+std::optional<PlanningTask> drawPlanningTask(const std::string& model, const std::string& map_file,
+                                             std::uint64_t seed, double min_distance,
+                                             double max_distance) {
+  const std::shared_ptr<MapData> data = mapData(map_file);
+  const RealRobot rr = realRobot(model);
+  const KinematicModel& km = *rr.model;
+  const check::Robot robot = check::describe(km, rr.bodies);
+  const auto comp = components(*data, rr.half_width + 0.05);
+  if (comp->eligible.empty()) return std::nullopt;
+  const maps::OccupancyMap& m = *data->map;
+  Rng rng(seed);
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    const Vec start = drawPose(rng, *data, comp->eligible, km.n(), rr.open_space);
+    if (footprintMapClearance(*data, robot, start) < kStartMargin) continue;
+    int col = 0, row = 0;
+    m.cellOf(start.head<2>(), col, row);
+    const int label = comp->label[static_cast<std::size_t>(row) * m.width() + col];
+    if (label < 0) continue;
+    const std::vector<int>& same = comp->cells[static_cast<std::size_t>(label)];
+    for (int g = 0; g < 50; ++g) {
+      const Vec goal = drawPose(rng, *data, same, km.n(), rr.open_space);
+      const double d = (goal.head<2>() - start.head<2>()).norm();
+      if (d < min_distance || d > max_distance) continue;
+      if (footprintMapClearance(*data, robot, goal) < kStartMargin) continue;
+      PlanningTask task;
+      task.scenario.model = rr.model;
+      task.scenario.bodies = rr.bodies;
+      task.scenario.map_file = map_file;
+      task.scenario.map = data->map;
+      task.scenario.unknown_is_occupied = true;
+      task.scenario.planner = planning::PlannerSettings();
+      task.scenario.planner.turning_radius = planning::defaultTurningRadius(km);
+      task.scenario.start = start;
+      task.scenario.goal = goal;
+      return task;
+    }
+  }
+  return std::nullopt;
+}
+
 std::uint64_t caseSeed(std::uint64_t seed, const std::string& model, int index) {
   std::uint64_t h = splitmix(seed);
   for (const char c : model) h = splitmix(h ^ static_cast<unsigned char>(c));

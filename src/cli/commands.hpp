@@ -41,5 +41,7 @@ Subcommand addBenchCommand(CLI::App& app);
 Subcommand addCampaignCommand(CLI::App& app);
 /// `pathdeform barn WORLDS_DIR --out DIR`
 Subcommand addBarnCommand(CLI::App& app);
+/// `pathdeform plan-bench --maps DIR --model M --pairs N --out DIR`
+Subcommand addPlanBenchCommand(CLI::App& app);
 
 }  // namespace pathdeform::cli

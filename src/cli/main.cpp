@@ -472,6 +472,8 @@ int mainImpl(int argc, char** argv) {
   const pathdeform::cli::Subcommand campaign = pathdeform::cli::addCampaignCommand(app);
   const pathdeform::cli::Subcommand campaign_merge = pathdeform::cli::addCampaignMergeCommand(app);
   const pathdeform::cli::Subcommand barn = pathdeform::cli::addBarnCommand(app);
+  const pathdeform::cli::Subcommand plan_bench = pathdeform::cli::addPlanBenchCommand(app);
+  plan_bench.command->footer(kFooter);
   bench.command->footer(kFooter);
   barn.command->footer(kFooter);
   campaign.command->footer(kFooter);
@@ -502,6 +504,7 @@ int mainImpl(int argc, char** argv) {
   if (campaign.command->parsed()) return campaign.run();
   if (campaign_merge.command->parsed()) return campaign_merge.run();
   if (barn.command->parsed()) return barn.run();
+  if (plan_bench.command->parsed()) return plan_bench.run();
   return runDemo(demo_options);
 }
 

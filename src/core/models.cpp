@@ -149,9 +149,9 @@ std::vector<ModelDescription> makeRegistry() {
   car.planning = PlanningKind::Car;
   car.trace_offset = trailerAxle;
   car.trace_name = "trailer axle";
-  car.min_turning_radius = [](const KinematicModel& m) {
-    const auto& c = dynamic_cast<const Car&>(m);
-    return c.wheelbase() / std::tan(c.maxSteering());
+  car.min_turning_radius = [values = car.values](const KinematicModel& m) {
+    const std::vector<double> v = values(m);  // a car, or a car towing trailers
+    return v.at(0) / std::tan(v.at(1));
   };
   models.push_back(std::move(car));
   return models;

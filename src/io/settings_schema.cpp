@@ -704,6 +704,9 @@ std::string robotTable() {
       out += "| `" + p.key + "` | " + p.unit + " | " + num(p.default_value) + " | " + d.name +
              " | " + cell(p.meaning) + ", " + range + " |\n";
     }
+  out += "| `trailers` | m, rad | none | unicycle, car | the trailers it tows, in order: list of "
+         "`{hitch, length, max_angle}` (below), at most " +
+         std::to_string(Articulated::kMaxTrailers) + " |\n";
   out += "| `bodies` | m | see below | all | list of `{frame, polygon}` |\n";
   return out;
 }

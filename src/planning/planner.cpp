@@ -23,6 +23,7 @@
 #include <sstream>
 
 #include "dubins.hpp"
+#include "search.hpp"
 #include "shortcut.hpp"
 #include "steering.hpp"
 
@@ -80,6 +81,18 @@ constexpr double kSteeringRate = 1.0;
 /// Tolerances on the end reached by integrateInputs against the goal.
 constexpr double kEndPositionTolerance = 1e-3;  // [m]
 constexpr double kEndHeadingTolerance = 1e-6;   // [rad]
+/// The full-configuration search tests motions at configurations at most this far apart in
+/// any body point [m] (the final check then tests every 1 cm).
+constexpr double kSearchResolution = 0.04;
+/// Its grid [I]: x and y in cells of this many turning radii (coarse first, then fine; 0.1
+/// to 1 m), theta in kSearchHeadings bins, every hitch angle in bins of kSearchHitchBin
+/// (measured on the shared maps with the trailer robot, 10 pairs each: 72 bins of theta, 10
+/// degree hitch bins and 0.2 m cells planned 18 of 40 pairs in 5 s; 36, 20 degrees and 0.4 m
+/// 32 of 40).
+constexpr double kSearchCoarseCell = 0.5;
+constexpr double kSearchFineCell = 0.25;
+constexpr int kSearchHeadings = 36;
+constexpr double kSearchHitchBin = 0.35;  // [rad]
 
 enum class Kind { Unicycle, Car, Trailer };
 
@@ -861,6 +874,76 @@ std::string reversingCheck(const Path& path, const std::function<bool(ConstVecRe
   return {};
 }
 
+/// The tractor's inscribed radius about its reference point: the largest distance from it
+/// to the edges of a frame-0 body that contains it [m] (0 when none does).
+double inscribedRadius(const std::vector<Body>& bodies) {
+  double best = 0.0;
+  for (const Body& b : bodies) {
+    if (b.frame != 0 || !pointInPolygon(b.polygon, Vec2::Zero())) continue;
+    double r = std::numeric_limits<double>::infinity();
+    for (std::size_t e = 0; e < b.polygon.size(); ++e)
+      r = std::min(r, pointSegmentDistance(Vec2::Zero(), b.polygon[e],
+                                           b.polygon[(e + 1) % b.polygon.size()]));
+    best = std::max(best, r);
+  }
+  return best;
+}
+
+/// The full-configuration search of a towing vehicle (search.hpp), with the planner's checks.
+LatticeResult searchTowing(const KinematicModel& model, const std::vector<Body>& bodies,
+                           const PlanningWorld& world, const Validity& validity,
+                           const CellMotion& motion, const Vec& start,
+                           const std::vector<Vec>& goals, bool impose_trailers,
+                           const std::vector<int>& trailer_coordinates, bool car,
+                           double wheelbase, double max_steering,
+                           const PlannerSettings& settings, double cell,
+                           const std::function<bool(const Curve&, std::size_t)>& accept,
+                           Clock::time_point deadline, long long max_expansions) {
+  LatticeProblem p;
+  p.model = &model;
+  p.start = start;
+  p.goals = goals;
+  p.impose_trailers = impose_trailers;
+  p.trailer_coordinates = trailer_coordinates;
+  p.hitch_tolerance = kGoalHitchTolerance;
+  p.car = car;
+  p.wheelbase = wheelbase;
+  p.steering_limit = max_steering * (1.0 - kSteeringMargin);
+  p.steering_rate = kSteeringRate;
+  p.radius = settings.turning_radius;
+  p.reverse = settings.reverse;
+  p.reverse_penalty = settings.reverse_penalty;
+  p.step = settings.step;
+  p.cell = std::clamp(cell * settings.turning_radius, 0.1, 1.0);
+  p.headings = kSearchHeadings;
+  p.hitch_bin = kSearchHitchBin;
+  p.accept = accept;
+  // Motions tested every 4 cm of body motion, or every `clearance` when larger (a truck
+  // asks for 0.2 m: its 12 m trailer sweeps a lot at every step). The search asks for half
+  // that on top of the clearance, less where the start or a goal is tighter (the final
+  // check then tests every 1 cm without it).
+  p.resolution = std::max(kSearchResolution, settings.clearance);
+  double tightest = validity.clearance(start, false);
+  for (const Vec& g : goals) tightest = std::min(tightest, validity.clearance(g, false));
+  const double asked = std::max(settings.clearance, world.point_extent);
+  const double margin = std::clamp(tightest - asked, 0.0, 0.5 * p.resolution);
+  p.valid = [&validity, margin](ConstVecRef q) { return validity.valid(q, false, margin); };
+  p.motion = [&motion](ConstVecRef a, ConstVecRef b) { return motion.bound(a, b); };
+  p.may_reverse = world.may_reverse;
+  // One distance grid per goal position (the free headings share theirs).
+  const double grid_cell = std::clamp(0.5 * p.cell, 0.05, 0.5);
+  const double inflation = std::max(0.0, inscribedRadius(bodies) - grid_cell);
+  std::vector<std::unique_ptr<GoalDistance>> grids;
+  for (const Vec& g : goals) {
+    if (grids.empty() || (g.head<2>() - goals.front().head<2>()).norm() > 1e-12)
+      grids.push_back(std::make_unique<GoalDistance>(world, Vec2(g[0], g[1]), grid_cell, inflation));
+    p.distances.push_back(grids.back().get());
+  }
+  p.max_expansions = max_expansions;
+  p.deadline = deadline;
+  return latticeSearch(p);
+}
+
 }  // namespace
 
 PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
@@ -940,6 +1023,15 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
                   std::string("goal: ") + (free_heading ? "no heading is free at [x, y]: " : "") +
                       goal_problem);
   goal = goals.front();
+  // A towing vehicle's goal hitch angles are imposed (within kGoalHitchTolerance) unless the
+  // goal leaves the heading free: then the whole goal configuration must be valid.
+  std::vector<int> trailer_coordinates;
+  for (int i : model.angleCoordinates())
+    if (i != 2) trailer_coordinates.push_back(i);
+  const bool impose_trailers = towing && !free_heading;
+  if (impose_trailers)
+    if (std::string why = validity.explain(goal, false); !why.empty())
+      return finish(PlanStatus::GoalInvalid, "goal: " + why);
 
   const int n = model.n();
   const double rho = settings.turning_radius;
@@ -1043,6 +1135,15 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
           << " rad";
       return why.str();
     }
+    if (impose_trailers)
+      for (int i : trailer_coordinates)
+        if (!(std::abs(wrapAngle(out.path.back()[i] - target[i])) <= kGoalHitchTolerance)) {
+          std::ostringstream why;
+          why << "integrated end misses the goal's " << model.coordinateNames()[i] << " by "
+              << std::abs(wrapAngle(out.path.back()[i] - target[i])) << " rad (tolerance "
+              << kGoalHitchTolerance << " rad)";
+          return why.str();
+        }
     // The admissibility of the sampled path (integrated from inputs: ~1e-12).
     int cell = -1;
     const double deviation = maxNonholonomicDeviation(model, out.path, &cell);
@@ -1071,7 +1172,62 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
     return {};
   };
 
-  try {
+  std::optional<LatticeResult> lattice;
+  if (towing) {
+    try {
+      // A route that reached a goal is integrated and checked as it will be returned: a
+      // refusal lets the search go on.
+      auto accept = [&](const Curve& pieces, std::size_t g) {
+        Solution candidate;
+        if (std::string why = evaluate(Route{start_pose, pieces}, goals[g], candidate);
+            !why.empty()) {
+          ++rejected;
+          last_rejection = why;
+          return false;
+        }
+        ++solutions;
+        best = std::move(candidate);
+        return true;
+      };
+      // Coarse cells first (fast where the vehicle has room), finer ones where that search
+      // runs out of configurations (a narrow passage).
+      for (const double cell : {kSearchCoarseCell, kSearchFineCell}) {
+        lattice = searchTowing(model, bodies, world, validity, motion, start, goals,
+                               impose_trailers, trailer_coordinates, kind == Kind::Car,
+                               wheelbase, max_steering, settings, cell, accept, deadline,
+                               settings.iterations > 0 ? settings.iterations - result.iterations
+                                                       : 0);
+        result.iterations += lattice->expansions;
+        if (lattice->found && best) {
+          // The shortcut pass over the tractor's route (the trailers are tested by evaluate):
+          // kept when it passes and costs less.
+          ShortcutOptions options;
+          options.radius = rho;
+          options.reverse = settings.reverse;
+          options.reverse_penalty = settings.reverse_penalty;
+          options.reach = reach;
+          options.resolution = kMotionResolution;
+          options.seed = mixSeed(settings.seed, 1);
+          options.deadline = deadline;
+          options.may_reverse = pose_may_reverse;
+          const ShortcutResult shortened =
+              shortcut(Route{start_pose, lattice->pieces}, options, pose_valid);
+          Solution candidate;
+          if (shortened.replaced > 0 &&
+              evaluate(shortened.route, goals[lattice->goal], candidate).empty() &&
+              candidate.cost < best->cost) {
+            candidate.replaced = shortened.replaced;
+            best = std::move(candidate);
+          }
+        }
+        if (lattice->found || !lattice->exhausted ||
+            (settings.iterations > 0 && result.iterations >= settings.iterations))
+          break;
+      }
+    } catch (const std::exception& e) {
+      return finish(PlanStatus::NoPath, std::string("planning failed: ") + e.what());
+    }
+  } else try {
     // A fixed number of attempts, each RRTConnect's (RRT's) first solution on its own random
     // streams, shortened by the cost-aware shortcut pass; the cheapest is returned. Only the
     // time limit can end this early, so the result depends on the seed and settings alone
@@ -1219,6 +1375,23 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
     result.min_clearance = best->min_clearance;
     result.motion = pathMotion(model, result.path);
     std::ostringstream msg;
+    if (lattice) {
+      msg << "planned by a search in the full configuration space (" << lattice->expansions
+          << " expansions, " << lattice->shots << " shots; " << curveName(!settings.reverse)
+          << " shot, turning radius " << rho << " m): cost " << best->cost
+          << " m with reverse penalty " << settings.reverse_penalty << ": length "
+          << result.motion.length << " m, " << result.motion.reversed_length << " m reversed, "
+          << result.motion.cusps << " cusp" << (result.motion.cusps == 1 ? "" : "s") << "; "
+          << result.segments.size() << " input segments, end off the goal by "
+          << best->end_position << " m, " << best->end_heading << " rad";
+      if (impose_trailers) {
+        double hitch = 0.0;
+        for (int i : trailer_coordinates)
+          hitch = std::max(hitch, std::abs(wrapAngle(result.path.back()[i] - goal[i])));
+        msg << ", " << hitch << " rad in the hitch angles";
+      }
+      return finish(PlanStatus::Planned, msg.str());
+    }
     const bool forward = forwardAttempt(best->attempt);
     msg << "planned with " << plannerName(forward) << " (" << curveName(forward);
     if (!spins) msg << ", turning radius " << rho << " m";
@@ -1239,6 +1412,12 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
   }
 
   std::ostringstream msg;
+  if (lattice) {
+    msg << "no collision-free admissible path: " << lattice->message << " after "
+        << lattice->expansions << " expansions and " << lattice->shots << " shots";
+    if (rejected > 0) msg << " (its solution was rejected: " << last_rejection << ")";
+    return finish(PlanStatus::NoPath, msg.str());
+  }
   msg << "no collision-free admissible path within the time limit of " << settings.time_limit
       << " s";
   if (settings.iterations > 0) msg << " or " << settings.iterations << " iterations";

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -111,6 +112,19 @@ check::World checkedWorld(const GeneratedCase& generated, const check::Robot& ro
                           const Mat& q, double cap);
 
 /// The case's seed, a hash of (seed, model, index).
+/// A planning task on a real map (issue 16's measurement): the campaign's real-map robot of
+/// `model` (unicycle, trailer, car), start and goal anywhere in one passage component of the
+/// map (cells at least the robot's half-width + 5 cm from blocking ones, 4-connected), any
+/// heading, the trailer straight, `min_distance` to `max_distance` apart, both footprints
+/// 10 cm from blocking cells; the planner's defaults (its budget is the caller's). nullopt
+/// when no such pair was drawn.
+struct PlanningTask {
+  io::Scenario scenario;
+};
+std::optional<PlanningTask> drawPlanningTask(const std::string& model, const std::string& map_file,
+                                             std::uint64_t seed, double min_distance,
+                                             double max_distance);
+
 std::uint64_t caseSeed(std::uint64_t seed, const std::string& model, int index);
 
 /// Generates case `index` of `model` for a campaign seed. Throws std::invalid_argument for an

@@ -89,6 +89,10 @@ inline constexpr double kMotionResolution = 0.01;
 /// planner retries (status no_path at the time limit).
 inline constexpr double kAdmissibilityTolerance = 0.01;
 
+/// A towing vehicle's goal hitch angles are met within this [rad] (the search ends on an
+/// analytic curve of the tractor, along which the trailers go where the motion takes them).
+inline constexpr double kGoalHitchTolerance = 0.1;
+
 enum class PlanStatus {
   Planned,       ///< an admissible (max |u_perp| <= kAdmissibilityTolerance) path whose swept
                  ///< motion keeps the clearance (see kMotionResolution)
@@ -146,10 +150,17 @@ struct PlanResult {
 ///   turning radius; for the car the steering angle follows the curvature, with steering
 ///   changes made at standstill, so the path is exactly admissible; a unicycle with turning
 ///   radius 0 turns on the spot (turn-drive-turn curves);
-/// - trailer: the robot's Reeds-Shepp path, the trailer angle integrated along it, its
-///   footprint and hitch bound checked on the result (the last coordinate of the goal is not
-///   imposed: the trailer angle at arrival is what the motion gives).
-/// Each of a fixed number of attempts (RRTConnect, or RRT forward only, on its own random
+/// - a towing vehicle (the trailer model, a unicycle or car with `trailers`): a search in the
+///   full configuration space (src/planning/search.hpp), hybrid-A* style: the tractor's arcs
+///   (5 curvatures up to 1 / turning_radius, forward and backward) integrated from the model's
+///   fields as motion primitives, every body and hitch bound tested along them, nodes merged
+///   on a grid of (x, y, theta, every hitch angle), guided by the grid distance to the goal
+///   around the obstacles, the goal reached by a Reeds-Shepp (Dubins) curve of the tractor
+///   along which the trailers must end within kGoalHitchTolerance of the goal's hitch angles
+///   (any hitch angles for a goal of two numbers); coarse cells first, fine ones where the
+///   coarse search runs out of configurations. Deterministic (the seed is not used); the work
+///   budget counts its expansions.
+/// Otherwise each of a fixed number of attempts (RRTConnect, or RRT forward only, on its own random
 /// streams; with world.may_reverse, RRT forward only and RRTConnect in turn, the first with
 /// half the time left) gives a first solution; a shortcut pass replaces parts of it by cheaper
 /// collision-free curves (every Reeds-Shepp word, Dubins curves forwards and backwards, or

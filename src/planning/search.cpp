@@ -1,0 +1,353 @@
+// The full-configuration search of towing vehicles (search.hpp).
+
+#include "search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <queue>
+#include <sstream>
+#include <unordered_map>
+
+#include "pathdeform/geometry.hpp"
+#include "pathdeform/path.hpp"
+
+namespace pathdeform::planning {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+/// The heuristic's grid holds at most this many cells (its cell grows on a huge world).
+constexpr double kMaxGridCells = 4e6;
+/// A change of direction costs as much as driving this many turning radii [I].
+constexpr double kCuspCost = 1.0;
+/// A shot every this many expansions at least (each integrates and tests whole curves).
+constexpr int kMinShotInterval = 2;
+/// Reeds-Shepp words tried per shot, the cheapest first.
+constexpr std::size_t kShotCurves = 3;
+
+double wrap(double a) { return std::remainder(a, kTwoPi); }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// The heuristic's grid.
+
+GoalDistance::GoalDistance(const PlanningWorld& world, const Vec2& goal, double cell,
+                           double inflation) {
+  const auto& b = world.bounds;
+  const double area = (b[2] - b[0]) * (b[3] - b[1]);
+  cell_ = std::max(cell, std::sqrt(area / kMaxGridCells));
+  x0_ = b[0];
+  y0_ = b[1];
+  nx_ = std::max(1, static_cast<int>(std::ceil((b[2] - b[0]) / cell_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil((b[3] - b[1]) / cell_)));
+  const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  std::vector<std::uint8_t> blocked(cells, 0);
+  auto centre = [&](int i, int j) {
+    return Vec2(x0_ + (i + 0.5) * cell_, y0_ + (j + 0.5) * cell_);
+  };
+  auto index = [&](int i, int j) { return static_cast<std::size_t>(j) * nx_ + i; };
+  // Cells whose centre lies within `inflation` of an obstacle point (and the point's own).
+  const int reach = static_cast<int>(std::ceil(inflation / cell_));
+  if (world.obstacles)
+    for (const Vec2& p : world.obstacles->points()) {
+      const int ci = static_cast<int>(std::floor((p.x() - x0_) / cell_));
+      const int cj = static_cast<int>(std::floor((p.y() - y0_) / cell_));
+      for (int j = std::max(0, cj - reach); j <= std::min(ny_ - 1, cj + reach); ++j)
+        for (int i = std::max(0, ci - reach); i <= std::min(nx_ - 1, ci + reach); ++i)
+          if ((i == ci && j == cj) || (centre(i, j) - p).norm() <= inflation)
+            blocked[index(i, j)] = 1;
+    }
+  for (const Polygon& polygon : world.polygons) {
+    Vec2 lo = polygon.front(), hi = polygon.front();
+    for (const Vec2& v : polygon) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    const int i0 = std::max(0, static_cast<int>(std::floor((lo.x() - inflation - x0_) / cell_)));
+    const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((hi.x() + inflation - x0_) / cell_)));
+    const int j0 = std::max(0, static_cast<int>(std::floor((lo.y() - inflation - y0_) / cell_)));
+    const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor((hi.y() + inflation - y0_) / cell_)));
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        const Vec2 c = centre(i, j);
+        bool hit = pointInPolygon(polygon, c);
+        for (std::size_t e = 0; !hit && e < polygon.size(); ++e)
+          hit = pointSegmentDistance(c, polygon[e], polygon[(e + 1) % polygon.size()]) <= inflation;
+        if (hit) blocked[index(i, j)] = 1;
+      }
+  }
+  if (world.is_free)
+    for (int j = 0; j < ny_; ++j)
+      for (int i = 0; i < nx_; ++i)
+        if (!blocked[index(i, j)] && !world.is_free(centre(i, j))) blocked[index(i, j)] = 1;
+
+  // Dijkstra from the goal's cell (open even when the inflation covers it).
+  distance_.assign(cells, std::numeric_limits<float>::infinity());
+  const int gi = std::clamp(static_cast<int>(std::floor((goal.x() - x0_) / cell_)), 0, nx_ - 1);
+  const int gj = std::clamp(static_cast<int>(std::floor((goal.y() - y0_) / cell_)), 0, ny_ - 1);
+  using Entry = std::pair<float, std::uint32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  distance_[index(gi, gj)] = 0.0f;
+  open.push({0.0f, static_cast<std::uint32_t>(index(gi, gj))});
+  const float straight = static_cast<float>(cell_), diagonal = static_cast<float>(cell_ * std::sqrt(2.0));
+  while (!open.empty()) {
+    const auto [d, at] = open.top();
+    open.pop();
+    if (d > distance_[at]) continue;
+    const int i = static_cast<int>(at % nx_), j = static_cast<int>(at / nx_);
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di) {
+        if (di == 0 && dj == 0) continue;
+        const int ni = i + di, nj = j + dj;
+        if (ni < 0 || nj < 0 || ni >= nx_ || nj >= ny_) continue;
+        const std::size_t next = index(ni, nj);
+        if (blocked[next]) continue;
+        const float nd = d + (di != 0 && dj != 0 ? diagonal : straight);
+        if (nd < distance_[next]) {
+          distance_[next] = nd;
+          open.push({nd, static_cast<std::uint32_t>(next)});
+        }
+      }
+  }
+}
+
+double GoalDistance::operator()(const Vec2& p) const {
+  const int i = static_cast<int>(std::floor((p.x() - x0_) / cell_));
+  const int j = static_cast<int>(std::floor((p.y() - y0_) / cell_));
+  if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return kInf;
+  return distance_[static_cast<std::size_t>(j) * nx_ + i];
+}
+
+// ---------------------------------------------------------------------------------------
+// The search.
+
+namespace {
+
+struct Node {
+  Vec q;
+  double g = 0.0;
+  int parent = -1;
+  Piece piece;  ///< the arc from the parent
+};
+
+class Search {
+ public:
+  explicit Search(const LatticeProblem& p) : p_(p) {
+    const double diagonal = p.cell * std::sqrt(2.0);
+    // A primitive leaves its cell and, at the largest curvature, turns by more than a bin.
+    const double wanted = std::max(1.5 * diagonal, 1.2 * p.radius * kTwoPi / p.headings);
+    length_ = std::ceil(wanted / p.step - 1e-9) * p.step;
+    const double k = 1.0 / p.radius;
+    for (double kappa : {0.0, k, -k, 0.5 * k, -0.5 * k})
+      for (double direction : {1.0, -1.0}) {
+        if (direction < 0.0 && !p.reverse) continue;
+        primitives_.push_back(Piece{direction * length_, kappa, 0.0});
+      }
+  }
+
+  LatticeResult run() {
+    LatticeResult result;
+    nodes_.push_back(Node{p_.start, 0.0, -1, {}});
+    best_[key(p_.start)] = 0.0;
+    open_.push({weightedH(p_.start), 0});
+    while (!open_.empty()) {
+      if (std::chrono::steady_clock::now() > p_.deadline) {
+        result.message = "the time limit ended the search";
+        break;
+      }
+      if (p_.max_expansions > 0 && result.expansions >= p_.max_expansions) {
+        result.message = "the work budget ended the search";
+        break;
+      }
+      const auto [f, at] = open_.top();
+      open_.pop();
+      const Node node = nodes_[static_cast<std::size_t>(at)];
+      if (node.g > best_[key(node.q)] + 1e-12) continue;  // a cheaper node took its cell
+      ++result.expansions;
+      // The shot: often near the goal, rarely far from it.
+      const double h = heuristic2d(node.q);
+      const int interval = std::clamp(static_cast<int>(h / (4.0 * p_.cell)), kMinShotInterval, 20);
+      if (result.expansions % interval == 1) {
+        ++result.shots;
+        for (std::size_t gi = 0; gi < p_.goals.size(); ++gi) {
+          Curve shot;
+          if (this->shot(node.q, p_.goals[gi], shot)) {
+            Curve pieces = chain(at);
+            pieces.insert(pieces.end(), shot.begin(), shot.end());
+            if (p_.accept && !p_.accept(pieces, gi)) {
+              ++result.refused;
+              continue;
+            }
+            result.found = true;
+            result.goal = gi;
+            result.pieces = std::move(pieces);
+            return result;
+          }
+        }
+      }
+      for (const Piece& piece : primitives_) {
+        Vec child;
+        if (!drive(node.q, piece, child)) continue;
+        const bool cusp = node.parent >= 0 && (node.piece.length > 0.0) != (piece.length > 0.0);
+        const double g = node.g + std::abs(piece.length) * (piece.length < 0.0 ? p_.reverse_penalty : 1.0) +
+                         (cusp ? kCuspCost * p_.radius : 0.0);
+        const std::uint64_t k = key(child);
+        const auto it = best_.find(k);
+        if (it != best_.end() && it->second <= g) continue;
+        best_[k] = g;
+        nodes_.push_back(Node{child, g, at, piece});
+        open_.push({g + weightedH(child), static_cast<int>(nodes_.size()) - 1});
+      }
+    }
+    if (result.message.empty()) {
+      result.message = "the search ran out of configurations to expand";
+      result.exhausted = true;
+    }
+    return result;
+  }
+
+ private:
+  /// Grid cell of a configuration: x, y, theta, every hitch angle (and the car's steering).
+  std::uint64_t key(ConstVecRef q) const {
+    std::uint64_t h = 1469598103934665603ull;
+    auto mix = [&h](long long v) {
+      h ^= static_cast<std::uint64_t>(v) + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+      h *= 1099511628211ull;
+    };
+    mix(static_cast<long long>(std::floor(q[0] / p_.cell)));
+    mix(static_cast<long long>(std::floor(q[1] / p_.cell)));
+    const double bin = kTwoPi / p_.headings;
+    mix(static_cast<long long>(std::floor((wrap(q[2]) + std::numbers::pi) / bin)) % p_.headings);
+    for (int i : p_.trailer_coordinates)
+      mix(static_cast<long long>(std::floor(q[i] / p_.hitch_bin)));
+    if (p_.car) mix(static_cast<long long>(std::llround(q[3] / (0.25 * p_.steering_limit))));
+    return h;
+  }
+
+  double heuristic2d(ConstVecRef q) const {
+    double h = kInf;
+    for (const GoalDistance* d : p_.distances) h = std::min(h, (*d)(Vec2(q[0], q[1])));
+    if (!std::isfinite(h)) {  // off the heuristic's grid of free cells: the straight line, tripled
+      for (const Vec& g : p_.goals) h = std::min(h, 3.0 * (g.head<2>() - q.head<2>()).norm());
+    }
+    return h;
+  }
+
+  double weightedH(ConstVecRef q) const { return p_.weight * heuristic2d(q); }
+
+  /// The inputs of one arc from q, as segmentsOf would make them.
+  std::vector<InputSegment> segmentsOf(ConstVecRef q, const Piece& piece, double& steering) const {
+    std::vector<InputSegment> segs;
+    const double u1 = piece.length > 0.0 ? 1.0 : -1.0;
+    InputSegment seg;
+    if (p_.car) {
+      const double target =
+          std::clamp(std::atan(p_.wheelbase * piece.kappa), -p_.steering_limit, p_.steering_limit);
+      const double dphi = target - steering;
+      if (dphi != 0.0) {
+        seg.inputs = Eigen::Vector2d(0.0, std::copysign(p_.steering_rate, dphi));
+        seg.length = std::abs(dphi) / p_.steering_rate;
+        segs.push_back(seg);
+      }
+      steering = target;
+      seg.inputs = Eigen::Vector2d(u1, 0.0);
+    } else {
+      seg.inputs = Eigen::Vector2d(u1, u1 * piece.kappa);
+    }
+    seg.length = std::abs(piece.length);
+    segs.push_back(seg);
+    (void)q;
+    return segs;
+  }
+
+  /// Integrates one arc from q and tests every configuration along it; its end into `end`.
+  bool drive(ConstVecRef q, const Piece& piece, Vec& end) const {
+    double steering = p_.car ? q[3] : 0.0;
+    const std::vector<InputSegment> segs = segmentsOf(q, piece, steering);
+    const Path path = integrateInputs(*p_.model, Vec(q), segs, p_.step);
+    const bool reversing = piece.length < 0.0 && static_cast<bool>(p_.may_reverse);
+    Vec x(q.size());
+    for (int j = 0; j < path.cells(); ++j) {
+      const Vec a = path.sample(j), b = path.sample(j + 1);
+      const int m = std::max(1, static_cast<int>(std::ceil(p_.motion(a, b) / p_.resolution)));
+      for (int i = 1; i <= m; ++i) {
+        const double t = static_cast<double>(i) / m;
+        x = i == m ? b : Vec((1.0 - t) * a + t * b);
+        if (!p_.valid(x)) return false;
+        if (reversing && !p_.may_reverse(x)) return false;
+      }
+    }
+    end = path.back();
+    return true;
+  }
+
+  /// An analytic curve of the tractor from q to the goal, integrated and tested.
+  bool shot(ConstVecRef q, const Vec& goal, Curve& out) const {
+    const SE2Pose from{q[0], q[1], q[2]}, to{goal[0], goal[1], goal[2]};
+    std::vector<Curve> curves;
+    if (p_.reverse) {
+      curves = reedsSheppCurves(from, to, p_.radius);
+      std::sort(curves.begin(), curves.end(), [&](const Curve& a, const Curve& b) {
+        return cost(a, p_.reverse_penalty) < cost(b, p_.reverse_penalty);
+      });
+      if (curves.size() > kShotCurves) curves.resize(kShotCurves);
+    } else {
+      curves.push_back(dubinsForward(from, to, p_.radius));
+    }
+    for (const Curve& curve : curves) {
+      if (curve.empty()) continue;
+      Vec at = q;
+      bool ok = true;
+      for (const Piece& piece : curve) {
+        if (piece.length == 0.0) {
+          ok = false;  // a turn on the spot: not for a tractor with trailers
+          break;
+        }
+        Vec next;
+        if (!drive(at, piece, next)) {
+          ok = false;
+          break;
+        }
+        at = next;
+      }
+      if (!ok) continue;
+      if (p_.impose_trailers) {
+        bool near = true;
+        for (int i : p_.trailer_coordinates)
+          near = near && std::abs(wrap(at[i] - goal[i])) <= p_.hitch_tolerance;
+        if (!near) continue;
+      }
+      out = curve;
+      return true;
+    }
+    return false;
+  }
+
+  Curve chain(int at) const {
+    Curve pieces;
+    for (int i = at; nodes_[static_cast<std::size_t>(i)].parent >= 0;
+         i = nodes_[static_cast<std::size_t>(i)].parent)
+      pieces.push_back(nodes_[static_cast<std::size_t>(i)].piece);
+    std::reverse(pieces.begin(), pieces.end());
+    return pieces;
+  }
+
+  const LatticeProblem& p_;
+  double length_ = 0.0;
+  std::vector<Piece> primitives_;
+  std::vector<Node> nodes_;
+  std::unordered_map<std::uint64_t, double> best_;
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
+};
+
+}  // namespace
+
+LatticeResult latticeSearch(const LatticeProblem& problem) { return Search(problem).run(); }
+
+}  // namespace pathdeform::planning

@@ -1,0 +1,89 @@
+#pragma once
+// Private to the planner: a search in the full configuration space of a towing vehicle (the
+// trailer model, a unicycle or car towing trailers; issue 16), hybrid-A* style. Its motion
+// primitives are the tractor's arcs (a few curvatures, forward and, if allowed, backward)
+// integrated from the model's own vector fields, so every node is a reachable configuration
+// with the trailers where the motion put them; every body and every hitch bound is tested
+// along every primitive; nodes are merged on a grid of (x, y, theta, every hitch angle). The
+// goal is reached by an analytic shot: a Reeds-Shepp (or forward Dubins) curve of the tractor
+// to the goal, integrated and tested the same way, accepted only when it ends with every
+// hitch angle within a tolerance of the goal's.
+
+#include <chrono>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "pathdeform/model.hpp"
+#include "pathdeform/planning/planner.hpp"
+#include "steering.hpp"
+
+namespace pathdeform::planning {
+
+/// Shortest 8-connected grid distance to the goal through cells whose centre is at least
+/// `inflation` from every obstacle point and known polygon and in the world's free space
+/// (the heuristic; the tractor's inscribed radius keeps it from overestimating much) [m].
+class GoalDistance {
+ public:
+  GoalDistance(const PlanningWorld& world, const Vec2& goal, double cell, double inflation);
+  /// +inf outside the grid or where the goal cannot be reached.
+  double operator()(const Vec2& p) const;
+  double cell() const { return cell_; }
+
+ private:
+  double cell_ = 0.1;
+  double x0_ = 0.0, y0_ = 0.0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<float> distance_;
+};
+
+struct LatticeProblem {
+  const KinematicModel* model = nullptr;
+  Vec start;
+  /// The goal configurations (one, or one per free heading).
+  std::vector<Vec> goals;
+  /// The goals' hitch angles (trailer_coordinates) must be met within hitch_tolerance.
+  bool impose_trailers = true;
+  std::vector<int> trailer_coordinates;
+  double hitch_tolerance = 0.1;  ///< [rad]
+  /// The car's steering (coordinate 3) is set at standstill before every arc, as
+  /// segmentsOf does: to atan(wheelbase kappa), at most steering_limit, at steering_rate.
+  bool car = false;
+  double wheelbase = 0.0, steering_limit = 0.0, steering_rate = 1.0;
+  double radius = 1.0;  ///< smallest turning radius of the tractor's reference point [m]
+  bool reverse = true;
+  double reverse_penalty = 2.0;
+  double step = 0.04;  ///< integration step [m]
+  double cell = 0.2;   ///< grid of x and y [m]
+  int headings = 72;   ///< bins of theta
+  double hitch_bin = 0.17453292519943295;  ///< bins of every hitch angle [rad]
+  /// Validity of a full configuration (every body, every bound) and the bound on any body
+  /// point's displacement between two configurations (the planner's CellMotion); motions are
+  /// tested at configurations at most `resolution` apart.
+  std::function<bool(ConstVecRef)> valid;
+  std::function<double(ConstVecRef, ConstVecRef)> motion;
+  double resolution = 0.04;
+  std::function<bool(ConstVecRef)> may_reverse;  ///< empty: reversing allowed anywhere
+  std::vector<const GoalDistance*> distances;     ///< one per goal
+  double weight = 1.5;                            ///< f = g + weight h
+  /// The final word on a route that reached a goal (the planner integrates and checks it as
+  /// it will return it): false, and the search goes on.
+  std::function<bool(const Curve&, std::size_t goal)> accept;
+  long long max_expansions = 0;                   ///< 0: no limit but the deadline
+  std::chrono::steady_clock::time_point deadline;
+};
+
+struct LatticeResult {
+  bool found = false;
+  Curve pieces;            ///< the tractor's curve from the start
+  std::size_t goal = 0;    ///< index of the goal reached
+  long long expansions = 0;
+  long long shots = 0;
+  long long refused = 0;  ///< routes `accept` refused
+  bool exhausted = false;  ///< nothing was left to expand (not stopped by a budget)
+  std::string message;  ///< why nothing was found
+};
+
+LatticeResult latticeSearch(const LatticeProblem& problem);
+
+}  // namespace pathdeform::planning
