@@ -197,7 +197,7 @@ obstacles:
 path:
   start: [0.0, 0.0, 0.0, 0.0, 0.0]
   goal: [9.0, 0.5, 0.0, 0.0, 0.0]
-  planner: {seed: 3, iterations: 20000, time_limit: 30}
+  planner: {seed: 3, iterations: 200000, time_limit: 30}
 )";
 
 TEST(ArticulatedScenario, ReadsWritesAndReadsBackTheTrailers) {
@@ -287,6 +287,78 @@ TEST(ArticulatedScenario, TwoTrailersArePlannedDeformedAndDrivenAroundABox) {
       check::checkPath(robot, checkWorld(d), result, plan.path, check::CheckSettings{});
   EXPECT_TRUE(after.passed()) << summary(after);
   EXPECT_EQ(deformed.record.result.status, Status::CollisionFree) << deformed.record.result.message;
+}
+
+// The search imposes the goal's hitch angles (within kGoalHitchTolerance), is deterministic,
+// and backs a car with a trailer to a goal behind it.
+TEST(ArticulatedPlanning, ImposesTheGoalsHitchAnglesDeterministically) {
+  io::Scenario s = io::parseScenario(R"(
+robot:
+  model: unicycle
+  trailers: [{hitch: 0.3, length: 0.8}, {hitch: 0.2, length: 0.7}]
+obstacles:
+  polygons: [[[-3, -4], [14, -4], [14, -3.8], [-3, -3.8]], [[-3, 4.8], [14, 4.8], [14, 5], [-3, 5]]]
+path:
+  start: [0.0, 0.0, 0.0, 0.0, 0.0]
+  goal: [8.0, 1.0, 0.5, 0.3, -0.25]
+  planner: {iterations: 200000, time_limit: 60}
+)");
+  const planning::PlanResult a = app::planScenario(s);
+  ASSERT_EQ(a.status, planning::PlanStatus::Planned) << a.message;
+  const Vec end = a.path.back();
+  EXPECT_LT((end.head<2>() - s.goal->head<2>()).norm(), 1e-3);
+  for (int i = 3; i < 5; ++i)
+    EXPECT_LE(std::abs(end[i] - (*s.goal)[i]), planning::kGoalHitchTolerance) << i;
+  const check::CheckReport report =
+      check::checkPath(check::describe(*s.model, s.bodies), checkWorld(s), a.path, a.path);
+  EXPECT_TRUE(report.passed()) << summary(report);
+  const planning::PlanResult b = app::planScenario(s);
+  ASSERT_EQ(b.status, planning::PlanStatus::Planned);
+  EXPECT_EQ(a.path.samples(), b.path.samples());
+  EXPECT_EQ(a.iterations, b.iterations);
+}
+
+TEST(ArticulatedPlanning, ACarWithATrailerBacksToAGoalBehindIt) {
+  io::Scenario s = io::parseScenario(R"(
+robot:
+  model: car
+  wheelbase: 0.5
+  max_steering: 0.5
+  trailers: [{hitch: 0.1, length: 0.8, max_angle: 1.0}]
+  bodies:
+    - {frame: robot, polygon: [[-0.2, -0.25], [0.7, -0.25], [0.7, 0.25], [-0.2, 0.25]]}
+    - {frame: trailer1, polygon: [[-1.1, -0.3], [-0.1, -0.3], [-0.1, 0.3], [-1.1, 0.3]]}
+obstacles:
+  polygons: [[[-6, -3.5], [6, -3.5], [6, -3.3], [-6, -3.3]], [[-6, 3.3], [6, 3.3], [6, 3.5], [-6, 3.5]]]
+path:
+  start: [0.0, 0.0, 0.0, 0.0, 0.0]
+  goal: [-2.5, 0.6, 0.0, 0.0, 0.0]
+  planner: {iterations: 300000, time_limit: 60}
+)");
+  const planning::PlanResult plan = app::planScenario(s);
+  ASSERT_EQ(plan.status, planning::PlanStatus::Planned) << plan.message;
+  EXPECT_GT(plan.motion.reversed_length, 1.0);
+  const check::Robot robot = check::describe(*s.model, s.bodies);
+  const check::CheckReport report = check::checkPath(robot, checkWorld(s), plan.path, plan.path);
+  EXPECT_TRUE(report.passed()) << summary(report);
+  EXPECT_TRUE(report.steering.passed);
+  EXPECT_LE(std::abs(plan.path.back()[4]), planning::kGoalHitchTolerance);
+}
+
+TEST(ArticulatedPlanning, AGoalWhoseTrailerCollidesIsInvalid) {
+  io::Scenario s = io::parseScenario(R"(
+robot:
+  model: unicycle
+  trailers: [{hitch: 0.3, length: 0.8}]
+obstacles:
+  polygons: [[[4.0, -2.0], [5.0, -2.0], [5.0, -1.0], [4.0, -1.0]]]
+path:
+  start: [0.0, 0.0, 0.0, 0.0]
+  goal: [5.5, -0.2, 0.0, 1.0]
+)");
+  const planning::PlanResult plan = app::planScenario(s);
+  EXPECT_EQ(plan.status, planning::PlanStatus::GoalInvalid) << plan.message;
+  EXPECT_NE(plan.message.find("trailer1"), std::string::npos) << plan.message;
 }
 
 }  // namespace

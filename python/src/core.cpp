@@ -345,6 +345,36 @@ void bindCore(py::module_& m) {
            py::arg(car.parameters.at(1).key.c_str()) = defaultOf(car, 1), parameterDoc(car).c_str())
       .def("wheelbase", &Car::wheelbase, "[m]")
       .def("maxSteering", &Car::maxSteering, "[rad]");
+  // A unicycle or car towing trailers (issue 16).
+  py::class_<Articulated::Link>(m, "TrailerLink",
+                                "One towed trailer: hitch [m] behind the previous axle (negative: "
+                                "ahead of it), length [m] from hitch to axle, max_angle [rad]")
+      .def(py::init([](double hitch, double length, double max_angle) {
+             return Articulated::Link{hitch, length, max_angle};
+           }),
+           "hitch"_a, "length"_a, "max_angle"_a = Articulated::Link{}.max_angle)
+      .def_readwrite("hitch", &Articulated::Link::hitch)
+      .def_readwrite("length", &Articulated::Link::length)
+      .def_readwrite("max_angle", &Articulated::Link::max_angle);
+  py::class_<Articulated, KinematicModel, std::shared_ptr<Articulated>>(
+      m, "Articulated",
+      "A unicycle or car ('unicycle', 'car') towing trailers: q = (x, y, theta, [steering], "
+      "phi_1 .. phi_N), phi_i trailer i's heading relative to the body before it; frame i, "
+      "'trailer<i>', has its origin at trailer i's hitch (docs/scenario.md, robot.trailers)")
+      .def(py::init([](const std::string& tractor, std::vector<Articulated::Link> trailers,
+                       double wheelbase, double max_steering) {
+             if (tractor != "unicycle" && tractor != "car")
+               throw py::value_error("tractor: expected 'unicycle' or 'car' (got '" + tractor +
+                                     "')");
+             return std::make_shared<Articulated>(tractor == "car" ? Articulated::Tractor::Car
+                                                                   : Articulated::Tractor::Unicycle,
+                                                  std::move(trailers), wheelbase, max_steering);
+           }),
+           "tractor"_a, "trailers"_a, "wheelbase"_a = defaultOf(car, 0),
+           "max_steering"_a = defaultOf(car, 1))
+      .def("trailers", &Articulated::trailers)
+      .def("trailerCount", &Articulated::trailerCount)
+      .def("firstTrailerCoordinate", &Articulated::firstTrailerCoordinate);
 
   // The registry itself.
   m.def(

@@ -242,3 +242,17 @@ def test_deform_releases_the_gil(unicycle_scene):
     for r, p in zip(results, paths):
         assert r.status == expected.status and r.iterations == expected.iterations
         np.testing.assert_array_equal(p.samples(), alone.samples())
+
+
+def test_articulated_trailers_behind_a_unicycle_and_a_car():
+    # One trailer behind a unicycle is the trailer model, field for field.
+    one = pd.Articulated("unicycle", [pd.TrailerLink(0.65, 0.9)])
+    assert one.n() == 4 and one.frameName(1) == "trailer1" and one.trailerCount() == 1
+    q = np.array([0.3, -0.2, 0.7, 0.4])
+    np.testing.assert_allclose(one.fields(q), pd.Trailer(0.65, 0.9).fields(q), atol=1e-14)
+    truck = pd.Articulated("car", [pd.TrailerLink(0.0, 8.1, 1.2)], wheelbase=3.6,
+                           max_steering=0.55)
+    assert truck.n() == 5 and truck.coordinateNames() == ["x", "y", "theta", "steering", "phi1"]
+    assert [b.index for b in truck.bounds()] == [3, 4]
+    with pytest.raises(ValueError):
+        pd.Articulated("boat", [])

@@ -898,7 +898,7 @@ LatticeResult searchTowing(const KinematicModel& model, const std::vector<Body>&
                            double wheelbase, double max_steering,
                            const PlannerSettings& settings, double cell,
                            const std::function<bool(const Curve&, std::size_t)>& accept,
-                           Clock::time_point deadline, long long max_expansions) {
+                           Clock::time_point deadline, long long max_work) {
   LatticeProblem p;
   p.model = &model;
   p.start = start;
@@ -939,7 +939,7 @@ LatticeResult searchTowing(const KinematicModel& model, const std::vector<Body>&
       grids.push_back(std::make_unique<GoalDistance>(world, Vec2(g[0], g[1]), grid_cell, inflation));
     p.distances.push_back(grids.back().get());
   }
-  p.max_expansions = max_expansions;
+  p.max_work = max_work;
   p.deadline = deadline;
   return latticeSearch(p);
 }
@@ -1197,7 +1197,7 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
                                wheelbase, max_steering, settings, cell, accept, deadline,
                                settings.iterations > 0 ? settings.iterations - result.iterations
                                                        : 0);
-        result.iterations += lattice->expansions;
+        result.iterations += lattice->work;
         if (lattice->found && best) {
           // The shortcut pass over the tractor's route (the trailers are tested by evaluate):
           // kept when it passes and costs less.

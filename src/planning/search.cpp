@@ -160,7 +160,7 @@ class Search {
         result.message = "the time limit ended the search";
         break;
       }
-      if (p_.max_expansions > 0 && result.expansions >= p_.max_expansions) {
+      if (p_.max_work > 0 && result.work >= p_.max_work) {
         result.message = "the work budget ended the search";
         break;
       }
@@ -169,6 +169,7 @@ class Search {
       const Node node = nodes_[static_cast<std::size_t>(at)];
       if (node.g > best_[key(node.q)] + 1e-12) continue;  // a cheaper node took its cell
       ++result.expansions;
+      result.work += static_cast<long long>(primitives_.size());
       // The shot: often near the goal, rarely far from it.
       const double h = heuristic2d(node.q);
       const int interval = std::clamp(static_cast<int>(h / (4.0 * p_.cell)), kMinShotInterval, 20);

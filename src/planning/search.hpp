@@ -69,7 +69,9 @@ struct LatticeProblem {
   /// The final word on a route that reached a goal (the planner integrates and checks it as
   /// it will return it): false, and the search goes on.
   std::function<bool(const Curve&, std::size_t goal)> accept;
-  long long max_expansions = 0;                   ///< 0: no limit but the deadline
+  /// Work budget in motions tested (each expansion tests one per primitive, as an OMPL
+  /// iteration tests one motion); 0: no limit but the deadline.
+  long long max_work = 0;
   std::chrono::steady_clock::time_point deadline;
 };
 
@@ -78,6 +80,7 @@ struct LatticeResult {
   Curve pieces;            ///< the tractor's curve from the start
   std::size_t goal = 0;    ///< index of the goal reached
   long long expansions = 0;
+  long long work = 0;  ///< motions tested: expansions x primitives
   long long shots = 0;
   long long refused = 0;  ///< routes `accept` refused
   bool exhausted = false;  ///< nothing was left to expand (not stopped by a budget)

@@ -159,7 +159,8 @@ struct PlanResult {
 ///   along which the trailers must end within kGoalHitchTolerance of the goal's hitch angles
 ///   (any hitch angles for a goal of two numbers); coarse cells first, fine ones where the
 ///   coarse search runs out of configurations. Deterministic (the seed is not used); the work
-///   budget counts its expansions.
+///   budget (settings.iterations) counts the motions it tests, one per primitive of every
+///   expansion (10, or 5 forward only), as an OMPL iteration tests one motion.
 /// Otherwise each of a fixed number of attempts (RRTConnect, or RRT forward only, on its own random
 /// streams; with world.may_reverse, RRT forward only and RRTConnect in turn, the first with
 /// half the time left) gives a first solution; a shortcut pass replaces parts of it by cheaper
