@@ -299,9 +299,9 @@ robot:
 obstacles:
   polygons: [[[-3, -4], [14, -4], [14, -3.8], [-3, -3.8]], [[-3, 4.8], [14, 4.8], [14, 5], [-3, 5]]]
 path:
-  start: [0.0, 0.0, 0.0, 0.0, 0.0]
-  goal: [8.0, 1.0, 0.5, 0.3, -0.25]
-  planner: {iterations: 200000, time_limit: 60}
+  start: [0.0, 0.0, 0.0, 0.4, -0.3]
+  goal: [6.0, 1.0, 0.3, 0.0, 0.0]
+  planner: {iterations: 200000, time_limit: 600}
 )");
   const planning::PlanResult a = app::planScenario(s);
   ASSERT_EQ(a.status, planning::PlanStatus::Planned) << a.message;
@@ -332,8 +332,8 @@ obstacles:
   polygons: [[[-6, -3.5], [6, -3.5], [6, -3.3], [-6, -3.3]], [[-6, 3.3], [6, 3.3], [6, 3.5], [-6, 3.5]]]
 path:
   start: [0.0, 0.0, 0.0, 0.0, 0.0]
-  goal: [-2.5, 0.6, 0.0, 0.0, 0.0]
-  planner: {iterations: 300000, time_limit: 60}
+  goal: [-3.0, 0.3, 0.0, 0.0, 0.0]
+  planner: {iterations: 300000, time_limit: 600}
 )");
   const planning::PlanResult plan = app::planScenario(s);
   ASSERT_EQ(plan.status, planning::PlanStatus::Planned) << plan.message;

@@ -961,8 +961,8 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
   Kind kind;
   double wheelbase = 0.0, max_steering = 0.0;
   const PlanningKind planning_kind = planningKind(model);
-  // Trailers (the trailer model, a unicycle or car towing): only the tractor is searched, the
-  // trailers follow from the integration and are checked on the result.
+  // Trailers (the trailer model, a unicycle or car towing): the search in the full
+  // configuration space (search.hpp) instead of OMPL on the tractor's pose.
   const bool towing =
       planning_kind == PlanningKind::Trailer || planning_kind == PlanningKind::CarTrailer;
   if (planning_kind == PlanningKind::Unicycle) {

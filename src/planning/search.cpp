@@ -241,8 +241,9 @@ class Search {
 
   double weightedH(ConstVecRef q) const { return p_.weight * heuristic2d(q); }
 
-  /// The inputs of one arc from q, as segmentsOf would make them.
-  std::vector<InputSegment> segmentsOf(ConstVecRef q, const Piece& piece, double& steering) const {
+  /// The inputs of one arc from a car's `steering` (updated), as the planner's segmentsOf
+  /// makes them.
+  std::vector<InputSegment> segmentsOf(const Piece& piece, double& steering) const {
     std::vector<InputSegment> segs;
     const double u1 = piece.length > 0.0 ? 1.0 : -1.0;
     InputSegment seg;
@@ -262,14 +263,13 @@ class Search {
     }
     seg.length = std::abs(piece.length);
     segs.push_back(seg);
-    (void)q;
     return segs;
   }
 
   /// Integrates one arc from q and tests every configuration along it; its end into `end`.
   bool drive(ConstVecRef q, const Piece& piece, Vec& end) const {
     double steering = p_.car ? q[3] : 0.0;
-    const std::vector<InputSegment> segs = segmentsOf(q, piece, steering);
+    const std::vector<InputSegment> segs = segmentsOf(piece, steering);
     const Path path = integrateInputs(*p_.model, Vec(q), segs, p_.step);
     const bool reversing = piece.length < 0.0 && static_cast<bool>(p_.may_reverse);
     Vec x(q.size());
