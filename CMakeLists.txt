@@ -6,6 +6,8 @@ option(PATHDEFORM_BUILD_CLI "Build the pathdeform command-line tool (needs yaml-
 option(PATHDEFORM_BUILD_PYTHON "Build the Python module (needs pybind11 and Debian's python3 with numpy)" ON)
 option(PATHDEFORM_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(PATHDEFORM_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(PATHDEFORM_BUILD_ROS AUTO CACHE STRING "Build the ROS 1 nodes (ros/): AUTO when ROS 1 is installed, ON, OFF")
+set_property(CACHE PATHDEFORM_BUILD_ROS PROPERTY STRINGS AUTO ON OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -152,6 +154,12 @@ endif()
 if(PATHDEFORM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+# The ROS nodes are drivers of the library, not part of it: never in the sanitized or fuzzing
+# builds (ROS's own libraries are not instrumented).
+if(PATHDEFORM_BUILD_CLI AND NOT PATHDEFORM_BUILD_ROS STREQUAL "OFF" AND NOT PATHDEFORM_SANITIZE
+   AND NOT PATHDEFORM_BUILD_FUZZERS)
+  add_subdirectory(ros)
 endif()
 # The C++ examples: built by default, run by ctest (examples/cpp/CMakeLists.txt).
 if(PATHDEFORM_BUILD_CLI)

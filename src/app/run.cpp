@@ -150,9 +150,10 @@ sim::SimulationInput simulationInput(const io::Scenario& scenario) {
   in.model = scenario.model;
   in.bodies = scenario.bodies;
   in.planned = scenario.initial_path;
-  in.static_points = scenario.obstaclePoints();
-  in.static_solids = scenario.polygons;
-  in.static_point_extent = mapPointExtent(scenario);
+  reactive::KnownObstacles known = controllerKnowledge(scenario);
+  in.static_points = std::move(known.points);
+  in.static_solids = std::move(known.solids);
+  in.static_point_extent = known.point_extent;
 
   in.world = trueWorld(scenario);
 
@@ -164,6 +165,14 @@ sim::SimulationInput simulationInput(const io::Scenario& scenario) {
   in.follower = scenario.follower;
   in.simulation = scenario.simulation;
   return in;
+}
+
+reactive::ControllerConfig controllerConfig(const io::Scenario& scenario) {
+  return {scenario.settings, scenario.reactive, scenario.follower, scenario.simulation};
+}
+
+reactive::KnownObstacles controllerKnowledge(const io::Scenario& scenario) {
+  return {scenario.obstaclePoints(), scenario.polygons, mapPointExtent(scenario)};
 }
 
 reactive::Replanner replanner(const io::Scenario& scenario) {

@@ -52,6 +52,13 @@ DeformOutcome deformScenario(io::Scenario& scenario, int snapshot_count = 6);
 /// than the simulated laser can ray-cast in reasonable time (20,000).
 sim::SimulationInput simulationInput(const io::Scenario& scenario);
 
+/// Every setting of the scenario's controller (deformation, reactive, follower, and the
+/// controller's own from the `simulation` block).
+reactive::ControllerConfig controllerConfig(const io::Scenario& scenario);
+/// What the controller knows before it moves: obstaclePoints(), the known polygons as solids,
+/// a map cell's point extent. simulationInput fills its static_* fields the same way.
+reactive::KnownObstacles controllerKnowledge(const io::Scenario& scenario);
+
 /// The replanner of a closed-loop run (issue 12): plans with the scenario's planner from where
 /// the robot stands to the goal on what it knows (the scenario's map and polygons plus the
 /// remembered scan points), within 8 m of start and goal on a map, reversing where the

@@ -1,0 +1,39 @@
+<!-- The controller node and the simulator node on one scenario file, closed loop over ROS
+     topics (docs/ros.md). From the checkout, after the build, ros/run-simulation does all of it
+     (a private master, the package path, the exit status); by hand:
+       ROS_PACKAGE_PATH=$PWD/build/ros:/usr/share roslaunch ros/launch/simulation.launch \
+         scenario:=$PWD/examples/depot_unicycle.yaml out:=$PWD/out/ros_depot
+     Paths must be absolute: roslaunch runs the nodes in ROS_HOME. -->
+<launch>
+  <arg name="scenario"/>
+  <arg name="out" default=""/>
+  <!-- Record the run's topics into this bag file (empty: no bag). -->
+  <arg name="bag" default=""/>
+  <!-- true: the simulated clock waits for each command (reproducible, as fast as the
+       controller); false: real time. -->
+  <arg name="lockstep" default="true"/>
+  <arg name="figures" default="false"/>
+  <arg name="rviz" default="false"/>
+
+  <!-- The simulator publishes /clock: every node runs on simulated time. -->
+  <param name="/use_sim_time" value="true"/>
+
+  <node name="pathdeform" pkg="pathdeform_ros" type="pathdeform_node" output="screen">
+    <param name="scenario" value="$(arg scenario)"/>
+  </node>
+
+  <node name="pathdeform_sim" pkg="pathdeform_ros" type="pathdeform_sim_node" output="screen"
+        required="true">
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="out" value="$(arg out)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="figures" value="$(arg figures)"/>
+    <!-- With a bag, the run starts once rosbag listens too. -->
+    <param name="wait_for_subscribers" value="$(eval 2 if arg('bag') != '' else 1)"/>
+  </node>
+
+  <node if="$(eval arg('bag') != '')" name="record" pkg="rosbag" type="record"
+        args="--lz4 -O $(arg bag) /clock /odom /cmd_vel /scan /scan2 /scan3 /joint_states /tf /tf_static /pathdeform/status /pathdeform/path /pathdeform/configurations"/>
+
+  <node if="$(arg rviz)" name="rviz" pkg="rviz" type="rviz" args="-d $(dirname)/../rviz/pathdeform.rviz"/>
+</launch>
