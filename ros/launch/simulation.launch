@@ -13,6 +13,9 @@
        controller); false: real time. -->
   <arg name="lockstep" default="true"/>
   <arg name="figures" default="false"/>
+  <!-- The controller's pose: odom (one cycle per odometry message) or tf (map -> base_link,
+       a cycle every simulation.dt; for real time). -->
+  <arg name="pose_source" default="odom"/>
   <arg name="rviz" default="false"/>
 
   <!-- The simulator publishes /clock: every node runs on simulated time. -->
@@ -20,6 +23,7 @@
 
   <node name="pathdeform" pkg="pathdeform_ros" type="pathdeform_node" output="screen">
     <param name="scenario" value="$(arg scenario)"/>
+    <param name="pose_source" value="$(arg pose_source)"/>
   </node>
 
   <node name="pathdeform_sim" pkg="pathdeform_ros" type="pathdeform_sim_node" output="screen"
@@ -28,8 +32,10 @@
     <param name="out" value="$(arg out)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
     <param name="figures" value="$(arg figures)"/>
-    <!-- With a bag, the run starts once rosbag listens too. -->
-    <param name="wait_for_subscribers" value="$(eval 2 if arg('bag') != '' else 1)"/>
+    <!-- The run starts once the controller (with its pose from odom) and rosbag (with a
+         bag) listen to /odom. -->
+    <param name="wait_for_subscribers"
+           value="$(eval (1 if arg('pose_source') == 'odom' else 0) + (1 if arg('bag') != '' else 0))"/>
   </node>
 
   <node if="$(eval arg('bag') != '')" name="record" pkg="rosbag" type="record"

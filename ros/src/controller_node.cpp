@@ -260,10 +260,9 @@ class ControllerNode {
       if (!plan_failure_.empty()) return publishStatusOnly(stamp, "blocked", plan_failure_);
       if (global_.sampleCount() == 0) {
         if (!goal_) return publishHold(stamp, "no path and no goal: send one on move_base_simple/goal");
-        // Without a known map the robot plans on its first scans: wait for one per sensor.
-        if (!scenario_.map)
-          for (const Pending& p : pending_)
-            if (!p.fresh) return publishHold(stamp, "waiting for a first scan on every sensor");
+        // The plan knows the map and what the sensors see now: wait for a scan from each.
+        for (const Pending& p : pending_)
+          if (!p.fresh) return publishHold(stamp, "waiting for a first scan on every sensor");
         remember(scan_points_);
         if (!planTo(*goal_, stamp)) return publishStatusOnly(stamp, "blocked", plan_failure_);
       }

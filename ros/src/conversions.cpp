@@ -249,6 +249,8 @@ void setMarkers(const KinematicModel& model, const std::vector<Body>& bodies, Co
   line.id = 1;
   line.scale.x = 0.06;
   line.color.r = 0.95f, line.color.g = 0.45f, line.color.b = 0.0f, line.color.a = 0.9f;
+  // No interval: the old line goes (an empty line strip is an error to rviz).
+  if (!interval || path.sampleCount() < 2) line.action = visualization_msgs::Marker::DELETE;
   if (interval && path.sampleCount() > 1) {
     const double a = std::clamp(interval->first, 0.0, path.length());
     const double b = std::clamp(interval->second, a, path.length());

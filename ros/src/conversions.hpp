@@ -100,8 +100,8 @@ void setOccupancyGrid(const maps::OccupancyMap& map, nav_msgs::OccupancyGrid& ms
 // --- markers -------------------------------------------------------------------------------
 
 /// rviz markers in the map frame: the footprints of every body at q (namespace "footprint"),
-/// and the interval being deformed, [sigma_a, sigma_b] of `path` (namespace "interval"; an
-/// empty line strip when there is none).
+/// and the interval being deformed, [sigma_a, sigma_b] of `path` (namespace "interval"; a
+/// DELETE of it when there is none).
 void setMarkers(const KinematicModel& model, const std::vector<Body>& bodies, ConstVecRef q,
                 const Path& path, std::optional<std::pair<double, double>> interval,
                 visualization_msgs::MarkerArray& msg);

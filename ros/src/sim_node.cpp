@@ -108,7 +108,6 @@ class SimNode {
 
   int run() {
     const sim::SimulationSettings& cfg = in_.simulation;
-    if (!waitForController()) return finish(kExitOtherStatus);
     q_ = in_.planned.sampleCount() > 0 ? Vec(in_.planned.front()) : *scenario_.start;
     B_.resize(model_.n(), model_.n());
     std::mt19937 rng(cfg.seed);
@@ -117,6 +116,7 @@ class SimNode {
     trace_.message = "the goal was not reached within the timeout";
     trace_.min_clearance = clearanceNow();
     record(in_.localization.estimate(q_, 0.0), 0.0, trace_.min_clearance, 0.0);
+    if (!waitForController()) return finish(kExitOtherStatus);
     auto tick = std::chrono::steady_clock::now();
     for (int step = 0; step < steps && ros::ok(); ++step) {
       const Vec q_est = in_.localization.estimate(q_, travelled_);
@@ -172,6 +172,7 @@ class SimNode {
       bool scans = true;
       for (const auto& p : scan_pubs_) scans = scans && p.getNumSubscribers() > 0;
       if (cmd_sub_.getNumPublishers() > 0 && status_sub_.getNumPublishers() > 0 &&
+          config_sub_.getNumPublishers() > 0 &&
           static_cast<int>(odom_pub_.getNumSubscribers()) >= wait_for_subscribers_ && scans) {
         // Every other subscriber (a recorder) connects to the controller's topics meanwhile.
         ros::WallDuration(settle_).sleep();
@@ -180,7 +181,7 @@ class SimNode {
       }
       if (std::chrono::steady_clock::now() > deadline) {
         trace_.message = "no controller connected within ~connect_timeout = " +
-                         std::to_string(connect_timeout_) + " s (cmd_vel, status, odom, scans)";
+                         std::to_string(connect_timeout_) + " s (cmd_vel, status, configurations, odom, scans)";
         return false;
       }
       ros::WallDuration(0.05).sleep();
@@ -313,6 +314,12 @@ class SimNode {
     } else if (s.status == "blocked" || s.status == "invalid_input") {
       trace_.status = sim::SimStatus::StoppedBlocked;
       trace_.message = s.message.empty() ? "the controller is blocked" : s.message;
+      // As simulate says it: the last replan's failure, or how many there were.
+      if (!trace_.replans.empty() && !trace_.replans.back().planned)
+        trace_.message += "; replan " + std::to_string(trace_.replans.size()) +
+                          " found no path: " + trace_.replans.back().message;
+      else if (!trace_.replans.empty())
+        trace_.message += "; after " + std::to_string(trace_.replans.size()) + " replans";
       ended_ = true;
     }
   }
