@@ -65,7 +65,7 @@ target_include_directories(pathdeform_ros_conversions PUBLIC ${CMAKE_CURRENT_SOU
 target_compile_options(pathdeform_ros_conversions PRIVATE ${PATHDEFORM_WARNINGS})
 
 add_executable(pathdeform_node src/controller_node.cpp)
-target_link_libraries(pathdeform_node PRIVATE pathdeform_ros_conversions pathdeform_app)
+target_link_libraries(pathdeform_node PRIVATE pathdeform_ros_conversions pathdeform_app yaml-cpp)
 add_executable(pathdeform_sim_node src/sim_node.cpp)
 target_link_libraries(pathdeform_sim_node PRIVATE pathdeform_ros_conversions pathdeform_app pathdeform_render)
 foreach(_t pathdeform_node pathdeform_sim_node)
@@ -104,6 +104,9 @@ if(PATHDEFORM_BUILD_TESTS)
         --out ${CMAKE_BINARY_DIR}/ros/out/${_example})
     set_tests_properties(ros_closed_loop_${_example} PROPERTIES ENVIRONMENT "${_ros_env}" TIMEOUT 900)
   endforeach()
+  # Bad input to run-simulation and the node: the field named, exit 2.
+  add_test(NAME ros_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test/bad_input_test)
+  set_tests_properties(ros_bad_input PROPERTIES ENVIRONMENT "${_ros_env}" TIMEOUT 300)
   # A rosbag of one run, then the replay check: the recorded commands, integrated, give the
   # trace's trajectory; the recorded odometry is its estimate.
   add_test(NAME ros_bag_replay

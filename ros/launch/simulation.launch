@@ -5,6 +5,9 @@
          scenario:=$PWD/examples/depot_unicycle.yaml out:=$PWD/out/ros_depot
      Paths must be absolute: roslaunch runs the nodes in ROS_HOME. -->
 <launch>
+  <!-- Every process on 127.0.0.1: roslaunch would otherwise resolve "localhost", which a
+       minimal Debian without /etc/hosts cannot. -->
+  <machine name="local" address="127.0.0.1" default="true"/>
   <arg name="scenario"/>
   <arg name="out" default=""/>
   <!-- Record the run's topics into this bag file (empty: no bag). -->
@@ -16,6 +19,9 @@
   <!-- The controller's pose: odom (one cycle per odometry message) or tf (map -> base_link,
        a cycle every simulation.dt; for real time). -->
   <arg name="pose_source" default="odom"/>
+  <!-- Scenario keys laid over the file for the controller, as YAML, e.g.
+       "{simulation: {speed: 0.4}, deformation: {clearance: 0.1}}". -->
+  <arg name="overrides" default="{}"/>
   <arg name="rviz" default="false"/>
 
   <!-- The simulator publishes /clock: every node runs on simulated time. -->
@@ -24,6 +30,7 @@
   <node name="pathdeform" pkg="pathdeform_ros" type="pathdeform_node" output="screen">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="pose_source" value="$(arg pose_source)"/>
+    <param name="overrides" type="str" value="$(arg overrides)"/>
   </node>
 
   <node name="pathdeform_sim" pkg="pathdeform_ros" type="pathdeform_sim_node" output="screen"

@@ -8,9 +8,13 @@
 #include <sensor_msgs/JointState.h>
 #include <tf2_ros/transform_listener.h>
 
+#include <yaml-cpp/yaml.h>
+
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <optional>
 #include <unordered_set>
 
@@ -40,11 +44,15 @@ class ControllerNode {
     if (!(period_ > 0.0 && period_ < 10.0)) fail("~period: must be in (0, 10) s");
     if (!(tf_timeout_ >= 0.0 && tf_timeout_ <= 10.0)) fail("~tf_timeout: must be in [0, 10] s");
     if (pose_source_ != "odom" && pose_source_ != "tf") fail("~pose_source: must be odom or tf");
-    if (!pnh.getParam("joints", joints_)) joints_ = jointNames(model);
+    if (pnh.hasParam("joints") && !pnh.getParam("joints", joints_))
+      fail("~joints: must be a list of joint names");
+    if (!pnh.hasParam("joints")) joints_ = jointNames(model);
     if (static_cast<int>(joints_.size()) != model.n() - 3)
       fail("~joints: one name per coordinate past theta (" + std::to_string(model.n() - 3) + ")");
     std::vector<std::string> topics;
-    if (!pnh.getParam("scan_topics", topics))
+    if (pnh.hasParam("scan_topics") && !pnh.getParam("scan_topics", topics))
+      fail("~scan_topics: must be a list of topic names");
+    if (!pnh.hasParam("scan_topics"))
       for (std::size_t i = 0; i < scenario_.sensors.size(); ++i)
         topics.push_back(scanTopic(static_cast<int>(i)));
     pending_.resize(topics.size());
@@ -233,7 +241,7 @@ class ControllerNode {
   }
 
   void cycle(const ros::Time& stamp, const Pose2& X_WB) {
-    const auto started = std::chrono::steady_clock::now();
+    auto started = std::chrono::steady_clock::now();
     const KinematicModel& model = *scenario_.model;
     // The configuration: frame 0's pose, the heading continued from the last estimate (ROS
     // wraps yaw, the path does not), then the joints.
@@ -267,7 +275,8 @@ class ControllerNode {
         if (!planTo(*goal_, stamp)) return publishStatusOnly(stamp, "blocked", plan_failure_);
       }
       startController();
-      // A controller starts its clock here: an earlier stamp would be a step backwards.
+      // The cycle's cost leaves the planning out (planTo logs its time).
+      started = std::chrono::steady_clock::now();
     }
 
     input_.t = stamp.toSec();
@@ -275,7 +284,10 @@ class ControllerNode {
     input_.has_scan = !scans_.empty();
     input_.scan = scan_points_;
     input_.scans = scans_;
+    const auto update_start = std::chrono::steady_clock::now();
     const reactive::ControllerStatus status = controller_->update(input_, output_);
+    const double update_time =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - update_start).count();
     if (input_.has_scan) {
       for (Pending& p : pending_) p.fresh = false;
       remember(scan_points_);
@@ -301,9 +313,12 @@ class ControllerNode {
     const double cost =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     diagnostic_msgs::DiagnosticStatus msg;
-    setStatus(cycleStatus(input_.t, output_, controller_->stops(), error, cost), msg);
+    CycleStatus cs = cycleStatus(input_.t, output_, controller_->stops(), error, cost);
+    cs.update_time = update_time;
+    setStatus(cs, msg);
     status_pub_.publish(msg);
     cycle_costs_.push_back(cost);
+    node_costs_.push_back(cost - update_time);
     if (cycle_costs_.size() == 500) logCosts();
   }
 
@@ -319,13 +334,19 @@ class ControllerNode {
   }
 
   // The node's cost per cycle (conversions, update, publishing), every 500 cycles.
+  // The node's cost per cycle (conversions, update, publishing) and its own part (without
+  // update), every 500 cycles.
   void logCosts() {
-    std::vector<double> c = cycle_costs_;
-    std::sort(c.begin(), c.end());
-    const auto at = [&c](double f) { return c[std::min(c.size() - 1, static_cast<std::size_t>(f * static_cast<double>(c.size())))]; };
-    ROS_INFO("pathdeform_node: cycle cost over %zu cycles: median %.3f ms, p99 %.3f ms, max %.3f ms",
-             c.size(), 1e3 * at(0.5), 1e3 * at(0.99), 1e3 * c.back());
+    for (std::vector<double>* v : {&cycle_costs_, &node_costs_}) std::sort(v->begin(), v->end());
+    const auto at = [](const std::vector<double>& c, double f) {
+      return 1e3 * c[std::min(c.size() - 1, static_cast<std::size_t>(f * static_cast<double>(c.size())))];
+    };
+    ROS_INFO("pathdeform_node: %zu cycles: median %.3f ms, p99 %.3f ms, max %.3f ms; the node's "
+             "part without update: median %.3f ms, p99 %.3f ms, max %.3f ms",
+             cycle_costs_.size(), at(cycle_costs_, 0.5), at(cycle_costs_, 0.99), 1e3 * cycle_costs_.back(),
+             at(node_costs_, 0.5), at(node_costs_, 0.99), 1e3 * node_costs_.back());
     cycle_costs_.clear();
+    node_costs_.clear();
   }
 
   struct Pending {
@@ -365,8 +386,69 @@ class ControllerNode {
   std::vector<reactive::LaserScan> scans_;
   reactive::ControllerInput input_;
   reactive::ControllerOutput output_;
-  std::vector<double> cycle_costs_;
+  std::vector<double> cycle_costs_, node_costs_;
 };
+
+// A ROS parameter as YAML (structs, arrays and scalars).
+YAML::Node yamlOf(XmlRpc::XmlRpcValue& v) {
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeStruct: {
+      YAML::Node n(YAML::NodeType::Map);
+      for (auto& [key, value] : v) n[key] = yamlOf(value);
+      return n;
+    }
+    case XmlRpc::XmlRpcValue::TypeArray: {
+      YAML::Node n(YAML::NodeType::Sequence);
+      for (int i = 0; i < v.size(); ++i) n.push_back(yamlOf(v[i]));
+      return n;
+    }
+    case XmlRpc::XmlRpcValue::TypeBoolean: return YAML::Node(static_cast<bool>(v));
+    case XmlRpc::XmlRpcValue::TypeInt: return YAML::Node(static_cast<int>(v));
+    case XmlRpc::XmlRpcValue::TypeDouble: return YAML::Node(static_cast<double>(v));
+    case XmlRpc::XmlRpcValue::TypeString: return YAML::Node(static_cast<std::string>(v));
+    default: throw io::ScenarioError("~overrides: only maps, lists, numbers, booleans and strings");
+  }
+}
+
+// Every key of `extra` into `base`, maps merged key by key, anything else replaced.
+void merge(YAML::Node base, const YAML::Node& extra) {
+  for (const auto& kv : extra) {
+    const std::string key = kv.first.as<std::string>();
+    if (kv.second.IsMap() && base[key] && base[key].IsMap())
+      merge(base[key], kv.second);
+    else
+      base[key] = kv.second;
+  }
+}
+
+// The scenario file, with `~overrides` (the scenario format's own keys, e.g.
+// {simulation: {speed: 0.3}}) laid over it, read and checked like any scenario.
+io::Scenario loadWithOverrides(ros::NodeHandle& pnh, const std::string& file) {
+  XmlRpc::XmlRpcValue overrides;
+  if (!pnh.getParam("overrides", overrides)) return io::loadScenario(file);
+  YAML::Node extra;
+  if (overrides.getType() == XmlRpc::XmlRpcValue::TypeString) {  // _overrides:="{...}"
+    try {
+      extra = YAML::Load(static_cast<std::string>(overrides));
+    } catch (const YAML::Exception& e) {
+      throw io::ScenarioError(std::string("~overrides: not YAML: ") + e.what());
+    }
+  } else if (overrides.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
+    extra = yamlOf(overrides);
+  }
+  if (!extra.IsMap()) throw io::ScenarioError("~overrides: must be a map of scenario keys");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file);
+  } catch (const YAML::Exception& e) {
+    throw io::ScenarioError(file + ": " + e.what());
+  }
+  if (!root.IsMap()) throw io::ScenarioError(file + ": not a scenario (a YAML map)");
+  merge(root, extra);
+  YAML::Emitter out;
+  out << root;
+  return io::parseScenario(out.c_str(), file);
+}
 
 }  // namespace
 }  // namespace pathdeform::rosio
@@ -380,7 +462,7 @@ int main(int argc, char** argv) {
     return pathdeform::rosio::kExitBadInput;
   }
   try {
-    pathdeform::io::Scenario scenario = pathdeform::io::loadScenario(file);
+    pathdeform::io::Scenario scenario = pathdeform::rosio::loadWithOverrides(pnh, file);
     std::string map_file;
     if (pnh.getParam("map", map_file) && !map_file.empty()) {  // overrides the scenario's map
       scenario.map = std::make_shared<const pathdeform::maps::OccupancyMap>(pathdeform::io::loadMap(map_file));

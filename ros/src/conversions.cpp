@@ -344,6 +344,7 @@ void setStatus(const CycleStatus& s, diagnostic_msgs::DiagnosticStatus& msg) {
   add(msg, "planning_time", number(s.planning_time));
   add(msg, "replan_message", s.replan_message);
   add(msg, "cycle_time", number(s.cycle_time));
+  add(msg, "update_time", number(s.update_time));
 }
 
 CycleStatus cycleStatusOf(const diagnostic_msgs::DiagnosticStatus& msg) {
@@ -384,6 +385,7 @@ CycleStatus cycleStatusOf(const diagnostic_msgs::DiagnosticStatus& msg) {
   s.planning_time = real("planning_time");
   s.replan_message = text("replan_message");
   s.cycle_time = real("cycle_time");
+  s.update_time = real("update_time");
   return s;
 }
 

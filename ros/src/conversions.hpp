@@ -130,7 +130,8 @@ struct CycleStatus {
   bool replan_planned = false;
   double planning_time = 0.0;  ///< [s]
   std::string replan_message;
-  double cycle_time = 0.0;  ///< the node's whole cycle, conversions included [s] (wall clock)
+  double cycle_time = 0.0;   ///< the node's whole cycle, conversions included [s] (wall clock)
+  double update_time = 0.0;  ///< of which Controller::update [s] (wall clock)
 };
 /// The cycle's status from the controller's output.
 CycleStatus cycleStatus(double t, const reactive::ControllerOutput& out, int stops,

@@ -307,6 +307,8 @@ class SimNode {
       trace_.compute_time += s.planning_time;
     }
     cycle_costs_.push_back(s.cycle_time);
+    update_costs_.push_back(s.update_time);
+    node_costs_.push_back(s.cycle_time - s.update_time);
     if (s.status == "goal_reached" && end_at_goal_) {
       trace_.status = sim::SimStatus::GoalReached;
       trace_.message.clear();
@@ -359,10 +361,14 @@ class SimNode {
               << (trace_.message.empty() ? "" : ": " + trace_.message) << "; min clearance "
               << trace_.min_clearance << " m, " << trace_.deformations.size() << " deformation events, "
               << commands_ << " commands" << std::endl;
-    if (!cycle_costs_.empty()) {
-      std::vector<double> c = cycle_costs_;
+    // The controller node's cost per cycle: the whole, Controller::update, and the node's own
+    // part (conversions, publishing).
+    for (auto [what, costs] : {std::pair{"cycle", &cycle_costs_}, std::pair{"update", &update_costs_},
+                               std::pair{"own part (without update)", &node_costs_}}) {
+      if (costs->empty()) continue;
+      std::vector<double> c = *costs;
       std::sort(c.begin(), c.end());
-      std::cout << "pathdeform_sim_node: the controller node's cycle: median "
+      std::cout << "pathdeform_sim_node: the controller node's " << what << ": median "
                 << 1e3 * c[c.size() / 2] << " ms, p99 "
                 << 1e3 * c[std::min(c.size() - 1, c.size() * 99 / 100)] << " ms, max "
                 << 1e3 * c.back() << " ms over " << c.size() << " cycles" << std::endl;
@@ -406,7 +412,7 @@ class SimNode {
   sim::Trace trace_;
   std::vector<Vec> qs_, qes_;
   std::vector<std::pair<double, Path>> kept_;
-  std::vector<double> cycle_costs_;
+  std::vector<double> cycle_costs_, update_costs_, node_costs_;
 };
 
 }  // namespace

@@ -158,6 +158,7 @@ TEST(Conversions, StatusRoundTrips) {
   s.planning_time = 0.3;
   s.replan_message = "no_path: time limit";
   s.cycle_time = 2e-3;
+  s.update_time = 1.5e-3;
   diagnostic_msgs::DiagnosticStatus msg;
   setStatus(s, msg);
   EXPECT_EQ(msg.level, diagnostic_msgs::DiagnosticStatus::WARN);
@@ -177,6 +178,7 @@ TEST(Conversions, StatusRoundTrips) {
   EXPECT_EQ(b.replan_reason, "unseen");
   EXPECT_EQ(b.replan_message, s.replan_message);
   EXPECT_EQ(b.cycle_time, s.cycle_time);
+  EXPECT_EQ(b.update_time, s.update_time);
   msg.values.pop_back();
   EXPECT_THROW((void)cycleStatusOf(msg), std::invalid_argument);
 }
