@@ -328,10 +328,12 @@ auto node(V&& v, int j, int n) {
     return v.template segment<Nd>(static_cast<Eigen::Index>(j) * n);
 }
 
-template <int Nd, class WS>
+// MaxN: for a dynamic n, the largest it may be, so that the cell matrices, the LU and its
+// solves live on the stack (no allocation in an iteration, tests/perf).
+template <int Nd, int MaxN = Nd, class WS>
 double propagate(const KinematicModel& model, WS& ws, const Mat& q, double h, double alpha) {
-  using MatN = Eigen::Matrix<double, Nd, Nd>;
-  using VecN = Eigen::Matrix<double, Nd, 1>;
+  using MatN = Eigen::Matrix<double, Nd, Nd, 0, MaxN, MaxN>;
+  using VecN = Eigen::Matrix<double, Nd, 1, 0, MaxN, 1>;
   const int n = ws.n, k = ws.k, N = ws.N, p = ws.p;
   double max_u_perp = 0.0;
   MatN B(n, n), A(n, n), Mlhs(n, n), Mrhs(n, n);
@@ -415,12 +417,15 @@ IterationReport Deformer::iterate(Path& path, const ObstaclePoints& obstacles) {
   }
 
   // 1-3. Cell inputs and propagators, eta_1 and the E_i, with fixed-size matrices for the
-  // built-in dimensions (3 and 4): the same operations, without dynamic-size overhead.
+  // dimensions 3 and 4: the same operations, without dynamic-size overhead; up to
+  // kMaxDimension, dynamic sizes on the stack.
   double max_u_perp = 0.0;
   if (n == 4)
     max_u_perp = propagate<4>(model_, ws, q, h, settings_.alpha);
   else if (n == 3)
     max_u_perp = propagate<3>(model_, ws, q, h, settings_.alpha);
+  else if (n <= kMaxDimension)  // the articulated models, up to a car with 10 trailers
+    max_u_perp = propagate<Eigen::Dynamic, kMaxDimension>(model_, ws, q, h, settings_.alpha);
   else
     max_u_perp = propagate<Eigen::Dynamic>(model_, ws, q, h, settings_.alpha);
   rep.max_u_perp = max_u_perp;

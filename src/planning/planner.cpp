@@ -1083,6 +1083,19 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
   const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(
                                  std::chrono::duration<double>(settings.time_limit));
   auto remaining = [&] { return std::chrono::duration<double>(deadline - Clock::now()).count(); };
+  // The shortcut pass's options, for a route of either search; each gets its own seed.
+  auto shortcutOptions = [&](std::uint64_t seed) {
+    ShortcutOptions options;
+    options.radius = rho;
+    options.reverse = settings.reverse;
+    options.reverse_penalty = settings.reverse_penalty;
+    options.reach = reach;
+    options.resolution = kMotionResolution;
+    options.seed = seed;
+    options.deadline = deadline;
+    options.may_reverse = pose_may_reverse;
+    return options;
+  };
 
   // Where reversing is restricted (world.may_reverse), the shortest Reeds-Shepp curve between
   // two states is often one that may not be driven: the attempts alternate between a forward
@@ -1201,17 +1214,9 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
         if (lattice->found && best) {
           // The shortcut pass over the tractor's route (the trailers are tested by evaluate):
           // kept when it passes and costs less.
-          ShortcutOptions options;
-          options.radius = rho;
-          options.reverse = settings.reverse;
-          options.reverse_penalty = settings.reverse_penalty;
-          options.reach = reach;
-          options.resolution = kMotionResolution;
-          options.seed = mixSeed(settings.seed, 1);
-          options.deadline = deadline;
-          options.may_reverse = pose_may_reverse;
-          const ShortcutResult shortened =
-              shortcut(Route{start_pose, lattice->pieces}, options, pose_valid);
+          const ShortcutResult shortened = shortcut(
+              Route{start_pose, lattice->pieces}, shortcutOptions(mixSeed(settings.seed, 1)),
+              pose_valid);
           Solution candidate;
           if (shortened.replaced > 0 &&
               evaluate(shortened.route, goals[lattice->goal], candidate).empty() &&
@@ -1337,16 +1342,7 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
               std::abs(wrapAngle(end.theta - (*reached)[2])))
             reached = &g;
       }
-      ShortcutOptions options;
-      options.radius = rho;
-      options.reverse = settings.reverse;
-      options.reverse_penalty = settings.reverse_penalty;
-      options.reach = reach;
-      options.resolution = kMotionResolution;
-      options.seed = stream(1);
-      options.deadline = deadline;
-      options.may_reverse = pose_may_reverse;
-      const ShortcutResult shortened = shortcut(raw, options, pose_valid);
+      const ShortcutResult shortened = shortcut(raw, shortcutOptions(stream(1)), pose_valid);
       // The shortened route; when it fails a check (the trailer is first tested there), the
       // raw one.
       for (const Route* route : {&shortened.route, &raw}) {

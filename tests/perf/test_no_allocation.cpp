@@ -94,6 +94,12 @@ std::vector<Case> cases() {
        std::make_shared<Trailer>(),
        {Body(0, box(-0.4, 0.4, -0.3, 0.3)), Body(1, box(-1.3, -0.2, -0.35, 0.35))}},
       {"car", std::make_shared<Car>(), {Body(0, box(-0.125, 0.455, -0.155, 0.155))}},
+      // A car towing two trailers: its Jacobians by AutoDiffScalar on fixed-size derivatives.
+      {"car + 2 trailers",
+       std::make_shared<Articulated>(Articulated::Tractor::Car,
+                                     std::vector<Articulated::Link>{{0.3, 1.0, 1.2}, {0.3, 1.0, 1.2}}),
+       {Body(0, box(-0.125, 0.455, -0.155, 0.155)), Body(1, box(-1.3, -0.2, -0.35, 0.35)),
+        Body(2, box(-1.3, -0.2, -0.35, 0.35))}},
   };
 }
 
