@@ -58,14 +58,14 @@ message(STATUS "pathdeform: ${_patched} ROS message headers respelled for C++20 
 set(PATHDEFORM_ROS_PACKAGE_DIR ${CMAKE_BINARY_DIR}/ros/pathdeform_ros)
 configure_file(package.xml ${PATHDEFORM_ROS_PACKAGE_DIR}/package.xml COPYONLY)
 
-add_library(pathdeform_ros_conversions STATIC src/conversions.cpp)
-target_link_libraries(pathdeform_ros_conversions PUBLIC pathdeform_sim pathdeform_maps PkgConfig::ROS1)
+add_library(pathdeform_ros_conversions STATIC src/conversions.cpp src/parameters.cpp)
+target_link_libraries(pathdeform_ros_conversions PUBLIC pathdeform_io PkgConfig::ROS1 PRIVATE yaml-cpp)
 target_include_directories(pathdeform_ros_conversions SYSTEM BEFORE PUBLIC ${PATHDEFORM_ROS_CXX20_INCLUDE})
 target_include_directories(pathdeform_ros_conversions PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_options(pathdeform_ros_conversions PRIVATE ${PATHDEFORM_WARNINGS})
 
 add_executable(pathdeform_node src/controller_node.cpp)
-target_link_libraries(pathdeform_node PRIVATE pathdeform_ros_conversions pathdeform_app yaml-cpp)
+target_link_libraries(pathdeform_node PRIVATE pathdeform_ros_conversions pathdeform_app)
 add_executable(pathdeform_sim_node src/sim_node.cpp)
 target_link_libraries(pathdeform_sim_node PRIVATE pathdeform_ros_conversions pathdeform_app pathdeform_render)
 foreach(_t pathdeform_node pathdeform_sim_node)

@@ -19,7 +19,7 @@
   <!-- The controller's pose: odom (one cycle per odometry message) or tf (map -> base_link,
        a cycle every simulation.dt; for real time). -->
   <arg name="pose_source" default="odom"/>
-  <!-- Scenario keys laid over the file for the controller, as YAML, e.g.
+  <!-- Scenario keys laid over the file for both nodes, as YAML, e.g.
        "{simulation: {speed: 0.4}, deformation: {clearance: 0.1}}". -->
   <arg name="overrides" default="{}"/>
   <arg name="rviz" default="false"/>
@@ -27,9 +27,13 @@
   <!-- The simulator publishes /clock: every node runs on simulated time. -->
   <param name="/use_sim_time" value="true"/>
 
-  <node name="pathdeform" pkg="pathdeform_ros" type="pathdeform_node" output="screen">
+  <!-- Either node ending ends the run: the simulator writes its trace on the way out. -->
+  <node name="pathdeform" pkg="pathdeform_ros" type="pathdeform_node" output="screen"
+        required="true">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="pose_source" value="$(arg pose_source)"/>
+    <!-- In lockstep each cycle waits for its own scans and joint states: reproducible runs. -->
+    <param name="synchronous" value="$(arg lockstep)"/>
     <param name="overrides" type="str" value="$(arg overrides)"/>
   </node>
 
@@ -38,6 +42,7 @@
     <param name="scenario" value="$(arg scenario)"/>
     <param name="out" value="$(arg out)"/>
     <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="overrides" type="str" value="$(arg overrides)"/>
     <param name="figures" value="$(arg figures)"/>
     <!-- The run starts once the controller (with its pose from odom) and rosbag (with a
          bag) listen to /odom. -->

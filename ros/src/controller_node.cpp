@@ -4,11 +4,10 @@
 
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/Odometry.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <tf2_ros/transform_listener.h>
-
-#include <yaml-cpp/yaml.h>
 
 #include <chrono>
 #include <cmath>
@@ -19,6 +18,7 @@
 #include <unordered_set>
 
 #include "conversions.hpp"
+#include "parameters.hpp"
 #include "pathdeform/app/run.hpp"
 #include "pathdeform/io/map_file.hpp"
 #include "pathdeform/io/scenario.hpp"
@@ -27,7 +27,6 @@ namespace pathdeform::rosio {
 namespace {
 
 constexpr int kExitBadInput = 2;
-constexpr double kSeenCell = 0.05;  // remembered scan points are thinned to one per 5 cm cell [m]
 
 double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
 
@@ -37,12 +36,17 @@ class ControllerNode {
       : nh_(nh), scenario_(std::move(scenario)), listener_(tf_) {
     const KinematicModel& model = *scenario_.model;
     pnh.param<std::string>("map_frame", map_frame_, "map");
+    pnh.param<std::string>("base_frame", base_frame_, "base_link");
+    pnh.param("pose_timeout", pose_timeout_, 0.5);
     pnh.param<std::string>("pose_source", pose_source_, "odom");
     pnh.param("period", period_, scenario_.simulation.dt);
     pnh.param("tf_timeout", tf_timeout_, 0.2);
     pnh.param("path_every", path_every_, 5);
+    pnh.param("synchronous", synchronous_, false);
+    pnh.param("sync_timeout", sync_timeout_, 10.0);
     if (!(period_ > 0.0 && period_ < 10.0)) fail("~period: must be in (0, 10) s");
     if (!(tf_timeout_ >= 0.0 && tf_timeout_ <= 10.0)) fail("~tf_timeout: must be in [0, 10] s");
+    if (!(pose_timeout_ > 0.0)) fail("~pose_timeout: must be positive");
     if (pose_source_ != "odom" && pose_source_ != "tf") fail("~pose_source: must be odom or tf");
     if (pnh.hasParam("joints") && !pnh.getParam("joints", joints_))
       fail("~joints: must be a list of joint names");
@@ -73,13 +77,26 @@ class ControllerNode {
       setOccupancyGrid(*scenario_.map, grid);
       map_pub_.publish(grid);
     }
+    // No Nagle delay on the control loop's messages (roscpp's default leaves it on).
+    const auto fast = ros::TransportHints().tcpNoDelay();
+    // The sensors on their own queue, drained at the start of every cycle (and, with
+    // ~synchronous, until the cycle's own scans and joint states are in).
+    ros::NodeHandle sensors(nh_);
+    sensors.setCallbackQueue(&sensor_queue_);
     for (std::size_t i = 0; i < topics.size(); ++i)
-      scan_subs_.push_back(nh_.subscribe<sensor_msgs::LaserScan>(
-          topics[i], 5, [this, i](const sensor_msgs::LaserScan::ConstPtr& m) { onScan(i, *m); }));
-    if (!joints_.empty()) joint_sub_ = nh_.subscribe("joint_states", 20, &ControllerNode::onJoints, this);
+      scan_subs_.push_back(sensors.subscribe<sensor_msgs::LaserScan>(
+          topics[i], 5,
+          boost::function<void(const sensor_msgs::LaserScan::ConstPtr&)>(
+              [this, i](const sensor_msgs::LaserScan::ConstPtr& m) { onScan(i, *m); }),
+          ros::VoidConstPtr(), fast));
+    if (!joints_.empty())
+      joint_sub_ = sensors.subscribe("joint_states", 20, &ControllerNode::onJoints, this, fast);
+    if (synchronous_ && topics.size() != scenario_.sensors.size())
+      fail("~synchronous: needs one scan topic per scenario sensor (their rates)");
+    next_due_.assign(topics.size(), 0.0);
     goal_sub_ = nh_.subscribe("move_base_simple/goal", 1, &ControllerNode::onGoal, this);
     if (pose_source_ == "odom") {
-      odom_sub_ = nh_.subscribe("odom", 20, &ControllerNode::onOdometry, this);
+      odom_sub_ = nh_.subscribe("odom", 20, &ControllerNode::onOdometry, this, fast);
     } else {
       timer_ = nh_.createTimer(ros::Duration(period_), [this](const ros::TimerEvent&) { onTimer(); });
     }
@@ -95,11 +112,8 @@ class ControllerNode {
   }
 
  private:
-  [[noreturn]] void fail(const std::string& why) {
-    ROS_FATAL_STREAM("pathdeform_node: " << why);
-    ros::shutdown();
-    std::exit(kExitBadInput);
-  }
+  // Bad parameters: main reports them and exits 2.
+  [[noreturn]] static void fail(const std::string& why) { throw std::invalid_argument(why); }
 
   bool lookup(const std::string& frame, const ros::Time& stamp, Pose2& X) {
     const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(tf_timeout_);
@@ -129,10 +143,12 @@ class ControllerNode {
       return;
     }
     p.fresh = true;
+    p.stamp = msg.header.stamp;
     ++scans_seen_;
   }
 
   void onJoints(const sensor_msgs::JointState& msg) {
+    joints_stamp_ = msg.header.stamp;
     for (std::size_t i = 0; i < msg.name.size() && i < msg.position.size(); ++i)
       for (std::size_t j = 0; j < joints_.size(); ++j)
         if (msg.name[i] == joints_[j] && std::isfinite(msg.position[i])) {
@@ -160,9 +176,15 @@ class ControllerNode {
     goal_ = goal;
     controller_.reset();  // a new path is planned at the next cycle
     global_ = Path();
+    plan_failure_.clear();
   }
 
   void onOdometry(const nav_msgs::Odometry& msg) {
+    if (!msg.child_frame_id.empty() && msg.child_frame_id != base_frame_) {
+      ROS_WARN_STREAM_THROTTLE(2.0, "pathdeform_node: odometry of " << msg.child_frame_id << ", not of ~base_frame "
+                                                                    << base_frame_ << ": ignored");
+      return publishHold(msg.header.stamp, "odometry of another frame");
+    }
     Pose2 X = poseOf(msg.pose.pose);
     if (!msg.header.frame_id.empty() && msg.header.frame_id != map_frame_) {
       Pose2 X_WO;
@@ -173,9 +195,13 @@ class ControllerNode {
   }
 
   void onTimer() {
-    Pose2 X;
     const ros::Time now = ros::Time::now();
-    if (!lookup("base_link", ros::Time(0), X)) return publishHold(now);
+    Pose2 X;
+    if (!lookup(base_frame_, ros::Time(0), X)) return publishHold(now, "no transform to ~base_frame");
+    // A pose that stopped coming (a localisation that died) holds the robot.
+    const ros::Time stamp = tf_.lookupTransform(map_frame_, base_frame_, ros::Time(0)).header.stamp;
+    if ((now - stamp).toSec() > pose_timeout_)
+      return publishHold(now, "the pose is older than ~pose_timeout");
     cycle(now, X);
   }
 
@@ -185,6 +211,7 @@ class ControllerNode {
     s.t = stamp.toSec();
     s.status = "waiting";
     s.message = why;
+    s.path_version = path_version_;
     diagnostic_msgs::DiagnosticStatus msg;
     setStatus(s, msg);
     status_pub_.publish(msg);
@@ -198,7 +225,9 @@ class ControllerNode {
     if (g.size() >= 3) g[2] = q_[2] + wrap(g[2] - q_[2]);  // the branch nearest the heading
     sc.goal = g;
     sc.initial_path = Path();
-    const planning::PlanResult plan = app::planScenario(sc, seen_);
+    std::vector<Vec2> seen;  // the latest scan of every sensor
+    for (const Pending& p : pending_) seen.insert(seen.end(), p.points.begin(), p.points.end());
+    const planning::PlanResult plan = app::planScenario(sc, seen);
     if (plan.status != planning::PlanStatus::Planned) {
       plan_failure_ = "planning failed: " + planning::to_string(plan.status) + ": " + plan.message;
       ROS_ERROR_STREAM("pathdeform_node: " << plan_failure_);
@@ -212,11 +241,10 @@ class ControllerNode {
   }
 
   void startController() {
-    reactive::KnownObstacles known = app::controllerKnowledge(scenario_);
-    known.points.insert(known.points.end(), seen_.begin(), seen_.end());
+    // What the map shows; the controller remembers the scans itself (reactive.memory).
     controller_ = std::make_unique<reactive::Controller>(*scenario_.model, scenario_.bodies,
                                                          app::controllerConfig(scenario_), global_,
-                                                         std::move(known), period_);
+                                                         app::controllerKnowledge(scenario_), period_);
     controller_->setReplanner(app::replanner(scenario_));
     publishPath(ros::Time::now());
   }
@@ -230,17 +258,37 @@ class ControllerNode {
     std_msgs::Float64MultiArray config;
     setConfigurations(controller_->path(), config);
     config_pub_.publish(config);
+    ++path_version_;
   }
 
-  void remember(const std::vector<Vec2>& points) {
-    for (const Vec2& p : points) {
-      const long long key = (static_cast<long long>(std::floor(p.x() / kSeenCell)) << 32) ^
-                            (static_cast<long long>(std::floor(p.y() / kSeenCell)) & 0xffffffffLL);
-      if (seen_keys_.insert(key).second) seen_.push_back(p);
+  // With ~synchronous (the lockstep simulator), the scans due at `stamp` by the scenario's
+  // sensor rates (each from t = 0, every 1 / rate, as the simulator takes them) and the joint
+  // states of `stamp`: the run does not depend on which message arrives first.
+  bool awaitSensors(const ros::Time& stamp) {
+    sensor_queue_.callAvailable();
+    if (!synchronous_) return true;
+    const double t = stamp.toSec();
+    std::vector<bool> due(pending_.size(), false);
+    for (std::size_t i = 0; i < pending_.size(); ++i)
+      if (t >= next_due_[i] - 1e-9) {
+        due[i] = true;
+        next_due_[i] += 1.0 / scenario_.sensors[i].rate;
+      }
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(sync_timeout_);
+    auto ready = [&] {
+      for (std::size_t i = 0; i < pending_.size(); ++i)
+        if (due[i] && !(pending_[i].fresh && std::abs((pending_[i].stamp - stamp).toSec()) < 1e-6)) return false;
+      return joints_.empty() || std::abs((joints_stamp_ - stamp).toSec()) < 1e-6;
+    };
+    while (!ready()) {
+      if (std::chrono::steady_clock::now() > until || !ros::ok()) return false;
+      sensor_queue_.callAvailable(ros::WallDuration(0.001));
     }
+    return true;
   }
 
   void cycle(const ros::Time& stamp, const Pose2& X_WB) {
+    if (!awaitSensors(stamp)) return publishHold(stamp, "~synchronous: the scans or joint states of this cycle did not come");
     auto started = std::chrono::steady_clock::now();
     const KinematicModel& model = *scenario_.model;
     // The configuration: frame 0's pose, the heading continued from the last estimate (ROS
@@ -254,6 +302,8 @@ class ControllerNode {
       if (!joint_seen_[j]) return publishHold(stamp, "no joint_states for " + joints_[j] + " yet");
       q_[3 + static_cast<Eigen::Index>(j)] = joint_value_[j];
     }
+    if (!joints_.empty() && (stamp - joints_stamp_).toSec() > pose_timeout_)
+      return publishHold(stamp, "joint_states older than ~pose_timeout");
     have_q_ = true;
 
     scan_points_.clear();
@@ -271,7 +321,6 @@ class ControllerNode {
         // The plan knows the map and what the sensors see now: wait for a scan from each.
         for (const Pending& p : pending_)
           if (!p.fresh) return publishHold(stamp, "waiting for a first scan on every sensor");
-        remember(scan_points_);
         if (!planTo(*goal_, stamp)) return publishStatusOnly(stamp, "blocked", plan_failure_);
       }
       startController();
@@ -288,10 +337,8 @@ class ControllerNode {
     const reactive::ControllerStatus status = controller_->update(input_, output_);
     const double update_time =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - update_start).count();
-    if (input_.has_scan) {
+    if (input_.has_scan)
       for (Pending& p : pending_) p.fresh = false;
-      remember(scan_points_);
-    }
     geometry_msgs::Twist twist;
     if (status == reactive::ControllerStatus::Working) setTwist(output_.u, twist);
     cmd_pub_.publish(twist);
@@ -303,7 +350,7 @@ class ControllerNode {
       interval_ = std::make_pair(output_.cycle.sigma_a, output_.cycle.sigma_b);
     if (input_.has_scan && marker_pub_.getNumSubscribers() > 0) {
       visualization_msgs::MarkerArray markers;
-      setMarkers(model, scenario_.bodies, q_, controller_->path(), interval_, markers);
+      setMarkers(model, scenario_.bodies, q_, controller_->path(), interval_, map_frame_, markers);
       for (auto& m : markers.markers) m.header.stamp = stamp;
       marker_pub_.publish(markers);
     }
@@ -315,6 +362,8 @@ class ControllerNode {
     diagnostic_msgs::DiagnosticStatus msg;
     CycleStatus cs = cycleStatus(input_.t, output_, controller_->stops(), error, cost);
     cs.update_time = update_time;
+    cs.reference = controller_->path().at(controller_->progress()).head<2>();
+    cs.path_version = path_version_;
     setStatus(cs, msg);
     status_pub_.publish(msg);
     cycle_costs_.push_back(cost);
@@ -328,6 +377,7 @@ class ControllerNode {
     s.t = stamp.toSec();
     s.status = status;
     s.message = why;
+    s.path_version = path_version_;
     diagnostic_msgs::DiagnosticStatus msg;
     setStatus(s, msg);
     status_pub_.publish(msg);
@@ -351,6 +401,7 @@ class ControllerNode {
 
   struct Pending {
     bool fresh = false;
+    ros::Time stamp;
     std::vector<double> ranges;
     std::vector<Vec2> points;
     reactive::LaserScan scan;
@@ -360,8 +411,13 @@ class ControllerNode {
   io::Scenario scenario_;
   tf2_ros::Buffer tf_;
   tf2_ros::TransformListener listener_;
-  std::string map_frame_, pose_source_;
-  double period_ = 0.02, tf_timeout_ = 0.2;
+  std::string map_frame_, base_frame_, pose_source_;
+  double period_ = 0.02, tf_timeout_ = 0.2, pose_timeout_ = 0.5, sync_timeout_ = 10.0;
+  bool synchronous_ = false;
+  ros::CallbackQueue sensor_queue_;
+  std::vector<double> next_due_;  // ~synchronous: when each sensor's next scan is due [s]
+  ros::Time joints_stamp_;
+  long path_version_ = 0;
   int path_every_ = 5;
   std::vector<std::string> joints_;
   std::vector<double> joint_value_;
@@ -373,8 +429,6 @@ class ControllerNode {
 
   std::vector<Pending> pending_;
   long scans_seen_ = 0;
-  std::vector<Vec2> seen_;  // every scan point seen, thinned
-  std::unordered_set<long long> seen_keys_;
   std::optional<Vec> goal_;
   std::string plan_failure_;
   Path global_;
@@ -389,67 +443,6 @@ class ControllerNode {
   std::vector<double> cycle_costs_, node_costs_;
 };
 
-// A ROS parameter as YAML (structs, arrays and scalars).
-YAML::Node yamlOf(XmlRpc::XmlRpcValue& v) {
-  switch (v.getType()) {
-    case XmlRpc::XmlRpcValue::TypeStruct: {
-      YAML::Node n(YAML::NodeType::Map);
-      for (auto& [key, value] : v) n[key] = yamlOf(value);
-      return n;
-    }
-    case XmlRpc::XmlRpcValue::TypeArray: {
-      YAML::Node n(YAML::NodeType::Sequence);
-      for (int i = 0; i < v.size(); ++i) n.push_back(yamlOf(v[i]));
-      return n;
-    }
-    case XmlRpc::XmlRpcValue::TypeBoolean: return YAML::Node(static_cast<bool>(v));
-    case XmlRpc::XmlRpcValue::TypeInt: return YAML::Node(static_cast<int>(v));
-    case XmlRpc::XmlRpcValue::TypeDouble: return YAML::Node(static_cast<double>(v));
-    case XmlRpc::XmlRpcValue::TypeString: return YAML::Node(static_cast<std::string>(v));
-    default: throw io::ScenarioError("~overrides: only maps, lists, numbers, booleans and strings");
-  }
-}
-
-// Every key of `extra` into `base`, maps merged key by key, anything else replaced.
-void merge(YAML::Node base, const YAML::Node& extra) {
-  for (const auto& kv : extra) {
-    const std::string key = kv.first.as<std::string>();
-    if (kv.second.IsMap() && base[key] && base[key].IsMap())
-      merge(base[key], kv.second);
-    else
-      base[key] = kv.second;
-  }
-}
-
-// The scenario file, with `~overrides` (the scenario format's own keys, e.g.
-// {simulation: {speed: 0.3}}) laid over it, read and checked like any scenario.
-io::Scenario loadWithOverrides(ros::NodeHandle& pnh, const std::string& file) {
-  XmlRpc::XmlRpcValue overrides;
-  if (!pnh.getParam("overrides", overrides)) return io::loadScenario(file);
-  YAML::Node extra;
-  if (overrides.getType() == XmlRpc::XmlRpcValue::TypeString) {  // _overrides:="{...}"
-    try {
-      extra = YAML::Load(static_cast<std::string>(overrides));
-    } catch (const YAML::Exception& e) {
-      throw io::ScenarioError(std::string("~overrides: not YAML: ") + e.what());
-    }
-  } else if (overrides.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
-    extra = yamlOf(overrides);
-  }
-  if (!extra.IsMap()) throw io::ScenarioError("~overrides: must be a map of scenario keys");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(file);
-  } catch (const YAML::Exception& e) {
-    throw io::ScenarioError(file + ": " + e.what());
-  }
-  if (!root.IsMap()) throw io::ScenarioError(file + ": not a scenario (a YAML map)");
-  merge(root, extra);
-  YAML::Emitter out;
-  out << root;
-  return io::parseScenario(out.c_str(), file);
-}
-
 }  // namespace
 }  // namespace pathdeform::rosio
 
@@ -462,7 +455,8 @@ int main(int argc, char** argv) {
     return pathdeform::rosio::kExitBadInput;
   }
   try {
-    pathdeform::io::Scenario scenario = pathdeform::rosio::loadWithOverrides(pnh, file);
+    pathdeform::io::Scenario scenario =
+        pathdeform::rosio::loadScenario(file, pathdeform::rosio::overridesParam(pnh));
     std::string map_file;
     if (pnh.getParam("map", map_file) && !map_file.empty()) {  // overrides the scenario's map
       scenario.map = std::make_shared<const pathdeform::maps::OccupancyMap>(pathdeform::io::loadMap(map_file));

@@ -131,9 +131,15 @@ reactive::LaserScan scanInWorld(const sensor_msgs::LaserScan& msg, const Pose2& 
   ranges.resize(msg.ranges.size());
   for (std::size_t i = 0; i < msg.ranges.size(); ++i) {
     const double r = msg.ranges[i];
-    // No return: free up to range_max, no point.
-    if (!std::isfinite(r) || r >= range_max || r < range_min) {
+    // REP 117: +inf (or at or beyond range_max) is no return, free up to range_max. -inf (too
+    // close), NaN (invalid) and below range_min say nothing of the beam: range 0, which
+    // marks no free space, and no point.
+    if (r == std::numeric_limits<double>::infinity() || (std::isfinite(r) && r >= range_max)) {
       ranges[i] = range_max;
+      continue;
+    }
+    if (!std::isfinite(r) || r < range_min) {
+      ranges[i] = 0.0;
       continue;
     }
     ranges[i] = r;
@@ -218,10 +224,10 @@ void setOccupancyGrid(const maps::OccupancyMap& map, nav_msgs::OccupancyGrid& ms
 
 void setMarkers(const KinematicModel& model, const std::vector<Body>& bodies, ConstVecRef q,
                 const Path& path, std::optional<std::pair<double, double>> interval,
-                visualization_msgs::MarkerArray& msg) {
+                const std::string& frame, visualization_msgs::MarkerArray& msg) {
   msg.markers.clear();
   visualization_msgs::Marker m;
-  m.header.frame_id = "map";
+  m.header.frame_id = frame;
   m.action = visualization_msgs::Marker::ADD;
   m.pose.orientation.w = 1.0;
   m.type = visualization_msgs::Marker::LINE_LIST;
@@ -241,7 +247,7 @@ void setMarkers(const KinematicModel& model, const std::vector<Body>& bodies, Co
   msg.markers.push_back(m);
 
   visualization_msgs::Marker line;
-  line.header.frame_id = "map";
+  line.header.frame_id = frame;
   line.action = visualization_msgs::Marker::ADD;
   line.pose.orientation.w = 1.0;
   line.type = visualization_msgs::Marker::LINE_STRIP;
@@ -345,6 +351,9 @@ void setStatus(const CycleStatus& s, diagnostic_msgs::DiagnosticStatus& msg) {
   add(msg, "replan_message", s.replan_message);
   add(msg, "cycle_time", number(s.cycle_time));
   add(msg, "update_time", number(s.update_time));
+  add(msg, "reference_x", number(s.reference.x()));
+  add(msg, "reference_y", number(s.reference.y()));
+  add(msg, "path_version", std::to_string(s.path_version));
 }
 
 CycleStatus cycleStatusOf(const diagnostic_msgs::DiagnosticStatus& msg) {
@@ -386,6 +395,8 @@ CycleStatus cycleStatusOf(const diagnostic_msgs::DiagnosticStatus& msg) {
   s.replan_message = text("replan_message");
   s.cycle_time = real("cycle_time");
   s.update_time = real("update_time");
+  s.reference = Vec2(real("reference_x"), real("reference_y"));
+  s.path_version = static_cast<long>(real("path_version"));
   return s;
 }
 

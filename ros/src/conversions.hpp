@@ -75,8 +75,9 @@ void setScan(const sim::LaserSettings& laser, const std::vector<double>& ranges,
 /// A LaserScan in the world: the end points of its returns mapped through X_WL (the sensor's
 /// pose in the map frame), appended to `points`, and the scan as the controller's
 /// reactive::LaserScan (its ranges in `ranges`, which must outlive it). Beams with no return
-/// (not finite, at or beyond range_max, below range_min) give no point and count as free up to
-/// range_max. Throws std::invalid_argument (naming the field) for a malformed message.
+/// (+inf, at or beyond range_max: REP 117) give no point and count as free up to range_max;
+/// -inf (too close), NaN and ranges below range_min give no point and no free space. Throws
+/// std::invalid_argument (naming the field) for a malformed message.
 reactive::LaserScan scanInWorld(const sensor_msgs::LaserScan& msg, const Pose2& X_WL,
                                 std::vector<double>& ranges, std::vector<Vec2>& points);
 
@@ -99,12 +100,12 @@ void setOccupancyGrid(const maps::OccupancyMap& map, nav_msgs::OccupancyGrid& ms
 
 // --- markers -------------------------------------------------------------------------------
 
-/// rviz markers in the map frame: the footprints of every body at q (namespace "footprint"),
+/// rviz markers in `frame` (the map frame): the footprints of every body at q (namespace "footprint"),
 /// and the interval being deformed, [sigma_a, sigma_b] of `path` (namespace "interval"; a
 /// DELETE of it when there is none).
 void setMarkers(const KinematicModel& model, const std::vector<Body>& bodies, ConstVecRef q,
                 const Path& path, std::optional<std::pair<double, double>> interval,
-                visualization_msgs::MarkerArray& msg);
+                const std::string& frame, visualization_msgs::MarkerArray& msg);
 
 // --- status --------------------------------------------------------------------------------
 
@@ -132,6 +133,11 @@ struct CycleStatus {
   std::string replan_message;
   double cycle_time = 0.0;   ///< the node's whole cycle, conversions included [s] (wall clock)
   double update_time = 0.0;  ///< of which Controller::update [s] (wall clock)
+  /// Where the reference is after the cycle, frame 0's position [m] (the tracking error of the
+  /// next pose is measured against it, as simulate measures it).
+  Vec2 reference = Vec2::Zero();
+  /// Paths published on ~configurations so far (the simulator waits for this one in lockstep).
+  long path_version = 0;
 };
 /// The cycle's status from the controller's output.
 CycleStatus cycleStatus(double t, const reactive::ControllerOutput& out, int stops,

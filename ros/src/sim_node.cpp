@@ -15,7 +15,7 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
 #include <tf2_ros/static_transform_broadcaster.h>
-#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_msgs/TFMessage.h>
 
 #include <chrono>
 #include <cmath>
@@ -25,6 +25,7 @@
 #include <unordered_set>
 
 #include "conversions.hpp"
+#include "parameters.hpp"
 #include "pathdeform/app/run.hpp"
 #include "pathdeform/io/files.hpp"
 #include "pathdeform/io/trace.hpp"
@@ -76,6 +77,8 @@ class SimNode {
     if (!(command_timeout_ > 0.0)) throw std::invalid_argument("~command_timeout: must be positive");
 
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("clock", 10);
+    // tf as TransformBroadcaster sends it, on a publisher whose listeners can be counted.
+    tf_pub_ = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
     odom_pub_ = nh.advertise<nav_msgs::Odometry>("odom", 50);
     joint_pub_ = nh.advertise<sensor_msgs::JointState>("joint_states", 50);
     for (std::size_t i = 0; i < in_.lasers.size(); ++i) {
@@ -84,9 +87,11 @@ class SimNode {
     }
     next_scan_.assign(in_.lasers.size(), 0.0);
     ranges_.resize(in_.lasers.size());
-    cmd_sub_ = nh.subscribe("cmd_vel", 50, &SimNode::onCommand, this);
-    status_sub_ = nh.subscribe(status_topic_, 200, &SimNode::onStatus, this);
-    config_sub_ = nh.subscribe(config_topic_, 50, &SimNode::onConfigurations, this);
+    // No Nagle delay on the control loop's messages (roscpp's default leaves it on).
+    const auto fast = ros::TransportHints().tcpNoDelay();
+    cmd_sub_ = nh.subscribe("cmd_vel", 50, &SimNode::onCommand, this, fast);
+    status_sub_ = nh.subscribe(status_topic_, 200, &SimNode::onStatus, this, fast);
+    config_sub_ = nh.subscribe(config_topic_, 50, &SimNode::onConfigurations, this, fast);
     joints_ = jointNames(model_);
 
     // Fixed frames: map -> odom (the identity: the estimate is published in odom), and each
@@ -125,10 +130,13 @@ class SimNode {
       if (lockstep_) {
         const auto deadline = std::chrono::steady_clock::now() +
                               std::chrono::duration<double>(command_timeout_);
-        while (commands_ <= step && ros::ok()) {
+        // The step's command, its status and every path that status counts.
+        while ((commands_ <= step || statuses_.empty() || statuses_.back().t < t_ - 1e-6 ||
+                configs_ < statuses_.back().path_version) &&
+               ros::ok()) {
           ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.005));
           if (std::chrono::steady_clock::now() > deadline) {
-            trace_.message = "no command on /cmd_vel within ~command_timeout = " +
+            trace_.message = "no command and status from the controller within ~command_timeout = " +
                              std::to_string(command_timeout_) + " s (wall) at t = " +
                              std::to_string(t_) + " s; the robot holds still";
             return finish(kExitOtherStatus);
@@ -143,6 +151,7 @@ class SimNode {
             std::chrono::duration<double>(command_timeout_))
           u_.setZero();
       }
+      applyStatuses();
       if (ended_) break;  // the controller said goal_reached or blocked
       const Vec2 before = q_.head<2>();
       sim::integrate(model_, q_, u_, cfg.dt, B_);
@@ -151,8 +160,11 @@ class SimNode {
       t_ += cfg.dt;
       const double c = clearanceNow();
       trace_.min_clearance = std::min(trace_.min_clearance, c);
-      trace_.max_tracking_error = std::max(trace_.max_tracking_error, last_.tracking_error);
-      record(in_.localization.estimate(q_, travelled_), last_.speed_scale, c, last_.tracking_error);
+      // As simulate measures it: the estimate after the step against the reference.
+      const Vec q_est_after = in_.localization.estimate(q_, travelled_);
+      const double error = have_status_ ? (q_est_after.head<2>() - last_.reference).norm() : 0.0;
+      trace_.max_tracking_error = std::max(trace_.max_tracking_error, error);
+      record(q_est_after, last_.speed_scale, c, error);
       for (const auto& b : model_.bounds())
         trace_.max_abs_bound_ratio = std::max(trace_.max_abs_bound_ratio, std::abs(q_[b.index]) / b.max_abs);
       if (c <= 0.0) {
@@ -161,6 +173,8 @@ class SimNode {
         break;
       }
     }
+    if (!ros::ok() && trace_.status == sim::SimStatus::Timeout)
+      trace_.message = "interrupted at t = " + std::to_string(t_) + " s (roslaunch or the controller node stopped)";
     return finish(trace_.status == sim::SimStatus::GoalReached ? kExitSuccess : kExitOtherStatus);
   }
 
@@ -172,7 +186,8 @@ class SimNode {
       bool scans = true;
       for (const auto& p : scan_pubs_) scans = scans && p.getNumSubscribers() > 0;
       if (cmd_sub_.getNumPublishers() > 0 && status_sub_.getNumPublishers() > 0 &&
-          config_sub_.getNumPublishers() > 0 &&
+          config_sub_.getNumPublishers() > 0 && tf_pub_.getNumSubscribers() > 0 &&
+          (joints_.empty() || joint_pub_.getNumSubscribers() > 0) &&
           static_cast<int>(odom_pub_.getNumSubscribers()) >= wait_for_subscribers_ && scans) {
         // Every other subscriber (a recorder) connects to the controller's topics meanwhile.
         ros::WallDuration(settle_).sleep();
@@ -181,7 +196,8 @@ class SimNode {
       }
       if (std::chrono::steady_clock::now() > deadline) {
         trace_.message = "no controller connected within ~connect_timeout = " +
-                         std::to_string(connect_timeout_) + " s (cmd_vel, status, configurations, odom, scans)";
+                         std::to_string(connect_timeout_) +
+                         " s (cmd_vel, status, configurations, tf, joint_states, odom, scans)";
         return false;
       }
       ros::WallDuration(0.05).sleep();
@@ -218,7 +234,9 @@ class SimNode {
       setTransform(relative(X_WB, model_.framePose(f, q_est, J)), t.transform);
       moving.push_back(t);
     }
-    tf_.sendTransform(moving);
+    tf2_msgs::TFMessage tf;
+    tf.transforms = std::move(moving);
+    tf_pub_.publish(tf);
     bool scanned = false;
     for (std::size_t i = 0; i < lasers_.size(); ++i) {
       if (t_ < next_scan_[i] - 1e-9) continue;
@@ -244,7 +262,15 @@ class SimNode {
     odom.header.frame_id = "odom";
     odom.child_frame_id = "base_link";
     setPose(X_WB, odom.pose.pose);
-    setTwist(u_, odom.twist.twist);
+    // nav_msgs convention: the twist of base_link in its own axes (for a car the yaw rate,
+    // not the steering rate of cmd_vel).
+    model_.fields(q_est, B_);
+    const Vec qdot = B_.leftCols(model_.k()) * u_;
+    const double c = std::cos(X_WB.heading), sn = std::sin(X_WB.heading);
+    const Vec2 v_B(c * qdot[0] + sn * qdot[1], -sn * qdot[0] + c * qdot[1]);
+    odom.twist.twist.linear.x = v_B.x();
+    odom.twist.twist.linear.y = v_B.y();
+    odom.twist.twist.angular.z = qdot[2];
     odom_pub_.publish(odom);
   }
 
@@ -260,26 +286,36 @@ class SimNode {
   }
 
   void onConfigurations(const std_msgs::Float64MultiArray& msg) {
+    ++configs_;
     try {
       Path path = configurationsOf(msg, model_.n());
       if (!have_path_) trace_.planned = path;
       have_path_ = true;
-      trace_.final_path = path;
-      kept_.emplace_back(t_, std::move(path));
+      trace_.final_path = std::move(path);
     } catch (const std::invalid_argument& e) {
       ROS_WARN_STREAM("pathdeform_sim_node: " << e.what());
     }
   }
 
   void onStatus(const diagnostic_msgs::DiagnosticStatus& msg) {
-    CycleStatus s;
     try {
-      s = cycleStatusOf(msg);
+      statuses_.push_back(cycleStatusOf(msg));
     } catch (const std::invalid_argument& e) {
       ROS_WARN_STREAM_THROTTLE(2.0, "pathdeform_sim_node: " << e.what());
-      return;
     }
-    last_ = s;
+  }
+
+  // The statuses received since the last step, in order, into the trace.
+  void applyStatuses() {
+    for (const CycleStatus& s : statuses_) applyStatus(s);
+    if (!statuses_.empty()) {
+      last_ = statuses_.back();
+      have_status_ = true;
+    }
+    statuses_.clear();
+  }
+
+  void applyStatus(const CycleStatus& s) {
     trace_.stops = std::max(trace_.stops, s.stops);
     if (s.status == "held") {
       const reactive::Hold hold = holdOf(s.hold);
@@ -296,19 +332,26 @@ class SimNode {
       else
         trace_.looks.push_back({s.t, s.t + dt, s.looking, q_.head<2>()});
     }
+    // Snapshots where simulate keeps them: a new interval, an interval made collision-free, a
+    // new path (in lockstep the path of this status has arrived: it waited for it).
     if (s.deformed || s.new_interval) {
       trace_.deformations.push_back(
           {s.t, s.sigma_a, s.sigma_b, s.iterations, statusOf(s.deformation_status), s.compute_time});
       trace_.compute_time += s.compute_time;
+      if ((s.new_interval || s.deformation_status == "collision_free") && have_path_)
+        kept_.emplace_back(s.t, trace_.final_path);
     }
     if (s.replanned) {
       trace_.replans.push_back(
           {s.t, reasonOf(s.replan_reason), s.replan_planned, s.planning_time, s.replan_message, q_.head<2>()});
       trace_.compute_time += s.planning_time;
+      if (s.replan_planned && have_path_) kept_.emplace_back(s.t, trace_.final_path);
     }
-    cycle_costs_.push_back(s.cycle_time);
-    update_costs_.push_back(s.update_time);
-    node_costs_.push_back(s.cycle_time - s.update_time);
+    if (s.update_time > 0.0) {  // a controller cycle (not a wait for a pose or a plan)
+      cycle_costs_.push_back(s.cycle_time);
+      update_costs_.push_back(s.update_time);
+      node_costs_.push_back(s.cycle_time - s.update_time);
+    }
     if (s.status == "goal_reached" && end_at_goal_) {
       trace_.status = sim::SimStatus::GoalReached;
       trace_.message.clear();
@@ -390,10 +433,9 @@ class SimNode {
   double command_timeout_ = 60.0, connect_timeout_ = 60.0, settle_ = 0.5;
   int wait_for_subscribers_ = 1;
   std::string out_, status_topic_, config_topic_;
-  ros::Publisher clock_pub_, odom_pub_, joint_pub_;
+  ros::Publisher clock_pub_, odom_pub_, joint_pub_, tf_pub_;
   std::vector<ros::Publisher> scan_pubs_;
   ros::Subscriber cmd_sub_, status_sub_, config_sub_;
-  tf2_ros::TransformBroadcaster tf_;
   tf2_ros::StaticTransformBroadcaster static_tf_;
   std::vector<std::string> joints_;
   std::vector<sim::Laser> lasers_;
@@ -407,7 +449,9 @@ class SimNode {
   double t_ = 0.0, travelled_ = 0.0;
   long commands_ = 0;
   std::chrono::steady_clock::time_point last_command_wall_ = std::chrono::steady_clock::now();
-  bool ended_ = false, have_path_ = false;
+  bool ended_ = false, have_path_ = false, have_status_ = false;
+  long configs_ = 0;                  // configurations messages received
+  std::vector<CycleStatus> statuses_;  // received since the last step
   CycleStatus last_;
   sim::Trace trace_;
   std::vector<Vec> qs_, qes_;
@@ -419,11 +463,12 @@ class SimNode {
 }  // namespace pathdeform::rosio
 
 int main(int argc, char** argv) {
-  // --check FILE: validate a scenario as the simulator reads it, without ROS (run-simulation
-  // refuses bad input this way before it starts a master): exit 2 with the field and reason.
-  if (argc == 3 && std::string(argv[1]) == "--check") {
+  // --check FILE [OVERRIDES]: validate a scenario as the nodes read it, without ROS
+  // (run-simulation refuses bad input this way before it starts a master): exit 2 with the
+  // field and reason.
+  if ((argc == 3 || argc == 4) && std::string(argv[1]) == "--check") {
     try {
-      pathdeform::io::Scenario scenario = pathdeform::io::loadScenario(argv[2]);
+      pathdeform::io::Scenario scenario = pathdeform::rosio::loadScenario(argv[2], argc == 4 ? argv[3] : "");
       (void)pathdeform::app::simulationInput(scenario);
       if (scenario.initial_path.sampleCount() == 0 && !scenario.goal)
         throw pathdeform::io::ScenarioError("path: a path or a goal is needed to drive");
@@ -443,7 +488,8 @@ int main(int argc, char** argv) {
     return pathdeform::rosio::kExitBadInput;
   }
   try {
-    pathdeform::io::Scenario scenario = pathdeform::io::loadScenario(file);
+    pathdeform::io::Scenario scenario =
+        pathdeform::rosio::loadScenario(file, pathdeform::rosio::overridesParam(pnh));
     if (scenario.initial_path.sampleCount() == 0 && !scenario.start)
       throw pathdeform::io::ScenarioError("path.start: the simulated robot needs a start");
     pathdeform::rosio::SimNode node(nh, pnh, std::move(scenario));

@@ -65,10 +65,12 @@ def main():
           % (steps, len(odom), len(cmds), len(scans), len(status)))
     if len(odom) < steps:
         fail("%d odometry messages for %d steps" % (len(odom), steps))
-    # Odometry: the estimate at each step, stamped with the step's time.
+    # Odometry: exactly one per step, in order, each the estimate at the step's time.
     worst = 0.0
-    for msg in odom[:steps]:
+    for j, msg in enumerate(odom[:steps]):
         k = int(round(msg.header.stamp.to_sec() / dt))
+        if k != j:
+            fail("odometry message %d is stamped for step %d: a gap or a duplicate" % (j, k))
         if abs(msg.header.stamp.to_sec() - t[k]) > 1e-6:
             fail("odometry stamped %.6f s, no step there" % msg.header.stamp.to_sec())
         p = msg.pose.pose
@@ -79,8 +81,9 @@ def main():
     if worst > 1e-6:
         fail("odometry differs from the trace's estimate by %.3g" % worst)
     # Replay: the commands through the kinematics give the true trajectory.
-    if len(cmds) < steps:
-        fail("%d commands for %d steps (rosbag missed some)" % (len(cmds), steps))
+    # One command per odometry message; the last may answer the step at which the run ended.
+    if len(cmds) not in (steps, steps + 1):
+        fail("%d commands for %d steps (rosbag missed or added some)" % (len(cmds), steps))
     # Step by step (each step from the trace's configuration, kept to 6 decimals) and over the
     # whole run (from the start alone, the rounding of q[0] carried along).
     x = list(q[0])
@@ -93,6 +96,13 @@ def main():
         drift = max(drift, max(abs(x[i] - q[k + 1][i]) for i in range(3)))
     if step_error > 2e-6:
         fail("a recorded command, replayed, leaves the trace's next configuration by %.3g" % step_error)
+    # The negative control: the commands paired one step off do not replay the run.
+    shifted = 0.0
+    for k in range(1, steps):
+        y = rk4(q[k], cmds[k - 1].linear.x, cmds[k - 1].angular.z, dt)
+        shifted = max(shifted, max(abs(y[i] - q[k + 1][i]) for i in range(3)))
+    if shifted <= 10 * 2e-6:
+        fail("commands shifted by one step replay the run as well (%.3g): the check proves nothing" % shifted)
     if drift > 1e-4:
         fail("the recorded commands, replayed from the start, leave the trajectory by %.3g" % drift)
     moved = math.hypot(q[-1][0] - q[0][0], q[-1][1] - q[0][1])
@@ -111,8 +121,9 @@ def main():
     if last.get("status") != "goal_reached":
         fail("the last status is %s" % last.get("status"))
     print("check_bag: odometry = trace estimate (max error %.2g); commands replayed = trajectory "
-          "(max error %.2g per step, %.2g from the start over %.1f m); %d scans every %.2f s; "
-          "last status goal_reached" % (worst, step_error, drift, moved, len(scans), period))
+          "(max error %.2g per step, %.2g from the start over %.1f m; one step off: %.2g); "
+          "%d scans every %.2f s; last status goal_reached"
+          % (worst, step_error, drift, moved, shifted, len(scans), period))
 
 
 if __name__ == "__main__":

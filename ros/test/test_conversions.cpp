@@ -88,6 +88,23 @@ TEST(Conversions, ScanThroughRosGivesTheSimulatorsPoints) {
   EXPECT_DOUBLE_EQ(scan.range_max, 6.0);
   for (double r : scan.ranges) EXPECT_TRUE(std::isfinite(r) && r <= 6.0);
 
+  // REP 117: +inf is no return (free to range_max); -inf, NaN and ranges below range_min say
+  // nothing: no point and no free space (range 0).
+  sensor_msgs::LaserScan odd = msg;
+  odd.range_min = 0.1f;
+  odd.ranges = {std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+                std::numeric_limits<float>::quiet_NaN(), 0.05f, 2.0f, 6.5f};
+  points.clear();
+  const reactive::LaserScan o = scanInWorld(odd, Pose2{}, buffer, points);
+  ASSERT_EQ(o.ranges.size(), 6u);
+  EXPECT_EQ(o.ranges[0], 6.0);
+  EXPECT_EQ(o.ranges[1], 0.0);
+  EXPECT_EQ(o.ranges[2], 0.0);
+  EXPECT_EQ(o.ranges[3], 0.0);
+  EXPECT_EQ(o.ranges[4], 2.0);
+  EXPECT_EQ(o.ranges[5], 6.0);
+  EXPECT_EQ(points.size(), 1u);  // the 2 m return only
+
   msg.angle_increment = std::numeric_limits<float>::quiet_NaN();
   try {
     (void)scanInWorld(msg, laser.pose(q), buffer, points);
@@ -158,6 +175,8 @@ TEST(Conversions, StatusRoundTrips) {
   s.planning_time = 0.3;
   s.replan_message = "no_path: time limit";
   s.cycle_time = 2e-3;
+  s.reference = Vec2(1.25, -3.5);
+  s.path_version = 12;
   s.update_time = 1.5e-3;
   diagnostic_msgs::DiagnosticStatus msg;
   setStatus(s, msg);
@@ -178,6 +197,8 @@ TEST(Conversions, StatusRoundTrips) {
   EXPECT_EQ(b.replan_reason, "unseen");
   EXPECT_EQ(b.replan_message, s.replan_message);
   EXPECT_EQ(b.cycle_time, s.cycle_time);
+  EXPECT_EQ(b.reference, s.reference);
+  EXPECT_EQ(b.path_version, 12);
   EXPECT_EQ(b.update_time, s.update_time);
   msg.values.pop_back();
   EXPECT_THROW((void)cycleStatusOf(msg), std::invalid_argument);
@@ -207,14 +228,19 @@ TEST(Conversions, MarkersDrawEveryBodyAndTheInterval) {
   for (int j = 0; j < 11; ++j) q(0, j) = 0.5 * j;
   const Path path(5.0, q);
   visualization_msgs::MarkerArray m;
-  setMarkers(*trailer, bodies, path.front(), path, std::make_pair(1.0, 2.0), m);
+  setMarkers(*trailer, bodies, path.front(), path, std::make_pair(1.0, 2.0), "world", m);
   ASSERT_EQ(m.markers.size(), 2u);
+  EXPECT_EQ(m.markers[0].header.frame_id, "world");
   std::size_t edges = 0;
   for (const Body& b : bodies) edges += b.polygon.size();
   EXPECT_EQ(m.markers[0].points.size(), 2 * edges);
   ASSERT_GE(m.markers[1].points.size(), 2u);
   EXPECT_NEAR(m.markers[1].points.front().x, 1.0, 1e-12);
   EXPECT_NEAR(m.markers[1].points.back().x, 2.0, 1e-12);
+  EXPECT_EQ(m.markers[1].action, visualization_msgs::Marker::ADD);
+  // No interval: the line is deleted (rviz refuses an empty line strip).
+  setMarkers(*trailer, bodies, path.front(), path, std::nullopt, "map", m);
+  EXPECT_EQ(m.markers[1].action, visualization_msgs::Marker::DELETE);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <ros/ros.h>
 
 #include <chrono>
+#include <fstream>
 #include <functional>
 #include <mutex>
 #include <optional>
@@ -61,18 +62,59 @@ void keep(std::optional<M> Seen::*member, const M& msg) {
   seen().*member = msg;
 }
 
+// The depot map's image as map_server reads it, decoded here on its own: a binary PGM (P5),
+// occupancy p = (255 - v) / 255 (negate 0), occupied above 0.65, free below 0.25, unknown
+// between (the depot.yaml thresholds), the image's last row the grid's first.
+std::vector<std::int8_t> depotGridFromThePgm(int& width, int& height) {
+  std::ifstream f(std::string(PATHDEFORM_SOURCE_DIR) + "/../shared/data/maps/nav2_depot/depot.pgm",
+                  std::ios::binary);
+  std::string magic;
+  f >> magic;
+  auto next = [&f] {
+    f >> std::ws;
+    while (f.peek() == '#') {
+      std::string comment;
+      std::getline(f, comment);
+      f >> std::ws;
+    }
+    int v = 0;
+    f >> v;
+    return v;
+  };
+  width = next();
+  height = next();
+  const int maxval = next();
+  f.get();
+  EXPECT_EQ(magic, "P5");
+  EXPECT_EQ(maxval, 255);
+  std::vector<unsigned char> pixels(static_cast<std::size_t>(width) * height);
+  f.read(reinterpret_cast<char*>(pixels.data()), static_cast<std::streamsize>(pixels.size()));
+  std::vector<std::int8_t> grid(pixels.size());
+  for (int row = 0; row < height; ++row)
+    for (int col = 0; col < width; ++col) {
+      const double p = (255.0 - pixels[static_cast<std::size_t>(height - 1 - row) * width + col]) / 255.0;
+      grid[static_cast<std::size_t>(row) * width + col] = p > 0.65 ? 100 : p < 0.25 ? 0 : -1;
+    }
+  return grid;
+}
+
 TEST(Nodes, TheKnownMapIsLatchedAndIsTheFile) {
   ASSERT_TRUE(waitFor([] { std::lock_guard<std::mutex> l(seen().mutex); return seen().map.has_value(); }, 60))
       << "no /map";
+  int width = 0, height = 0;
+  const std::vector<std::int8_t> expected = depotGridFromThePgm(width, height);
   std::lock_guard<std::mutex> lock(seen().mutex);
   const nav_msgs::OccupancyGrid& grid = *seen().map;
-  const maps::OccupancyMap& map = *scenario().map;
   EXPECT_EQ(grid.header.frame_id, "map");
-  ASSERT_EQ(grid.info.width, static_cast<unsigned>(map.width()));
-  ASSERT_EQ(grid.info.height, static_cast<unsigned>(map.height()));
-  for (int row = 0; row < map.height(); row += 7)
-    for (int col = 0; col < map.width(); col += 7)
-      ASSERT_EQ(grid.data[static_cast<std::size_t>(row) * map.width() + col], map.occupancy(col, row));
+  ASSERT_EQ(grid.info.width, static_cast<unsigned>(width));
+  ASSERT_EQ(grid.info.height, static_cast<unsigned>(height));
+  EXPECT_FLOAT_EQ(grid.info.resolution, 0.05f);
+  int occupied = 0;
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    ASSERT_EQ(grid.data[i], expected[i]) << "cell " << i % width << ", " << i / width;
+    occupied += expected[i] == 100;
+  }
+  EXPECT_GT(occupied, 1000);
 }
 
 TEST(Nodes, TheClosedLoopTopicsFlow) {
