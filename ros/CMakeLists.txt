@@ -57,6 +57,9 @@ message(STATUS "pathdeform: ${_patched} ROS message headers respelled for C++20 
 
 set(PATHDEFORM_ROS_PACKAGE_DIR ${CMAKE_BINARY_DIR}/ros/pathdeform_ros)
 configure_file(package.xml ${PATHDEFORM_ROS_PACKAGE_DIR}/package.xml COPYONLY)
+# So that `roslaunch pathdeform_ros simulation.launch` finds them too.
+configure_file(launch/simulation.launch ${PATHDEFORM_ROS_PACKAGE_DIR}/launch/simulation.launch COPYONLY)
+configure_file(rviz/pathdeform.rviz ${PATHDEFORM_ROS_PACKAGE_DIR}/rviz/pathdeform.rviz COPYONLY)
 
 add_library(pathdeform_ros_conversions STATIC src/conversions.cpp src/parameters.cpp)
 target_link_libraries(pathdeform_ros_conversions PUBLIC pathdeform_io PkgConfig::ROS1 PRIVATE yaml-cpp)
