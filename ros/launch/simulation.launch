@@ -51,6 +51,9 @@
     <param name="figures" value="$(arg figures)"/>
     <!-- The run starts once the controller (with its pose from odom) and rosbag (with a
          bag) listen to /odom. -->
+    <!-- rosbag record's subscriber queues (100 messages) overflow at the unpaced lockstep rate
+         on a loaded machine: with a bag, at most 150 steps per second of wall time. -->
+    <param name="max_step_rate" value="$(eval 150 if arg('bag') != '' else 0)"/>
     <param name="wait_for_subscribers"
            value="$(eval (1 if arg('pose_source') == 'odom' else 0) + (1 if arg('bag') != '' else 0))"/>
   </node>

@@ -70,11 +70,13 @@ class SimNode {
     pnh.param("wait_for_subscribers", wait_for_subscribers_, 1);
     pnh.param("end_at_goal", end_at_goal_, true);
     pnh.param("settle", settle_, 0.5);
+    pnh.param("max_step_rate", max_step_rate_, 0.0);
     pnh.param("figures", figures_, false);
     pnh.param<std::string>("out", out_, "");
     pnh.param<std::string>("status_topic", status_topic_, "pathdeform/status");
     pnh.param<std::string>("configurations_topic", config_topic_, "pathdeform/configurations");
     if (!(command_timeout_ > 0.0)) throw std::invalid_argument("~command_timeout: must be positive");
+    if (!(max_step_rate_ >= 0.0)) throw std::invalid_argument("~max_step_rate: must be 0 (none) or positive");
 
     clock_pub_ = nh.advertise<rosgraph_msgs::Clock>("clock", 10);
     // tf as TransformBroadcaster sends it, on a publisher whose listeners can be counted.
@@ -128,6 +130,12 @@ class SimNode {
       publishStep(q_est, rng);
       // The command for this step: the controller's answer to the odometry just published.
       if (lockstep_) {
+        // At most max_step_rate steps per second of wall time (a recorder keeps up).
+        if (max_step_rate_ > 0.0) {
+          tick += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+              std::chrono::duration<double>(1.0 / max_step_rate_));
+          std::this_thread::sleep_until(tick);
+        }
         const auto deadline = std::chrono::steady_clock::now() +
                               std::chrono::duration<double>(command_timeout_);
         // The step's command, its status and every path that status counts.
@@ -430,7 +438,7 @@ class SimNode {
   sim::SimulationInput in_;
   const KinematicModel& model_;
   bool lockstep_ = true, end_at_goal_ = true, figures_ = false;
-  double command_timeout_ = 60.0, connect_timeout_ = 60.0, settle_ = 0.5;
+  double command_timeout_ = 60.0, connect_timeout_ = 60.0, settle_ = 0.5, max_step_rate_ = 0.0;
   int wait_for_subscribers_ = 1;
   std::string out_, status_topic_, config_topic_;
   ros::Publisher clock_pub_, odom_pub_, joint_pub_, tf_pub_;

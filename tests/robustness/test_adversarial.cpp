@@ -603,6 +603,8 @@ void checkTrace(const io::Scenario& sc, const json& doc, RunReport& report) {
                                            num(sc.simulation.goal_tolerance) + ")"});
 }
 
+constexpr double kSimulateWallBudget = 30.0;  // [s], simulation.max_wall_time of every case
+
 struct Limits {
   double run_seconds = 60.0;
 };
@@ -979,6 +981,10 @@ class Generator {
 
   void simulation(Spec& s, int n) {
     (void)n;
+    // A heavy but legitimate run (a 10 m body, 200 iterations per scan at 50 Hz took 75 s on a
+    // loaded machine) answers within this wall-clock budget: it ends as `timeout`, saying so.
+    // The kill at PATHDEFORM_ADVERSARIAL_RUN_SECONDS (60 s) still catches a hang within a step.
+    s.set("simulation.max_wall_time", num(kSimulateWallBudget));
     if (extreme()) s.set("simulation.dt", num(pick({0.001, 0.005, 0.1, 0.5, 1.0})));
     s.set("simulation.timeout", num(pick({1.0, 10.0, 30.0, 60.0})));
     if (extreme()) s.set("simulation.speed", num(pick({0.01, 0.05, 2.0, 10.0})));
