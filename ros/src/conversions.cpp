@@ -222,19 +222,31 @@ void setOccupancyGrid(const maps::OccupancyMap& map, nav_msgs::OccupancyGrid& ms
       msg.data[static_cast<std::size_t>(row) * map.width() + col] = map.occupancy(col, row);
 }
 
-void setMarkers(const KinematicModel& model, const std::vector<Body>& bodies, ConstVecRef q,
-                const Path& path, std::optional<std::pair<double, double>> interval,
-                const std::string& frame, visualization_msgs::MarkerArray& msg) {
-  msg.markers.clear();
+namespace {
+
+// A line marker of the map frame, drawn as it is given (identity pose).
+visualization_msgs::Marker lineMarker(const std::string& frame, int type, const char* ns, int id,
+                                      double width, float r, float g, float b, float a) {
   visualization_msgs::Marker m;
   m.header.frame_id = frame;
   m.action = visualization_msgs::Marker::ADD;
   m.pose.orientation.w = 1.0;
-  m.type = visualization_msgs::Marker::LINE_LIST;
-  m.ns = "footprint";
-  m.id = 0;
-  m.scale.x = 0.02;
-  m.color.r = 0.1f, m.color.g = 0.4f, m.color.b = 0.9f, m.color.a = 1.0f;
+  m.type = type;
+  m.ns = ns;
+  m.id = id;
+  m.scale.x = width;
+  m.color.r = r, m.color.g = g, m.color.b = b, m.color.a = a;
+  return m;
+}
+
+}  // namespace
+
+void setMarkers(const KinematicModel& model, const std::vector<Body>& bodies, ConstVecRef q,
+                const Path& path, std::optional<std::pair<double, double>> interval,
+                const std::string& frame, visualization_msgs::MarkerArray& msg) {
+  msg.markers.clear();
+  visualization_msgs::Marker m = lineMarker(frame, visualization_msgs::Marker::LINE_LIST,
+                                            "footprint", 0, 0.02, 0.1f, 0.4f, 0.9f, 1.0f);
   for (const Polygon& fp : sim::footprints(model, bodies, q))
     for (std::size_t i = 0; i < fp.size(); ++i) {
       const Vec2& a = fp[i];
@@ -246,15 +258,8 @@ void setMarkers(const KinematicModel& model, const std::vector<Body>& bodies, Co
     }
   msg.markers.push_back(m);
 
-  visualization_msgs::Marker line;
-  line.header.frame_id = frame;
-  line.action = visualization_msgs::Marker::ADD;
-  line.pose.orientation.w = 1.0;
-  line.type = visualization_msgs::Marker::LINE_STRIP;
-  line.ns = "interval";
-  line.id = 1;
-  line.scale.x = 0.06;
-  line.color.r = 0.95f, line.color.g = 0.45f, line.color.b = 0.0f, line.color.a = 0.9f;
+  visualization_msgs::Marker line = lineMarker(frame, visualization_msgs::Marker::LINE_STRIP,
+                                               "interval", 1, 0.06, 0.95f, 0.45f, 0.0f, 0.9f);
   // No interval: the old line goes (an empty line strip is an error to rviz).
   if (!interval || path.sampleCount() < 2) line.action = visualization_msgs::Marker::DELETE;
   if (interval && path.sampleCount() > 1) {
