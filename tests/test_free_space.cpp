@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 #include <vector>
@@ -237,6 +238,60 @@ TEST(FreeSpace, AFarCellOverwritesItsSlotAndTheNearCellReadsUnobserved) {
   EXPECT_EQ(seen.observed(Vec2(0.05, 0.05)), -std::numeric_limits<double>::infinity());
   EXPECT_THROW(FreeSpace(0.0, 1.0), std::invalid_argument);
   EXPECT_THROW(FreeSpace(0.001, 1e4), std::invalid_argument);
+}
+
+// coverTime answers covers as a time: covered at `since` exactly when it is >= since, and, while
+// the grid's version does not change, covered for every later `since` up to it; a hit, or a
+// slot taken by a far cell, changes the version. Random scans, polygons, margins and times.
+TEST(FreeSpace, CoverTimeIsCoversAsATimeAndALowerBoundWhileTheVersionHolds) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.5, 1.5), angle(-M_PI, M_PI), len(0.2, 3.0);
+  std::vector<double> ranges(90);
+  int covered = 0, refused = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    FreeSpace seen(0.05, 4.0);
+    for (int k = 0; k < 6; ++k) {  // scans from here and there at times 1..6
+      for (double& r : ranges) r = len(rng);
+      LaserScan scan = oneBeam(Vec2(u(rng), u(rng)), angle(rng), 3.5, ranges);
+      scan.angle_increment = 2.0 * M_PI / double(ranges.size());
+      seen.addScan(1.0 + k, scan, 3.5);
+    }
+    // A box of random size, pose and margin; some band cells explained.
+    const Vec2 c(0.5 * u(rng), 0.5 * u(rng));
+    const double a = angle(rng), w = 0.05 + 0.2 * (u(rng) + 1.5), h = 0.05 + 0.1 * (u(rng) + 1.5);
+    const Vec2 ex(std::cos(a), std::sin(a)), ey(-std::sin(a), std::cos(a));
+    const std::vector<Vec2> box = {c - w * ex - h * ey, c + w * ex - h * ey, c + w * ex + h * ey,
+                                   c - w * ex + h * ey};
+    const double margin = trial % 3 == 0 ? 0.0 : 0.075;
+    const auto explained = [](const Vec2& p) { return p.x() > 0.3; };
+    const std::uint64_t version = seen.version();
+    for (double since : {0.5, 1.0, 2.5, 4.0, 5.5, 6.0, 6.5}) {
+      const double T = seen.coverTime(box, since, margin, explained);
+      ASSERT_EQ(T >= since, seen.covers(box, since, margin, explained)) << trial << " " << since;
+      if (!(T >= since)) {
+        ++refused;
+        continue;
+      }
+      ++covered;
+      for (double later = since; later <= std::min(T, 7.0); later += 0.25)
+        EXPECT_TRUE(seen.covers(box, later, margin, explained)) << trial << " " << later;
+    }
+    EXPECT_EQ(seen.version(), version);  // asking changes nothing
+  }
+  EXPECT_GT(covered, 50);
+  EXPECT_GT(refused, 50);
+
+  // A hit in an observed cell loses an observation: the version changes. A beam over cells
+  // observed before, and a polygon marking them again, do not.
+  FreeSpace seen(0.1, 5.0);
+  seen.addScan(1.0, oneBeam(Vec2(0.01, 0.01), 0.0, 4.0, {4.0}), 4.0);  // no return: all free
+  const std::uint64_t v = seen.version();
+  seen.addScan(2.0, oneBeam(Vec2(0.01, 0.01), 0.0, 4.0, {4.0}), 4.0);
+  const std::vector<Vec2> square = {{0.0, 0.0}, {0.3, 0.0}, {0.3, 0.1}, {0.0, 0.1}};
+  seen.addPolygon(3.0, square);
+  EXPECT_EQ(seen.version(), v);
+  seen.addScan(4.0, oneBeam(Vec2(0.01, 0.01), 0.0, 4.0, {2.05}), 4.0);  // a hit at x = 2.06
+  EXPECT_NE(seen.version(), v);
 }
 
 }  // namespace

@@ -168,13 +168,20 @@ bool Controller::observed(ConstVecRef q, double since) {
 }
 
 bool Controller::observed(ConstVecRef q, double since, double margin) {
+  return coverTime(q, since, margin) >= since;
+}
+
+// FreeSpace::coverTime of every body's footprint at q: the oldest of theirs.
+double Controller::coverTime(ConstVecRef q, double since, double margin) {
+  double oldest = std::numeric_limits<double>::infinity();
   for (const Body& b : nav_.bodies()) {
     const Pose2 X = model_.framePose(b.frame, q, J_);
     corners_.clear();
     for (const Vec2& v : b.polygon) corners_.push_back(X.apply(v));
-    if (!seen_.covers(corners_, since, margin, explained_)) return false;
+    oldest = std::min(oldest, seen_.coverTime(corners_, since, margin, explained_));
+    if (!(oldest >= since)) break;
   }
-  return true;
+  return oldest;
 }
 
 // The robot's own bodies fill their footprints: observed free (grown by margin at the start).
@@ -192,15 +199,25 @@ void Controller::markBody(double t, ConstVecRef q, double margin, double since) 
 // How far along the path the reference may go with every footprint up to there observed:
 // the sample before the first unobserved one within the look-ahead (the distance over which
 // the reference slows down, and the stop margin), or infinity when all are observed.
+// The answers are kept per sample (cover_time_) while the path, the known points and the
+// grid's version stay the same: between two scans the robot asks about the same footprints.
 double Controller::observedUntil(double since) {
   const Path& path = nav_.path();
+  const CoverKey key{nav_.pathVersion(), nav_.pointsVersion(), seen_.version()};
+  if (!(key == cover_key_) || cover_time_.size() != std::size_t(path.sampleCount())) {
+    cover_time_.assign(std::size_t(path.sampleCount()), -std::numeric_limits<double>::infinity());
+    cover_key_ = key;
+  }
   const double h = path.step();
   const double look = settings_.slow_down + settings_.stop_margin;
   const int N = path.cells();
   const int j0 = std::clamp(static_cast<int>(std::floor(sigma_ / h)), 0, N);
   const int j1 = std::clamp(static_cast<int>(std::ceil((sigma_ + look) / h)), j0, N);
-  for (int j = j0 + 1; j <= j1; ++j)
-    if (!observed(path.sample(j), since)) return std::max(sigma_, (j - 1) * h);
+  for (int j = j0 + 1; j <= j1; ++j) {
+    double& covered = cover_time_[std::size_t(j)];
+    if (!(covered >= since)) covered = coverTime(path.sample(j), since, reactive_.seen_margin);
+    if (!(covered >= since)) return std::max(sigma_, (j - 1) * h);
+  }
   return std::numeric_limits<double>::infinity();
 }
 

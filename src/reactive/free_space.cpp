@@ -61,7 +61,10 @@ FreeSpace::FreeSpace(double cell, double reach) : cell_(cell), reach_(reach) {
   times_.assign(keys_.size(), kNever);
 }
 
-void FreeSpace::clear() { std::fill(times_.begin(), times_.end(), kNever); }
+void FreeSpace::clear() {
+  std::fill(times_.begin(), times_.end(), kNever);
+  ++version_;
+}
 
 std::int64_t FreeSpace::index(double x) const {
   return static_cast<std::int64_t>(std::floor(x / cell_));
@@ -74,7 +77,9 @@ std::size_t FreeSpace::slot(std::int64_t ix, std::int64_t iy) const {
 
 void FreeSpace::mark(std::int64_t ix, std::int64_t iy, double t) {
   const std::size_t s = slot(ix, iy);
-  keys_[s] = pack(ix, iy);
+  const std::uint64_t key = pack(ix, iy);
+  if (keys_[s] != key || t < times_[s]) ++version_;  // an observation lost
+  keys_[s] = key;
   times_[s] = t;
 }
 
@@ -129,7 +134,10 @@ void FreeSpace::unmark(const Vec2& p) {
   if (!p.allFinite()) return;
   const std::int64_t ix = index(p.x()), iy = index(p.y());
   const std::size_t s = slot(ix, iy);
-  if (keys_[s] == pack(ix, iy)) times_[s] = kNever;
+  if (keys_[s] == pack(ix, iy) && times_[s] != kNever) {
+    times_[s] = kNever;
+    ++version_;
+  }
 }
 
 // The cells of the polygon's bounding box grown by margin; false for an empty polygon, a
@@ -173,31 +181,48 @@ bool FreeSpace::covers(std::span<const Vec2> poly, double since) const {
 
 bool FreeSpace::covers(std::span<const Vec2> poly, double since, double margin,
                        const std::function<bool(const Vec2&)>& explained) const {
-  if (poly.empty()) return true;
+  return coverTime(poly, since, margin, explained) >= since;
+}
+
+double FreeSpace::coverTime(std::span<const Vec2> poly, double since, double margin,
+                            const std::function<bool(const Vec2&)>& explained) const {
+  constexpr double kAlways = std::numeric_limits<double>::infinity();
+  if (poly.empty()) return kAlways;
   Vec2 lo = poly[0], hi = poly[0];
   for (const Vec2& v : poly) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  if (!lo.allFinite() || !hi.allFinite() || (hi - lo).maxCoeff() > 2.0 * reach_) return false;
+  if (!lo.allFinite() || !hi.allFinite() || (hi - lo).maxCoeff() > 2.0 * reach_) return kNever;
   const Vec2 mid = 0.5 * (lo + hi);
   const bool band = margin > 0.0;
   if (band) lo.array() -= margin, hi.array() += margin;
-  const auto seen = [&](std::int64_t ix, std::int64_t iy) {
+  const auto time = [&](std::int64_t ix, std::int64_t iy) {
     const std::size_t s = slot(ix, iy);
-    return keys_[s] == pack(ix, iy) && times_[s] >= since;
+    return keys_[s] == pack(ix, iy) ? times_[s] : kNever;
   };
   bool any = false;
+  double oldest = kAlways;
   for (std::int64_t iy = index(lo.y()); iy <= index(hi.y()); ++iy)
     for (std::int64_t ix = index(lo.x()); ix <= index(hi.x()); ++ix) {
       const Vec2 c((double(ix) + 0.5) * cell_, (double(iy) + 0.5) * cell_);
       if (insideConvex(poly, c)) {
         any = true;
-        if (!seen(ix, iy)) return false;
-      } else if (band && !seen(ix, iy) && distanceToConvex(poly, c) <= margin &&
-                 !(explained && explained(c))) {
-        return false;
+        const double seen = time(ix, iy);
+        if (!(seen >= since)) return kNever;
+        oldest = std::min(oldest, seen);
+      } else if (band) {
+        const double seen = time(ix, iy);
+        if (seen >= since) {
+          // Observed: it counts until it is forgotten (whether it is explained is not asked).
+          if (seen < oldest && distanceToConvex(poly, c) <= margin) oldest = seen;
+        } else if (distanceToConvex(poly, c) <= margin && !(explained && explained(c))) {
+          return kNever;
+        }
       }
     }
-  if (!any) return observed(mid) >= since;
-  return true;
+  if (!any) {
+    const double seen = observed(mid);
+    return seen >= since ? std::min(oldest, seen) : kNever;
+  }
+  return oldest;
 }
 
 }  // namespace pathdeform::reactive

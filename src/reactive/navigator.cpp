@@ -28,7 +28,7 @@ ReactiveNavigator::ReactiveNavigator(const KinematicModel& model, std::vector<Bo
   static_index_ = std::make_unique<ObstaclePoints>(static_points_);
   // Known points occupy their cells: a scan point of a mapped wall adds nothing.
   for (const Vec2& p : static_points_) static_cells_.insert(cellKey(p));
-  remembered_.reserve(1024);
+  kept_.reserve(1024);
   index_ = std::make_unique<ObstaclePoints>(*static_index_, std::vector<Vec2>{});
 }
 
@@ -36,10 +36,12 @@ void ReactiveNavigator::setKnownShapes(std::vector<Polygon> solids, double point
   if (!solids.empty()) static_index_->setSolids(std::move(solids));
   static_index_->setPointExtent(point_extent);
   index_ = std::make_unique<ObstaclePoints>(*static_index_, std::vector<Vec2>{});
+  ++points_version_;
 }
 
 void ReactiveNavigator::setPath(Path path) {
   path_ = std::move(path);
+  ++path_version_;
   active_ = false;
   ja_ = jb_ = 0;
   sigma_a_ = 0.0;
@@ -92,28 +94,32 @@ long long ReactiveNavigator::cellKey(const Vec2& p) const {
          (static_cast<long long>(std::floor(p.y() / c)) & 0xffffffffLL);
 }
 
-void ReactiveNavigator::rebuildPoints(double t, bool scanned) {
-  // Forget scan points older than `memory`; merge points closer than `point_spacing`.
-  bool forgot = false;
-  while (first_ < remembered_.size() && remembered_[first_].first < t - reactive_.memory) {
-    ++first_;
-    forgot = true;
-  }
-  if (first_ > 0 && 2 * first_ >= remembered_.size()) {  // compact in place
-    remembered_.erase(remembered_.begin(), remembered_.begin() + std::ptrdiff_t(first_));
-    first_ = 0;
-  }
-  if (!scanned && !forgot) return;  // the same points as last cycle
-  seen_.clear();
+void ReactiveNavigator::rebuildPoints(double t, std::span<const Vec2> scan_points) {
+  // Forget scan points older than `memory`; merge points closer than `point_spacing`: a cell
+  // keeps its latest sighting. kept_ lists the cells newest sighting first, so its times do
+  // not increase and the expired cells are at its end.
+  const double forget_before = t - reactive_.memory;
+  const bool forgot = !kept_.empty() && kept_.back().t < forget_before;
+  if (scan_points.empty() && !forgot) return;  // the same points as last cycle
   cells_.clear();
-  // Newest first, so the kept representative of a cell is the latest sighting.
-  for (std::size_t i = remembered_.size(); i-- > first_;) {
-    const Vec2& p = remembered_[i].second;
+  fresh_.clear();
+  // The new scan, newest first (its last point is the latest), then the cells kept before
+  // that it did not sight again: the order of the cells' latest sightings.
+  for (std::size_t i = scan_points.size(); i-- > 0;) {
+    const Vec2& p = scan_points[i];
     const long long key = cellKey(p);
-    if (!static_cells_.contains(key) && cells_.insert(key)) seen_.push_back(p);
+    if (!static_cells_.contains(key) && cells_.insert(key)) fresh_.push_back({key, t, p});
   }
+  for (const KeptCell& c : kept_) {
+    if (c.t < forget_before) break;
+    if (cells_.insert(c.key)) fresh_.push_back(c);
+  }
+  kept_.swap(fresh_);
+  seen_.clear();
+  for (const KeptCell& c : kept_) seen_.push_back(c.p);
   // Only the scan points are indexed; the static index underneath is shared.
   index_->assignLayer(*static_index_, seen_);
+  ++points_version_;
 }
 
 // The interval's own path, one per size among the last few (as the Deformer's workspaces):
@@ -156,8 +162,7 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
                                      std::span<const Vec2> scan_points) {
   CycleReport rep;
   rep.ran = true;
-  for (const Vec2& p : scan_points) remembered_.emplace_back(t, p);
-  rebuildPoints(t, !scan_points.empty());
+  rebuildPoints(t, scan_points);
 
   const double h = path_.step();
   const int N = path_.cells();
@@ -228,9 +233,11 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
   rep.iterations = res.iterations;
   rep.status = res.status;
   rep.deformed = res.iterations > 0;
-  if (res.iterations > 0)
+  if (res.iterations > 0) {
     path_.samples().middleCols(ja_ + 1, jb_ - ja_ - 1) =
         local.samples().middleCols(1, jb_ - ja_ - 1);
+    ++path_version_;
+  }
 
   if (res.status == Status::CollisionFree) {
     active_ = false;

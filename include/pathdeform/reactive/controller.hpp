@@ -12,6 +12,7 @@
 ///
 /// After warm-up, update allocates nothing for a scan of a given size (tests/test_controller).
 
+#include <cstdint>
 #include <functional>
 #include <span>
 #include <string>
@@ -193,6 +194,7 @@ class Controller {
   bool approaches(ConstVecRef q_est, ConstVecRef ahead) const;
   bool observed(ConstVecRef q, double since);
   bool observed(ConstVecRef q, double since, double margin);
+  double coverTime(ConstVecRef q, double since, double margin);
   double observedUntil(double since);
   void markBody(double t, ConstVecRef q, double margin, double since);
   bool replan(double t, const Vec& q_est, ReplanReason reason, ControllerOutput& out);
@@ -225,6 +227,14 @@ class Controller {
   bool started_ = false, terminal_ = false;  // terminal: Blocked for good
   double blocked_since_ = -1.0;
   double unseen_since_ = -1.0;
+  // observedUntil's answers per path sample (FreeSpace::coverTime), for this key.
+  struct CoverKey {
+    long path = -1, points = -1;
+    std::uint64_t grid = 0;
+    bool operator==(const CoverKey&) const = default;
+  };
+  CoverKey cover_key_;
+  std::vector<double> cover_time_;
   Replanner replanner_;
   int replans_ = 0;
   // Looking around (reactive.look_around): the input that turns every body on the spot about

@@ -60,6 +60,15 @@ class FreeSpace {
   /// a cell's diagonal of any point of it (for an obstacle at least two cells thick).
   bool covers(std::span<const Vec2> convex_ccw, double since, double margin,
               const std::function<bool(const Vec2&)>& explained) const;
+  /// The same question as a time: -infinity when the polygon is not covered at `since`,
+  /// otherwise a time T >= since such that it stays covered for every later `since` up to T
+  /// while version() does not change (the oldest observation it relies on; a lower bound, as
+  /// cells observed at `since` are not asked whether they are explained).
+  double coverTime(std::span<const Vec2> convex_ccw, double since, double margin,
+                   const std::function<bool(const Vec2&)>& explained) const;
+  /// Changes whenever a cell's observation is lost (a hit, a slot taken by a far cell, clear):
+  /// until it changes, observation times only grow, so a coverTime stays a lower bound.
+  std::uint64_t version() const { return version_; }
   /// Every cell whose centre lies within `margin` of the convex counter-clockwise polygon and
   /// that was observed at or after `since` is observed at t again: what a robot stands next
   /// to, and saw, stays observed while it stays there (its sensors may not look there now).
@@ -78,6 +87,7 @@ class FreeSpace {
   std::int64_t side_ = 0;             // slots across
   std::vector<std::uint64_t> keys_;   // the packed (ix, iy) a slot holds
   std::vector<double> times_;         // -infinity: the slot holds nothing
+  std::uint64_t version_ = 0;
 };
 
 }  // namespace pathdeform::reactive

@@ -122,11 +122,15 @@ class ReactiveNavigator {
   double clearance(ConstVecRef q, double cap) const {
     return potential_.clearance(*index_, q, cap);
   }
+  /// Changes whenever the path changes (a deformed interval spliced in, setPath).
+  long pathVersion() const { return path_version_; }
+  /// Changes whenever the obstacle points in use change (a scan merged, points forgotten).
+  long pointsVersion() const { return points_version_; }
 
  private:
   bool collides(int j) const;
   int firstCollision(int from) const;
-  void rebuildPoints(double t, bool scanned);
+  void rebuildPoints(double t, std::span<const Vec2> scan_points);
   long long cellKey(const Vec2& p) const;
 
   const KinematicModel& model_;
@@ -135,11 +139,15 @@ class ReactiveNavigator {
   ReactiveSettings reactive_;
   Path path_;
   std::vector<Vec2> static_points_;
-  // Scan points with their time, oldest first from remembered_[first_] (a queue that keeps
-  // its capacity: no allocation once it has reached its steady size).
-  std::vector<std::pair<double, Vec2>> remembered_;
-  std::size_t first_ = 0;
-  std::vector<Vec2> seen_;  // this cycle's merged scan points
+  // The remembered scan points: one per cell of point_spacing, its latest sighting, newest
+  // first (the vectors keep their capacity: no allocation once at their steady size).
+  struct KeptCell {
+    long long key;
+    double t;
+    Vec2 p;
+  };
+  std::vector<KeptCell> kept_, fresh_;
+  std::vector<Vec2> seen_;  // kept_'s points, indexed
   // The static points' index and cells are built once; each cycle only the remembered scan
   // points are indexed, as a layer over the static index.
   std::unique_ptr<ObstaclePoints> static_index_;
@@ -155,6 +163,7 @@ class ReactiveNavigator {
   double sigma_a_ = 0.0;
   int stall_cycles_ = 0;
   int best_colliding_ = 0;
+  long path_version_ = 0, points_version_ = 0;
 };
 
 }  // namespace pathdeform::reactive
