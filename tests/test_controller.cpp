@@ -119,6 +119,47 @@ TEST(Controller, DrivesAroundAnUnknownBoxToTheGoal) {
   (void)q_last;
 }
 
+// reactive.cycle_budget: a deadline no iteration fits in stops every deformation before its
+// first iteration, says so, and the robot waits before the interval, short of the box; an
+// ample one changes nothing (the same path, no deadline reported).
+TEST(Controller, ACycleBudgetStopsTheDeformationBeforeItsDeadlineAndSaysSo) {
+  const auto run = [](double budget, int& deadlines, int& iterations, double& farthest) {
+    Corridor c;
+    c.config.reactive.cycle_budget = budget;
+    Controller controller(c.model, c.bodies, c.config, c.path, c.known(), 0.05);
+    deadlines = iterations = 0;
+    farthest = -1.0;
+    const ControllerStatus status =
+        drive(c, controller, 600, 2, [&](int, const ControllerOutput& out) {
+          deadlines += out.cycle.deadline;
+          iterations += out.cycle.iterations;
+          if (out.cycle.deadline) {
+            EXPECT_EQ(out.cycle.status, Status::TimeBudget);
+          }
+          farthest = std::max(farthest, out.reference[0]);
+        });
+    return std::make_pair(status, controller.path().samples());
+  };
+  int deadlines = 0, iterations = 0;
+  double farthest = 0.0;
+  const auto [none_status, none_path] =
+      run(std::numeric_limits<double>::infinity(), deadlines, iterations, farthest);
+  EXPECT_EQ(none_status, ControllerStatus::GoalReached);
+  EXPECT_EQ(deadlines, 0);
+  EXPECT_GT(iterations, 0);
+
+  const auto [ample_status, ample_path] = run(1.0, deadlines, iterations, farthest);
+  EXPECT_EQ(ample_status, ControllerStatus::GoalReached);
+  EXPECT_EQ(deadlines, 0);
+  EXPECT_EQ(ample_path, none_path);
+
+  const auto [tiny_status, tiny_path] = run(1e-6, deadlines, iterations, farthest);
+  EXPECT_EQ(tiny_status, ControllerStatus::Held);  // waiting before the interval
+  EXPECT_GT(deadlines, 10);
+  EXPECT_EQ(iterations, 0);
+  EXPECT_LT(farthest + 0.3, 4.0);  // the robot's front stays short of the box at x = 4
+}
+
 TEST(Controller, RefusesBadInputAndHoldsStill) {
   Corridor c;
   Controller controller(c.model, c.bodies, c.config, c.path, c.known(), 0.05);

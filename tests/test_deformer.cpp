@@ -303,6 +303,24 @@ TEST(Deformer, TypedStatuses) {
   const Unicycle model;
   const std::vector<Body> bodies = {Body(0, test::box(-0.4, -0.3, 0.4, 0.3))};
   DeformationSettings settings;
+  {  // time_budget is a deadline: none fits in 1 us (the initial test takes longer), so no
+     // iteration starts and the path is unchanged; one iteration's worth lets the run go on
+    DeformationSettings timed = settings;
+    timed.time_budget = 1e-6;
+    Deformer d(model, bodies, timed);
+    Path path = integrateInputs(model, Vec::Zero(3), {{Vec2(1.0, 0.0), 4.0}}, 0.04);
+    const Path before = path;
+    const ObstaclePoints box({Vec2(2.0, 0.2)});
+    const auto r = d.deform(path, box);
+    EXPECT_EQ(r.status, Status::TimeBudget);
+    EXPECT_EQ(to_string(r.status), "time_budget");
+    EXPECT_EQ(r.iterations, 0);
+    EXPECT_EQ(path.samples(), before.samples());
+    EXPECT_NE(r.message.find("would end past the time budget"), std::string::npos) << r.message;
+    d.setTimeBudget(std::numeric_limits<double>::infinity());
+    EXPECT_EQ(d.deform(path, box).status, Status::CollisionFree);
+    EXPECT_THROW(d.setTimeBudget(0.0), std::invalid_argument);
+  }
   {  // the start inside an obstacle
     Deformer d(model, bodies, settings);
     Path path = integrateInputs(model, Vec::Zero(3), {{Vec2(1.0, 0.0), 4.0}}, 0.04);

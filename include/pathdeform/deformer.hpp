@@ -60,7 +60,9 @@ struct DeformationSettings {
   /// this [per unit of s]. Typical deformed paths reach 1e-4 .. 1e-3.
   double admissibility_tolerance = 0.01;
   int max_iterations = 500;  ///< iteration budget
-  double time_budget = std::numeric_limits<double>::infinity();  ///< wall-clock budget [s]
+  /// [I] Wall-clock budget [s], a deadline: an iteration that would end past it (by the
+  /// longest recent iteration on this path size) is not started (status TimeBudget).
+  double time_budget = std::numeric_limits<double>::infinity();
   int stall_iterations = 100;  ///< stop as Stalled after this many iterations without progress
   Direction direction = Direction::Optimal;
   InsideMode inside = InsideMode::Penetration;  ///< [I] default; Zero is the paper's
@@ -134,6 +136,9 @@ class Deformer {
   Deformer(Deformer&&) noexcept;
 
   const DeformationSettings& settings() const { return settings_; }
+  /// Sets settings().time_budget for the next runs (a control loop's remaining cycle time):
+  /// positive, or infinity for none.
+  void setTimeBudget(double seconds);
   const KinematicModel& model() const { return model_; }
   const std::vector<Body>& bodies() const { return bodies_; }
 

@@ -45,6 +45,11 @@ class ControllerNode {
     pnh.param("synchronous", synchronous_, false);
     pnh.param("sync_timeout", sync_timeout_, 10.0);
     if (!(period_ > 0.0 && period_ < 10.0)) fail("~period: must be in (0, 10) s");
+    // In real time a cycle must end within its period: unless the scenario sets
+    // reactive.cycle_budget, the deformation gets half of it. Lockstep keeps none, so that
+    // the run is the same on any machine.
+    if (!synchronous_ && !std::isfinite(scenario_.reactive.cycle_budget))
+      scenario_.reactive.cycle_budget = 0.5 * period_;
     if (!(tf_timeout_ >= 0.0 && tf_timeout_ <= 10.0)) fail("~tf_timeout: must be in [0, 10] s");
     if (!(pose_timeout_ > 0.0)) fail("~pose_timeout: must be positive");
     if (pose_source_ != "odom" && pose_source_ != "tf") fail("~pose_source: must be odom or tf");

@@ -297,6 +297,7 @@ CycleStatus cycleStatus(double t, const reactive::ControllerOutput& out, int sto
   s.sigma_a = out.cycle.sigma_a;
   s.sigma_b = out.cycle.sigma_b;
   s.iterations = out.cycle.iterations;
+  s.deadline = out.cycle.deadline;
   s.deformation_status = to_string(out.cycle.status);
   s.compute_time = out.cycle.compute_time;
   s.replanned = out.replan.ran;
@@ -347,6 +348,7 @@ void setStatus(const CycleStatus& s, diagnostic_msgs::DiagnosticStatus& msg) {
   add(msg, "sigma_a", number(s.sigma_a));
   add(msg, "sigma_b", number(s.sigma_b));
   add(msg, "iterations", std::to_string(s.iterations));
+  add(msg, "deadline", s.deadline ? "1" : "0");
   add(msg, "deformation_status", s.deformation_status);
   add(msg, "compute_time", number(s.compute_time));
   add(msg, "replanned", s.replanned ? "1" : "0");
@@ -391,6 +393,7 @@ CycleStatus cycleStatusOf(const diagnostic_msgs::DiagnosticStatus& msg) {
   s.sigma_a = real("sigma_a");
   s.sigma_b = real("sigma_b");
   s.iterations = static_cast<int>(real("iterations"));
+  s.deadline = flag("deadline");
   s.deformation_status = text("deformation_status");
   s.compute_time = real("compute_time");
   s.replanned = flag("replanned");

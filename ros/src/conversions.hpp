@@ -124,6 +124,7 @@ struct CycleStatus {
   bool deformed = false, new_interval = false;  ///< this cycle's perception cycle
   double sigma_a = 0.0, sigma_b = 0.0;
   int iterations = 0;
+  bool deadline = false;  ///< reactive.cycle_budget stopped the deformation this cycle
   std::string deformation_status;  ///< to_string(Status) of the interval
   double compute_time = 0.0;       ///< the deformation's [s]
   bool replanned = false;          ///< a replan ran this cycle

@@ -490,7 +490,9 @@ std::vector<Reference> references(const BenchSettings& settings, const Progress&
 /// else is timed: the laser's ray casting, the robot's motion and the estimate are the
 /// robot's side. The run ends at the goal, when the controller blocks or refuses its input,
 /// or at the scenario's timeout; there is no collision check (sim::simulate has it).
-ControllerEntry timeController(const std::string& name, const io::Scenario& scenario) {
+ControllerEntry timeController(const std::string& name, io::Scenario scenario,
+                               double cycle_budget = std::numeric_limits<double>::infinity()) {
+  scenario.reactive.cycle_budget = cycle_budget;
   const sim::SimulationInput in = app::simulationInput(scenario);
   const KinematicModel& model = *in.model;
   const sim::SimulationSettings& cfg = in.simulation;
@@ -512,7 +514,7 @@ ControllerEntry timeController(const std::string& name, const io::Scenario& scen
   reactive::ControllerInput input;
   reactive::ControllerOutput output;
   const int steps = static_cast<int>(std::ceil(cfg.timeout / cfg.dt));
-  std::vector<double> all, cpu, with_scan, without_scan, deforming;
+  std::vector<double> all, cpu, with_scan, without_scan, deforming, control, replanning;
   all.reserve(static_cast<std::size_t>(steps));
   cpu.reserve(static_cast<std::size_t>(steps));
   e.status = "timeout";
@@ -530,6 +532,8 @@ ControllerEntry timeController(const std::string& name, const io::Scenario& scen
     all.push_back(ms);
     (input.has_scan ? with_scan : without_scan).push_back(ms);
     if (output.cycle.iterations > 0) deforming.push_back(ms);
+    (output.replan.ran ? replanning : control).push_back(ms);
+    e.deadline_cycles += output.cycle.deadline;
     if (status != reactive::ControllerStatus::Working &&
         status != reactive::ControllerStatus::Held) {
       e.status = reactive::to_string(status);
@@ -557,7 +561,30 @@ ControllerEntry timeController(const std::string& name, const io::Scenario& scen
   e.deform_cycles_median_ms = median(deforming);
   e.deform_cycles_max_ms = quantile(deforming, 1.0);
   e.max_share_of_period = e.max_ms / (1e3 * e.period_s);
+  e.cycle_budget_s = cycle_budget;
+  e.replan_cycles = static_cast<int>(replanning.size());
+  e.replan_max_ms = quantile(replanning, 1.0);
+  e.control_p99_ms = quantile(control, 0.99);
+  e.control_max_ms = quantile(control, 1.0);
+  double total_ms = 0.0;
+  for (double ms : all) total_ms += ms;
+  e.compute_share = t > 0.0 ? 1e-3 * total_ms / t : 0.0;
   return e;
+}
+
+/// An example scenario with its initial path planned as `simulate` plans it (on its map, or
+/// without one on its first scan).
+io::Scenario plannedExample(const BenchSettings& settings, const std::string& name,
+                            const Progress& progress) {
+  io::Scenario scenario = io::loadScenario(examplesDir(settings) + "/" + name + ".yaml");
+  if (scenario.needsPlanning()) {
+    if (progress) progress("  " + name + ": planning the initial path");
+    const planning::PlanResult plan = app::planScenario(scenario, app::firstScan(scenario));
+    if (plan.status != planning::PlanStatus::Planned)
+      throw std::runtime_error(name + ": the initial path could not be planned: " + plan.message);
+    scenario.initial_path = plan.path;
+  }
+  return scenario;
 }
 
 /// The controller's cost per cycle on the corridor demo and on the depot (a real map: the Nav2
@@ -572,17 +599,20 @@ std::vector<ControllerEntry> timeControllers(const BenchSettings& settings,
         << " ms, max " << e.max_ms << " ms over " << e.cycles << " cycles (" << e.status << ")";
     progress(msg.str());
   };
-  out.push_back(timeController("corridor_demo", io::parseScenario(io::demoScenarioText(), "demo")));
+  const io::Scenario demo = io::parseScenario(io::demoScenarioText(), "demo");
+  out.push_back(timeController("corridor_demo", demo));
   report(out.back());
-  io::Scenario depot = io::loadScenario(examplesDir(settings) + "/depot_unicycle.yaml");
-  if (progress) progress("  depot_unicycle: planning the initial path on the map");
-  const planning::PlanResult plan = app::planScenario(depot);
-  if (plan.status != planning::PlanStatus::Planned)
-    throw std::runtime_error("depot_unicycle: the initial path could not be planned: " +
-                             plan.message);
-  depot.initial_path = plan.path;
-  out.push_back(timeController("depot_unicycle", depot));
+  // The same with a deadline of a quarter of the 20 ms period (reactive.cycle_budget).
+  out.push_back(timeController("corridor_demo_budget", demo, 0.005));
   report(out.back());
+  std::vector<std::string> examples = {"depot_unicycle"};
+  if (!settings.quick)
+    examples.insert(examples.end(),
+                    {"willow_trailer", "stata_car", "intel_unicycle", "barn_world_150"});
+  for (const std::string& name : examples) {
+    out.push_back(timeController(name, plannedExample(settings, name, progress)));
+    report(out.back());
+  }
   return out;
 }
 
@@ -779,7 +809,14 @@ nlohmann::json benchJson(const BenchReport& r) {
                           {"deform_cycles", c.deform_cycles},
                           {"deform_cycles_median_ms", number(c.deform_cycles_median_ms)},
                           {"deform_cycles_max_ms", number(c.deform_cycles_max_ms)},
-                          {"max_share_of_period", number(c.max_share_of_period)}});
+                          {"max_share_of_period", number(c.max_share_of_period)},
+                          {"cycle_budget_s", number(c.cycle_budget_s)},
+                          {"deadline_cycles", c.deadline_cycles},
+                          {"replan_cycles", c.replan_cycles},
+                          {"replan_max_ms", number(c.replan_max_ms)},
+                          {"control_p99_ms", number(c.control_p99_ms)},
+                          {"control_max_ms", number(c.control_max_ms)},
+                          {"compute_share", number(c.compute_share)}});
   j["controller"] = std::move(controller);
   nlohmann::json targets = nlohmann::json::array();
   for (const TargetCheck& t : r.targets)
@@ -858,10 +895,19 @@ std::string benchTable(const BenchReport& r) {
   }
   for (const ControllerEntry& c : r.controller) {
     std::snprintf(line, sizeof line,
-                  "%s: %.1f s driven (%s), period %.0f ms, the slowest update %.0f %% of it\n",
+                  "%s: %.1f s driven (%s), period %.0f ms, the slowest update %.0f %% of it; "
+                  "without the %d replanning cycles (max %.1f ms): p99 %.3f ms, max %.3f ms; "
+                  "compute %.2f %% of the driven time",
                   c.scenario.c_str(), c.simulated_s, c.status.c_str(), 1e3 * c.period_s,
-                  100.0 * c.max_share_of_period);
+                  100.0 * c.max_share_of_period, c.replan_cycles, c.replan_max_ms,
+                  c.control_p99_ms, c.control_max_ms, 100.0 * c.compute_share);
     out << line;
+    if (std::isfinite(c.cycle_budget_s)) {
+      std::snprintf(line, sizeof line, "; cycle budget %.1f ms, the deadline stopped %d cycles",
+                    1e3 * c.cycle_budget_s, c.deadline_cycles);
+      out << line;
+    }
+    out << "\n";
   }
   out << "\ntargets (informative)\n";
   for (const TargetCheck& t : r.targets) {

@@ -109,6 +109,9 @@ struct Deformer::Workspace {
   Vec U, U_monitor, clear;
   bool cache_valid = false;
   std::uint64_t cache_points = 0;
+  // How long an iteration on this path size takes [s]: the longest recent one (it decays by
+  // 5 % per iteration), to tell whether the next one fits in the time budget.
+  double iteration_seconds = 0.0;
   Mat basis_raw;             // p x N: e_i at the cell midpoints, for basis_length
   Mat basis_values;          // p x N: basis_raw, the speed inputs' masked on still cells
   std::vector<int> basis_component;  // p: the input each e_i drives
@@ -891,7 +894,22 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
   int last_progress = 0;
   IterationReport last = initial;
   for (int it = 1; it <= settings_.max_iterations; ++it) {
+    // [I] An iteration that would end past the time budget is not started: the budget is a
+    // deadline (a control cycle's), not a time after which the run stops.
+    const auto started = Clock::now();
+    if (std::isfinite(settings_.time_budget) &&
+        std::chrono::duration<double>(started - t0).count() + ws_->iteration_seconds >
+            settings_.time_budget) {
+      result.status = Status::TimeBudget;
+      if (messages_)
+        result.message = "the next iteration would end past the time budget (" +
+                         std::to_string(it - 1) + " done): " + unmet(last);
+      return giveUp(result);
+    }
     IterationReport rep = iterate(path, obstacles);
+    ws_->iteration_seconds =
+        std::max(std::chrono::duration<double>(Clock::now() - started).count(),
+                 0.95 * ws_->iteration_seconds);
     rep.iteration = it;
     const IterationReport previous = last;  // the path as it stands when a step is refused
     last = rep;
@@ -950,16 +968,15 @@ DeformationResult Deformer::deform(Path& path, const ObstaclePoints& obstacles,
                        " iterations (" + unmet(rep) + ")";
       return giveUp(result);
     }
-    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (elapsed > settings_.time_budget) {
-      result.status = Status::TimeBudget;
-      if (messages_) result.message = unmet(rep);
-      return giveUp(result);
-    }
   }
   result.status = Status::MaxIterations;
   if (messages_) result.message = unmet(last);
   return giveUp(result);
+}
+
+void Deformer::setTimeBudget(double seconds) {
+  if (!(seconds > 0.0)) throw std::invalid_argument("time_budget: must be positive");
+  settings_.time_budget = seconds;
 }
 
 bool Deformer::allWithinBounds(const Path& path) const {

@@ -335,6 +335,14 @@ const Section<ReactiveSettings>& schema<ReactiveSettings>() {
             .range = {.lo = 1, .hi = kMaxIterations},
             .meaning = "deformation iterations per perception cycle"},
            &S::iterations_per_cycle},
+          {{.key = "cycle_budget",
+            .unit = "s",
+            .range = {.lo = 1e-6, .hi = 1e3, .sign = Sign::Positive, .null_none = true},
+            .meaning = "[I] wall-clock budget of one control cycle: the deformation stops "
+                       "before an iteration that would end past it (the deformation's status "
+                       "`time_budget`); omit it or write `null` for none, so that a simulation "
+                       "gives the same result on any machine. A robot sets it below its period"},
+           &S::cycle_budget},
           {{.key = "memory",
             .unit = "s",
             .range = {.lo = 0, .hi = 1e6, .sign = Sign::NonNegative},

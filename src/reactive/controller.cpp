@@ -403,6 +403,20 @@ bool Controller::atGoal(ConstVecRef q_est) const {
 }
 
 ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput& out) {
+  using Clock = std::chrono::steady_clock;
+  // reactive.cycle_budget: the deformation ends early enough for the rest of the cycle (the
+  // longest recent time from its end to the return, decaying by 5 % a cycle) to fit.
+  const bool budgeted = std::isfinite(reactive_.cycle_budget);
+  const Clock::time_point entry = budgeted ? Clock::now() : Clock::time_point{};
+  struct TailTimer {
+    Clock::time_point from{};
+    double* tail;
+    ~TailTimer() {
+      if (from != Clock::time_point{})
+        *tail = std::max(std::chrono::duration<double>(Clock::now() - from).count(),
+                         0.95 * *tail);
+    }
+  } tail_timer{{}, &tail_seconds_};
   const int n = model_.n(), k = model_.k();
   if (out.u.size() != k) out.u.resize(k);
   if (out.reference.size() != n) out.reference.resize(n);
@@ -530,7 +544,12 @@ ControllerStatus Controller::update(const ControllerInput& in, ControllerOutput&
 
   // Perception and deformation when a scan came.
   if (in.has_scan) {
-    out.cycle = nav_.cycle(t, sigma_, in.scan);
+    const Clock::time_point deadline =
+        budgeted ? entry + std::chrono::duration_cast<Clock::duration>(
+                               std::chrono::duration<double>(reactive_.cycle_budget - tail_seconds_))
+                 : Clock::time_point::max();
+    out.cycle = nav_.cycle(t, sigma_, in.scan, deadline);
+    if (budgeted) tail_timer.from = Clock::now();
     blocked_ = nav_.intervalActive() && out.cycle.blocked;
     if (out.cycle.deformed || out.cycle.new_interval) {
       recoverInputs(model_, path, inputs_);

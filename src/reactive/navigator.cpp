@@ -159,7 +159,8 @@ int ReactiveNavigator::firstCollision(int from) const {
 }
 
 CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
-                                     std::span<const Vec2> scan_points) {
+                                     std::span<const Vec2> scan_points,
+                                     std::chrono::steady_clock::time_point deadline) {
   CycleReport rep;
   rep.ran = true;
   rebuildPoints(t, scan_points);
@@ -228,11 +229,16 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
     deformer_->setMessages(false);  // the cycle reads the status only
   }
   const auto t0 = std::chrono::steady_clock::now();
+  double budget = deformation_.time_budget;
+  if (deadline != std::chrono::steady_clock::time_point::max())
+    budget = std::min(budget, std::max(1e-9, std::chrono::duration<double>(deadline - t0).count()));
+  if (deformer_->settings().time_budget != budget) deformer_->setTimeBudget(budget);
   const DeformationResult res = deformer_->deform(local, *index_);
   rep.compute_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rep.iterations = res.iterations;
   rep.status = res.status;
   rep.deformed = res.iterations > 0;
+  rep.deadline = res.status == Status::TimeBudget;
   if (res.iterations > 0) {
     path_.samples().middleCols(ja_ + 1, jb_ - ja_ - 1) =
         local.samples().middleCols(1, jb_ - ja_ - 1);
@@ -243,6 +249,8 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
     active_ = false;
     return rep;
   }
+  // A cycle whose deadline left no time for an iteration tells nothing of progress.
+  if (rep.deadline && res.iterations == 0) return rep;
   const int colliding = deformer_->collidingSamples(local, *index_);
   if (colliding < best_colliding_) {
     best_colliding_ = colliding;

@@ -101,6 +101,17 @@ struct ControllerEntry {
   int deform_cycles = 0;  ///< cycles that ran deformation iterations
   double deform_cycles_median_ms = 0.0, deform_cycles_max_ms = 0.0;
   double max_share_of_period = 0.0;  ///< max_ms / period
+  /// reactive.cycle_budget of the run [s]; infinity: none (null in bench.json).
+  double cycle_budget_s = 0.0;
+  int deadline_cycles = 0;  ///< cycles whose budget stopped the deformation
+  /// Cycles that replanned (the replanner runs inside update while the robot holds still),
+  /// and the slowest of them [ms].
+  int replan_cycles = 0;
+  double replan_max_ms = 0.0;
+  /// Over the cycles that did not replan: the controller's own work [ms].
+  double control_p99_ms = 0.0, control_max_ms = 0.0;
+  /// Every update's wall time summed over the simulated (driven) time.
+  double compute_share = 0.0;
 };
 
 /// The measured peak: a dense matrix product with Eigen on one core.

@@ -234,6 +234,7 @@ class Controller {
     bool operator==(const CoverKey&) const = default;
   };
   CoverKey cover_key_;
+  double tail_seconds_ = 0.0;  // reactive.cycle_budget: the cycle's time after the deformation
   std::vector<double> cover_time_;
   Replanner replanner_;
   int replans_ = 0;

@@ -4,7 +4,9 @@
 /// back, and ask for a stop before the interval while it is still in collision.
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <vector>
@@ -19,6 +21,10 @@ struct ReactiveSettings {
   double stop_distance = 1.0;     ///< delta_stop: the interval starts at least this far ahead [s]
   double min_length = 1.5;        ///< an interval shorter than this is widened backward [s]
   int iterations_per_cycle = 40;  ///< deformation budget per perception cycle
+  /// [I] Wall-clock budget of a control cycle [s]: the deformation stops before an iteration
+  /// that would end past it (CycleReport::deadline). Infinity (null in a scenario): none, so
+  /// that a simulation gives the same result on any machine; a robot sets it below its period.
+  double cycle_budget = std::numeric_limits<double>::infinity();
   /// Scan points, and the free space the beams observed, older than this are forgotten [s]
   /// (30: a robot that waited before a blocked passage still knows the space it came through,
   /// which it may back into).
@@ -63,6 +69,9 @@ struct CycleReport {
   double compute_time = 0.0;              ///< [s]
   bool new_interval = false;              ///< a new first collision changed the interval
   bool blocked = false;  ///< the interval stays in collision and no longer improves
+  /// The cycle's budget (ReactiveSettings::cycle_budget) stopped the deformation before its
+  /// iterations_per_cycle: the next iteration would have ended past it.
+  bool deadline = false;
 };
 
 /// Open-addressing set of cell keys. clear() is O(1) (a generation stamp); inserting keys up to
@@ -103,8 +112,12 @@ class ReactiveNavigator {
   /// Call before the first cycle.
   void setKnownShapes(std::vector<Polygon> solids, double point_extent);
 
-  /// One perception cycle at time t with the robot at sigma_robot and a fresh scan.
-  CycleReport cycle(double t, double sigma_robot, std::span<const Vec2> scan_points);
+  /// One perception cycle at time t with the robot at sigma_robot and a fresh scan. The
+  /// deformation ends before `deadline` (steady_clock) when it can tell that the next
+  /// iteration would not (CycleReport::deadline).
+  CycleReport cycle(double t, double sigma_robot, std::span<const Vec2> scan_points,
+                    std::chrono::steady_clock::time_point deadline =
+                        std::chrono::steady_clock::time_point::max());
 
   const Path& path() const { return path_; }
   const std::vector<Body>& bodies() const { return bodies_; }
