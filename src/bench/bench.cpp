@@ -605,6 +605,21 @@ std::vector<ControllerEntry> timeControllers(const BenchSettings& settings,
   // The same with a deadline of a quarter of the 20 ms period (reactive.cycle_budget).
   out.push_back(timeController("corridor_demo_budget", demo, 0.005));
   report(out.back());
+  // Long paths: the demo's corridor and furniture with the path (and the walls) 200 m long,
+  // against the same 12 m long, both timed over the first 25 s (the furniture, the deforming).
+  for (const int length : {12, 200}) {
+    std::string text = io::demoScenarioText();
+    const auto replace = [&text](const std::string& from, const std::string& to) {
+      for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+        text.replace(at, from.size(), to);
+    };
+    replace("length: 12.0}", "length: " + std::to_string(length) + ".0}");
+    replace("12.4", std::to_string(length) + ".4");
+    replace("timeout: 120.0", "timeout: 25.0");
+    out.push_back(timeController("path_" + std::to_string(length) + "m_25s",
+                                 io::parseScenario(text, "long path")));
+    report(out.back());
+  }
   std::vector<std::string> examples = {"depot_unicycle"};
   if (!settings.quick)
     examples.insert(examples.end(),

@@ -29,6 +29,7 @@ ReactiveNavigator::ReactiveNavigator(const KinematicModel& model, std::vector<Bo
   // Known points occupy their cells: a scan point of a mapped wall adds nothing.
   for (const Vec2& p : static_points_) static_cells_.insert(cellKey(p));
   kept_.reserve(1024);
+  frame_jacobian_.resize(3, model_.n());
   index_ = std::make_unique<ObstaclePoints>(*static_index_, std::vector<Vec2>{});
 }
 
@@ -37,11 +38,13 @@ void ReactiveNavigator::setKnownShapes(std::vector<Polygon> solids, double point
   static_index_->setPointExtent(point_extent);
   index_ = std::make_unique<ObstaclePoints>(*static_index_, std::vector<Vec2>{});
   ++points_version_;
+  checks_.clear();
 }
 
 void ReactiveNavigator::setPath(Path path) {
   path_ = std::move(path);
   ++path_version_;
+  checks_.clear();
   active_ = false;
   ja_ = jb_ = 0;
   sigma_a_ = 0.0;
@@ -120,6 +123,9 @@ void ReactiveNavigator::rebuildPoints(double t, std::span<const Vec2> scan_point
   // Only the scan points are indexed; the static index underneath is shared.
   index_->assignLayer(*static_index_, seen_);
   ++points_version_;
+  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Vec2& p : scan_points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  pointsChanged(lo, hi);
 }
 
 // The interval's own path, one per size among the last few (as the Deformer's workspaces):
@@ -144,15 +150,53 @@ bool ReactiveNavigator::pointWithin(const Vec2& p, double r) const {
   return found;
 }
 
-bool ReactiveNavigator::collides(int j) const {
+// The answer per sample is kept (checks_) until the sample or the points near it change: the
+// path ahead of a long path is not tested again at every scan.
+bool ReactiveNavigator::collides(int j) {
+  if (checks_.size() != std::size_t(path_.sampleCount())) {
+    checks_.assign(std::size_t(path_.sampleCount()), SampleCheck{});
+  }
+  SampleCheck& check = checks_[std::size_t(j)];
+  if (check.state != SampleCheck::Unknown) return check.state == SampleCheck::Colliding;
   const auto q = path_.sample(j);
-  if (potential_.clearance(*index_, q, deformation_.d1) < detection_clearance_) return true;
+  bool hit = potential_.clearance(*index_, q, deformation_.d1) < detection_clearance_;
   for (const auto& b : model_.bounds())
-    if (!(std::abs(q[b.index]) <= b.max_abs)) return true;
-  return false;
+    if (!(std::abs(q[b.index]) <= b.max_abs)) hit = true;
+  // The footprints' box, grown by how near a point must come to change the answer.
+  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Body& body : bodies_) {
+    const Pose2 X = model_.framePose(body.frame, q, frame_jacobian_);
+    for (const Vec2& v : body.polygon) {
+      const Vec2 w = X.apply(v);
+      lo = lo.cwiseMin(w), hi = hi.cwiseMax(w);
+    }
+  }
+  const double grow =
+      std::max(deformation_.d1, detection_clearance_) + index_->pointExtent() + 0.01;
+  check.lo = lo.array() - grow;
+  check.hi = hi.array() + grow;
+  check.state = hit ? SampleCheck::Colliding : SampleCheck::Clear;
+  return hit;
 }
 
-int ReactiveNavigator::firstCollision(int from) const {
+void ReactiveNavigator::forgetChecks(int from, int to) {
+  for (int j = std::max(from, 0); j <= to && j < int(checks_.size()); ++j)
+    checks_[std::size_t(j)].state = SampleCheck::Unknown;
+}
+
+// New points within the box [lo, hi] (empty: none), and perhaps points forgotten: a sample
+// whose footprints' grown box meets the new points' may collide now, and a colliding one may
+// be clear (a forgotten point only ever raises a clearance).
+void ReactiveNavigator::pointsChanged(const Vec2& lo, const Vec2& hi) {
+  for (SampleCheck& c : checks_) {
+    if (c.state == SampleCheck::Unknown) continue;
+    if (c.state == SampleCheck::Colliding ||
+        (c.lo.x() <= hi.x() && lo.x() <= c.hi.x() && c.lo.y() <= hi.y() && lo.y() <= c.hi.y()))
+      c.state = SampleCheck::Unknown;
+  }
+}
+
+int ReactiveNavigator::firstCollision(int from) {
   for (int j = std::max(from, 0); j < path_.sampleCount(); ++j)
     if (collides(j)) return j;
   return -1;
@@ -243,6 +287,7 @@ CycleReport ReactiveNavigator::cycle(double t, double sigma_robot,
     path_.samples().middleCols(ja_ + 1, jb_ - ja_ - 1) =
         local.samples().middleCols(1, jb_ - ja_ - 1);
     ++path_version_;
+    forgetChecks(ja_ + 1, jb_ - 1);
   }
 
   if (res.status == Status::CollisionFree) {

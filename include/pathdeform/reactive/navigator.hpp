@@ -141,8 +141,10 @@ class ReactiveNavigator {
   long pointsVersion() const { return points_version_; }
 
  private:
-  bool collides(int j) const;
-  int firstCollision(int from) const;
+  bool collides(int j);
+  int firstCollision(int from);
+  void forgetChecks(int from, int to);
+  void pointsChanged(const Vec2& lo, const Vec2& hi);
   void rebuildPoints(double t, std::span<const Vec2> scan_points);
   long long cellKey(const Vec2& p) const;
 
@@ -177,6 +179,14 @@ class ReactiveNavigator {
   int stall_cycles_ = 0;
   int best_colliding_ = 0;
   long path_version_ = 0, points_version_ = 0;
+  // collides(j) per sample of path_, and the box (footprints grown by the reach of a point
+  // that could change it) that new points must meet to change it.
+  struct SampleCheck {
+    enum State : unsigned char { Unknown, Clear, Colliding } state = Unknown;
+    Vec2 lo = Vec2::Zero(), hi = Vec2::Zero();
+  };
+  std::vector<SampleCheck> checks_;
+  Mat3X frame_jacobian_;
 };
 
 }  // namespace pathdeform::reactive
