@@ -160,6 +160,46 @@ TEST(Controller, ACycleBudgetStopsTheDeformationBeforeItsDeadlineAndSaysSo) {
   EXPECT_LT(farthest + 0.3, 4.0);  // the robot's front stays short of the box at x = 4
 }
 
+// The navigator tests a path sample again only when the sample was deformed, when new scan
+// points come near its footprints, or when it collided and points were forgotten: after every
+// cycle, every answer it kept is the answer of a test now. With a short memory (points
+// forgotten all the time) and a noisy laser (a cell's point moves at each sighting).
+TEST(Controller, TheKeptCollisionAnswersAreThoseOfATestNow) {
+  for (const double memory : {30.0, 0.5}) {
+    Corridor c;
+    c.config.reactive.memory = memory;
+    c.config.reactive.require_seen = false;  // with a short memory, nothing would stay observed
+    c.laser_settings.noise = 0.02;
+    Controller controller(c.model, c.bodies, c.config, c.path, c.known(), 0.05);
+    int checked = 0, deformed = 0;
+    drive(c, controller, 700, 2, [&](int, const ControllerOutput& out) {
+      if (!out.cycle.ran) return;
+      ++checked;
+      deformed += out.cycle.deformed;
+      ASSERT_EQ(controller.navigator().staleChecks(), 0) << "memory " << memory;
+    });
+    EXPECT_GT(checked, 100);
+    EXPECT_GT(deformed, 0);
+  }
+}
+
+// A point that made samples collide is forgotten (reactive.memory): those samples are clear
+// again at once, though neither they nor the points near them were sighted again.
+TEST(Controller, SamplesAForgottenPointMadeCollideAreClearAgain) {
+  Corridor c;
+  ReactiveNavigator nav(c.model, c.bodies, c.config.deformation, c.config.reactive, c.path, {});
+  const std::vector<Vec2> at_goal = {Vec2(8.9, 0.0)};
+  const CycleReport first = nav.cycle(0.0, 0.0, at_goal);
+  EXPECT_TRUE(first.blocked);  // the goal itself collides: nothing to deform
+  EXPECT_TRUE(nav.intervalActive());
+  EXPECT_EQ(nav.staleChecks(), 0);
+  const CycleReport later = nav.cycle(c.config.reactive.memory + 1.0, 0.0, {});
+  EXPECT_EQ(nav.points().size(), 0u);
+  EXPECT_EQ(nav.staleChecks(), 0);
+  EXPECT_FALSE(later.blocked);
+  EXPECT_FALSE(nav.intervalActive());
+}
+
 TEST(Controller, RefusesBadInputAndHoldsStill) {
   Corridor c;
   Controller controller(c.model, c.bodies, c.config, c.path, c.known(), 0.05);

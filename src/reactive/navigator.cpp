@@ -158,10 +158,8 @@ bool ReactiveNavigator::collides(int j) {
   }
   SampleCheck& check = checks_[std::size_t(j)];
   if (check.state != SampleCheck::Unknown) return check.state == SampleCheck::Colliding;
+  const bool hit = testSample(j);
   const auto q = path_.sample(j);
-  bool hit = potential_.clearance(*index_, q, deformation_.d1) < detection_clearance_;
-  for (const auto& b : model_.bounds())
-    if (!(std::abs(q[b.index]) <= b.max_abs)) hit = true;
   // The footprints' box, grown by how near a point must come to change the answer.
   Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const Body& body : bodies_) {
@@ -177,6 +175,23 @@ bool ReactiveNavigator::collides(int j) {
   check.hi = hi.array() + grow;
   check.state = hit ? SampleCheck::Colliding : SampleCheck::Clear;
   return hit;
+}
+
+bool ReactiveNavigator::testSample(int j) const {
+  const auto q = path_.sample(j);
+  if (potential_.clearance(*index_, q, deformation_.d1) < detection_clearance_) return true;
+  for (const auto& b : model_.bounds())
+    if (!(std::abs(q[b.index]) <= b.max_abs)) return true;
+  return false;
+}
+
+int ReactiveNavigator::staleChecks() const {
+  int stale = 0;
+  for (std::size_t j = 0; j < checks_.size(); ++j)
+    if (checks_[j].state != SampleCheck::Unknown &&
+        (checks_[j].state == SampleCheck::Colliding) != testSample(int(j)))
+      ++stale;
+  return stale;
 }
 
 void ReactiveNavigator::forgetChecks(int from, int to) {

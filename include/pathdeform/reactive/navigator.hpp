@@ -135,6 +135,10 @@ class ReactiveNavigator {
   double clearance(ConstVecRef q, double cap) const {
     return potential_.clearance(*index_, q, cap);
   }
+  /// The samples whose kept collision answer (the navigator tests a sample again only when it
+  /// or the points near it changed) differs from a test now: 0, unless that bookkeeping is
+  /// wrong. For tests; it tests every sample.
+  int staleChecks() const;
   /// Changes whenever the path changes (a deformed interval spliced in, setPath).
   long pathVersion() const { return path_version_; }
   /// Changes whenever the obstacle points in use change (a scan merged, points forgotten).
@@ -142,6 +146,7 @@ class ReactiveNavigator {
 
  private:
   bool collides(int j);
+  bool testSample(int j) const;
   int firstCollision(int from);
   void forgetChecks(int from, int to);
   void pointsChanged(const Vec2& lo, const Vec2& hi);
