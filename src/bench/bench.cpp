@@ -625,7 +625,11 @@ std::vector<ControllerEntry> timeControllers(const BenchSettings& settings,
     examples.insert(examples.end(),
                     {"willow_trailer", "stata_car", "intel_unicycle", "barn_world_150"});
   for (const std::string& name : examples) {
-    out.push_back(timeController(name, plannedExample(settings, name, progress)));
+    const io::Scenario example = plannedExample(settings, name, progress);
+    out.push_back(timeController(name, example));
+    report(out.back());
+    if (settings.quick) continue;
+    out.push_back(timeController(name + "_budget", example, 0.005));
     report(out.back());
   }
   return out;
