@@ -113,6 +113,7 @@ void ReactiveNavigator::rebuildPoints(double t, std::span<const Vec2> scan_point
     const long long key = cellKey(p);
     if (!static_cells_.contains(key) && cells_.insert(key)) fresh_.push_back({key, t, p});
   }
+  const std::size_t sighted = fresh_.size();  // the cells this scan sighted
   for (const KeptCell& c : kept_) {
     if (c.t < forget_before) break;
     if (cells_.insert(c.key)) fresh_.push_back(c);
@@ -123,9 +124,7 @@ void ReactiveNavigator::rebuildPoints(double t, std::span<const Vec2> scan_point
   // Only the scan points are indexed; the static index underneath is shared.
   index_->assignLayer(*static_index_, seen_);
   ++points_version_;
-  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (const Vec2& p : scan_points) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  pointsChanged(lo, hi);
+  pointsChanged(std::span<const KeptCell>(kept_.data(), sighted));
 }
 
 // The interval's own path, one per size among the last few (as the Deformer's workspaces):
@@ -199,15 +198,32 @@ void ReactiveNavigator::forgetChecks(int from, int to) {
     checks_[std::size_t(j)].state = SampleCheck::Unknown;
 }
 
-// New points within the box [lo, hi] (empty: none), and perhaps points forgotten: a sample
-// whose footprints' grown box meets the new points' may collide now, and a colliding one may
-// be clear (a forgotten point only ever raises a clearance).
-void ReactiveNavigator::pointsChanged(const Vec2& lo, const Vec2& hi) {
+// The points in use changed: `sighted` came in (new, or a cell's point moved to its latest
+// sighting), perhaps others were forgotten. A sample whose footprints' grown box meets a
+// coarse cell holding a sighted point may collide now, and a colliding one may be clear (a
+// forgotten point only ever raises a clearance).
+void ReactiveNavigator::pointsChanged(std::span<const KeptCell> sighted) {
+  constexpr double kCoarse = 0.5;  // [m]
+  const auto coarse = [](double v) { return static_cast<long long>(std::floor(v / kCoarse)); };
+  const auto key = [](long long ix, long long iy) { return (ix << 32) ^ (iy & 0xffffffffLL); };
+  coarse_.clear();
+  for (const KeptCell& c : sighted) coarse_.insert(key(coarse(c.p.x()), coarse(c.p.y())));
   for (SampleCheck& c : checks_) {
     if (c.state == SampleCheck::Unknown) continue;
-    if (c.state == SampleCheck::Colliding ||
-        (c.lo.x() <= hi.x() && lo.x() <= c.hi.x() && c.lo.y() <= hi.y() && lo.y() <= c.hi.y()))
+    if (c.state == SampleCheck::Colliding || coarse_.size() == 0) {
+      if (c.state == SampleCheck::Colliding) c.state = SampleCheck::Unknown;
+      continue;
+    }
+    const long long x0 = coarse(c.lo.x()), x1 = coarse(c.hi.x());
+    const long long y0 = coarse(c.lo.y()), y1 = coarse(c.hi.y());
+    if ((x1 - x0 + 1) * (y1 - y0 + 1) > 64) {  // a large box: not worth the lookups
       c.state = SampleCheck::Unknown;
+      continue;
+    }
+    bool near = false;
+    for (long long iy = y0; iy <= y1 && !near; ++iy)
+      for (long long ix = x0; ix <= x1 && !near; ++ix) near = coarse_.contains(key(ix, iy));
+    if (near) c.state = SampleCheck::Unknown;
   }
 }
 

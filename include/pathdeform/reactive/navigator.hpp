@@ -149,7 +149,8 @@ class ReactiveNavigator {
   bool testSample(int j) const;
   int firstCollision(int from);
   void forgetChecks(int from, int to);
-  void pointsChanged(const Vec2& lo, const Vec2& hi);
+  struct KeptCell;
+  void pointsChanged(std::span<const KeptCell> sighted);
   void rebuildPoints(double t, std::span<const Vec2> scan_points);
   long long cellKey(const Vec2& p) const;
 
@@ -171,7 +172,7 @@ class ReactiveNavigator {
   // The static points' index and cells are built once; each cycle only the remembered scan
   // points are indexed, as a layer over the static index.
   std::unique_ptr<ObstaclePoints> static_index_;
-  CellSet static_cells_, cells_;
+  CellSet static_cells_, cells_, coarse_;
   std::unique_ptr<ObstaclePoints> index_;
   ObstaclePotential potential_;          // clearance tests on the whole path
   std::unique_ptr<Deformer> deformer_;  // the interval deformation
