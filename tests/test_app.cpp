@@ -208,12 +208,21 @@ struct ExampleRun {
   SimulateOutcome outcome;
 };
 
-ExampleRun runExample(const std::string& file_or_demo) {
+// work_budget: plans and replans (the demo replans once, before space it has not observed)
+// on a work budget, not the default 2 s: the sanitized build, many times slower and beside
+// other tests, reached the 2 s three times and stopped the demo blocked: the same plans in
+// every build. (A replan that finds nothing would then search its whole budget: BARN and the
+// blocked corridor keep their time limits.)
+ExampleRun runExample(const std::string& file_or_demo, bool work_budget = true) {
   ExampleRun r{file_or_demo == "demo"
                    ? io::parseScenario(io::demoScenarioText(), "demo")
                    : io::loadScenario(
                          (fs::path(PATHDEFORM_SOURCE_DIR) / "examples" / file_or_demo).string()),
                {}};
+  if (work_budget && r.scenario.planner.iterations == 0) {
+    r.scenario.planner.iterations = 20000;
+    r.scenario.planner.time_limit = std::max(r.scenario.planner.time_limit, 60.0);
+  }
   r.outcome = simulateScenario(r.scenario);
   return r;
 }
@@ -233,7 +242,7 @@ TEST(Examples, ReactiveScenariosReachTheGoalSafely) {
 // Issue 13: no map; the robot plans on its first scan of the true world (world.map), a goal
 // [x, y] whose heading the planner picks, then deforms and replans on what it sees.
 TEST(Examples, BarnWorldWithoutAMapReachesTheGoal) {
-  const ExampleRun r = runExample("barn_world_150.yaml");
+  const ExampleRun r = runExample("barn_world_150.yaml", false);
   ASSERT_FALSE(r.scenario.map);
   ASSERT_TRUE(r.outcome.planned_ok()) << r.outcome.plan->message;
   const sim::Trace& tr = r.outcome.trace;
@@ -249,7 +258,7 @@ TEST(Examples, BarnWorldWithoutAMapReachesTheGoal) {
 }
 
 TEST(Examples, BlockedCorridorEndsStoppedInFrontOfTheWall) {
-  const ExampleRun r = runExample("corridor_blocked.yaml");
+  const ExampleRun r = runExample("corridor_blocked.yaml", false);
   const sim::Trace& tr = r.outcome.trace;
   EXPECT_EQ(tr.status, sim::SimStatus::StoppedBlocked) << tr.message;
   EXPECT_GT(tr.min_clearance, 0.0);
