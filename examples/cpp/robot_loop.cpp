@@ -74,10 +74,9 @@ int main() {
   known.solids = walls;
   for (const Polygon& w : walls)
     for (const Vec2& p : sampleBoundary(w, 0.05)) known.points.push_back(p);
-  const double period = 0.05;  // [s]: 20 Hz control, the laser at 10 Hz
   reactive::ControllerConfig config;
-  config.controller.speed = 0.5;                 // [m/s]
-  config.reactive.cycle_budget = 0.5 * period;  // the deformation ends in time for the cycle
+  config.controller.speed = 0.5;  // [m/s]
+  const double period = 0.05;     // [s]: 20 Hz control, the laser at 10 Hz
   reactive::Controller controller(model, bodies, config, global, known, period);
   std::vector<Polygon> truth = walls;
   truth.push_back(box(2.9, -0.15, 3.3, 0.25));  // the box, on the path, not on the map
