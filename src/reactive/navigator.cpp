@@ -210,10 +210,11 @@ void ReactiveNavigator::pointsChanged(std::span<const KeptCell> sighted) {
   for (const KeptCell& c : sighted) coarse_.insert(key(coarse(c.p.x()), coarse(c.p.y())));
   for (SampleCheck& c : checks_) {
     if (c.state == SampleCheck::Unknown) continue;
-    if (c.state == SampleCheck::Colliding || coarse_.size() == 0) {
-      if (c.state == SampleCheck::Colliding) c.state = SampleCheck::Unknown;
+    if (c.state == SampleCheck::Colliding) {
+      c.state = SampleCheck::Unknown;
       continue;
     }
+    if (coarse_.size() == 0) continue;  // nothing came in: a clear sample stays clear
     const long long x0 = coarse(c.lo.x()), x1 = coarse(c.hi.x());
     const long long y0 = coarse(c.lo.y()), y1 = coarse(c.hi.y());
     if ((x1 - x0 + 1) * (y1 - y0 + 1) > 64) {  // a large box: not worth the lookups
