@@ -277,7 +277,12 @@ TEST(Planner, TrailerDubins) {
   const PlanResult r = plan(*robot.model, robot.bodies, world->world, start, goal, settings);
   expectValidPlan(robot, world->points.points(), start, goal, settings, r);
   if (HasFatalFailure()) return;
-  for (const auto& seg : r.segments) EXPECT_EQ(seg.inputs[0], 1.0);
+  // Forward only; a towing vehicle's segments span whole cells, their speed scaled to keep
+  // their length (a piece shorter than a cell crosses its cell slower).
+  for (const auto& seg : r.segments) {
+    EXPECT_GT(seg.inputs[0], 0.0);
+    EXPECT_LE(seg.inputs[0], 1.0 + 1e-9);
+  }
 }
 
 TEST(Planner, TrailerLCorridorRetriesUntilTheTrailerFits) {
@@ -669,7 +674,7 @@ TEST(Planner, TrailerDubinsOnTheWillowMapDoesNotAbort) {
     const PlanResult r = plan(*robot.model, robot.bodies, world, start, goal, settings);
     EXPECT_TRUE(r.status == PlanStatus::Planned || r.status == PlanStatus::NoPath)
         << "seed " << seed << ": " << r.message;
-    for (const auto& seg : r.segments) EXPECT_EQ(seg.inputs[0], 1.0);
+    for (const auto& seg : r.segments) EXPECT_GT(seg.inputs[0], 0.0);  // forward only
     std::cout << "  seed " << seed << ": " << to_string(r.status) << ", " << r.message << "\n";
   }
 }

@@ -40,6 +40,52 @@ Path Path::resampled(int new_cells) const {
 
 Path Path::reversed() const { return Path(length_, q_.rowwise().reverse()); }
 
+namespace {
+
+using SmallMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDimension, kMaxDimension>;
+using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDimension, 1>;
+
+/// The implicit midpoint cells of integrateInputs: q.col(0) given, columns 1..N filled.
+template <class M, class V>
+void midpointCells(const KinematicModel& model, const std::vector<InputSegment>& segments,
+                   const std::vector<double>& ends, double h, int N, Mat& q) {
+  const int n = model.n(), k = model.k();
+  V u = V::Zero(n), x(n), F(n), m(n);
+  M B(n, n), A(n, n), Jf(n, n);
+  Eigen::PartialPivLU<M> lu(n);
+  std::size_t seg = 0;
+  for (int j = 0; j < N; ++j) {
+    // u_{j+1/2}: the mean of the piecewise-constant inputs over [s_j, s_{j+1}].
+    const double a = j * h, b = (j + 1) * h;
+    u.setZero();
+    while (seg + 1 < segments.size() && ends[seg] <= a) ++seg;
+    for (std::size_t i = seg; i < segments.size(); ++i) {
+      const double lo = std::max(a, i == 0 ? 0.0 : ends[i - 1]);
+      const double hi = std::min(b, ends[i]);
+      if (hi > lo) u.head(k) += segments[i].inputs * ((hi - lo) / h);
+      if (ends[i] >= b) break;
+    }
+    // Implicit midpoint: solve x = q_j + h B((q_j + x)/2) u by Newton (spec §8).
+    const auto qj = q.col(j);
+    model.fields(qj, B);
+    x = qj + h * B * u;
+    for (int it = 0; it < 50; ++it) {
+      m = 0.5 * (qj + x);
+      model.fields(m, B);
+      F = x - qj - h * B * u;
+      if (F.template lpNorm<Eigen::Infinity>() < 1e-15 * (1.0 + x.template lpNorm<Eigen::Infinity>())) break;
+      model.contractedJacobian(m, u, A);
+      Jf = M::Identity(n, n) - 0.5 * h * A;
+      lu.compute(Jf);
+      x -= lu.solve(F);
+    }
+    if (!x.allFinite()) throw std::runtime_error("path: integration diverged");
+    q.col(j + 1) = x;
+  }
+}
+
+}  // namespace
+
 Path integrateInputs(const KinematicModel& model, const Vec& start,
                      const std::vector<InputSegment>& segments, double max_step) {
   const int n = model.n(), k = model.k();
@@ -69,36 +115,12 @@ Path integrateInputs(const KinematicModel& model, const Vec& start,
 
   Mat q(n, N + 1);
   q.col(0) = start;
-  Vec u = Vec::Zero(n), x(n), F(n), m(n);
-  Mat B(n, n), A(n, n), Jf(n, n);
-  std::size_t seg = 0;
-  for (int j = 0; j < N; ++j) {
-    // u_{j+1/2}: the mean of the piecewise-constant inputs over [s_j, s_{j+1}].
-    const double a = j * h, b = (j + 1) * h;
-    u.setZero();
-    while (seg + 1 < segments.size() && ends[seg] <= a) ++seg;
-    for (std::size_t i = seg; i < segments.size(); ++i) {
-      const double lo = std::max(a, i == 0 ? 0.0 : ends[i - 1]);
-      const double hi = std::min(b, ends[i]);
-      if (hi > lo) u.head(k) += segments[i].inputs * ((hi - lo) / h);
-      if (ends[i] >= b) break;
-    }
-    // Implicit midpoint: solve x = q_j + h B((q_j + x)/2) u by Newton (spec §8).
-    const auto qj = q.col(j);
-    model.fields(qj, B);
-    x = qj + h * B * u;
-    for (int it = 0; it < 50; ++it) {
-      m = 0.5 * (qj + x);
-      model.fields(m, B);
-      F = x - qj - h * B * u;
-      if (F.lpNorm<Eigen::Infinity>() < 1e-15 * (1.0 + x.lpNorm<Eigen::Infinity>())) break;
-      model.contractedJacobian(m, u, A);
-      Jf = Mat::Identity(n, n) - 0.5 * h * A;
-      x -= Jf.partialPivLu().solve(F);
-    }
-    if (!x.allFinite()) throw std::runtime_error("path: integration diverged");
-    q.col(j + 1) = x;
-  }
+  // Bounded sizes on the stack below kMaxDimension (the search of the planner integrates
+  // thousands of short primitives): the same arithmetic, without an allocation per step.
+  if (n <= kMaxDimension)
+    midpointCells<SmallMat, SmallVec>(model, segments, ends, h, N, q);
+  else
+    midpointCells<Mat, Vec>(model, segments, ends, h, N, q);
   return Path(S, std::move(q));
 }
 
@@ -108,8 +130,6 @@ void recoverInputs(const KinematicModel& model, const Path& path, Mat& u) {
   if (u.rows() != n || u.cols() != N) u.resize(n, N);
   // Bounded sizes on the stack: no allocation here (the controller calls this every time its
   // path changes). Models have n <= kMaxDimension (the Deformer checks it).
-  using SmallMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxDimension, kMaxDimension>;
-  using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDimension, 1>;
   if (n > kMaxDimension) {  // beyond the bound: the same arithmetic on the heap
     Mat B(n, n);
     Vec m(n);

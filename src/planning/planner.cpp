@@ -89,7 +89,15 @@ constexpr double kSearchResolution = 0.04;
 /// (measured on the shared maps with the trailer robot, 10 pairs each: 72 bins of theta, 10
 /// degree hitch bins and 0.2 m cells planned 18 of 40 pairs in 5 s; 36, 20 degrees and 0.4 m
 /// 32 of 40).
+/// A towing vehicle's search integrates, and its route is returned, on cells this much
+/// shorter than planner.step: room for Newton's length corrections (~1e-4 relative at most)
+/// before the path would need one more cell, which would shift every cell off its segment.
+constexpr double kTowingCellHeadroom = 1e-4;
 constexpr double kSearchCoarseCell = 0.5;
+/// How far beyond what it needs the search measures a configuration's clearance: the tests of
+/// the configurations that follow along a primitive, while their body motion stays within it,
+/// reduce to the bounds and the map's free space (search.hpp) [m].
+constexpr double kSearchSlack = 0.2;
 constexpr double kSearchFineCell = 0.25;
 constexpr int kSearchHeadings = 36;
 constexpr double kSearchHitchBin = 0.35;  // [rad]
@@ -192,31 +200,52 @@ class Validity {
   void setRequired(double clearance) { clearance_ = clearance; }
 
   bool valid(ConstVecRef q, bool robot_only, double margin) const {
+    return slack(q, robot_only, margin, 0.0) >= 0.0;
+  }
+
+  /// -1 when q is not valid (valid(q, robot_only, margin) is false); otherwise how far, up to
+  /// `extra`, every body's distance to the obstacle points and known polygons exceeds what q
+  /// needs [m]: a motion from q that moves no body point by more than the slack stays clear of
+  /// them (the map's free space and the bounds still need a test, partOfValid).
+  double slack(ConstVecRef q, bool robot_only, double margin, double extra) const {
+    if (!partOfValid(q, robot_only)) return -1.0;
+    double slack = extra;
+    if (hasObstacles()) {
+      const double need_points = std::max(clearance_, world_.point_extent) + margin;
+      for (const auto& c : checks_) {
+        if (robot_only && c.body.frame != 0) continue;
+        const double d = c.potential.clearance(*world_.obstacles, q, need_points + slack);
+        if (d < need_points) return -1.0;
+        slack = std::min(slack, d - need_points);
+      }
+    }
+    if (!world_.polygons.empty()) {
+      const double need = clearance_ + margin;
+      for (const auto& c : checks_) {
+        if (robot_only && c.body.frame != 0) continue;
+        const double d = polygonClearance(c.body, q, need + slack).first;
+        if (!(d > 0.0) || d < need) return -1.0;
+        slack = std::min(slack, d - need);
+      }
+    }
+    return slack;
+  }
+
+  /// The part of valid() that a motion within the slack still needs: the world's bounds, the
+  /// coordinate bounds and the map's free space.
+  bool partOfValid(ConstVecRef q, bool robot_only) const {
     if (!inWorld(q)) return false;
     if (!robot_only)
       for (const auto& b : bounds_)
         if (!(std::abs(q[b.index]) <= b.max_abs)) return false;
-    FrameJacobian J(3, model_.n());
-    if (world_.is_free)
+    if (world_.is_free) {
+      FrameJacobian J(3, model_.n());
       for (const auto& c : checks_) {
         if (robot_only && c.body.frame != 0) continue;
         const Pose2 X = model_.framePose(c.body.frame, q, J);
         if (!world_.is_free(X.origin) || !world_.is_free(X.apply(c.body.center))) return false;
       }
-    const double need = clearance_ + margin;
-    if (hasObstacles()) {
-      const double need_points = std::max(clearance_, world_.point_extent) + margin;
-      for (const auto& c : checks_) {
-        if (robot_only && c.body.frame != 0) continue;
-        if (c.potential.clearance(*world_.obstacles, q, need_points) < need_points) return false;
-      }
     }
-    if (!world_.polygons.empty())
-      for (const auto& c : checks_) {
-        if (robot_only && c.body.frame != 0) continue;
-        const double d = polygonClearance(c.body, q, need).first;
-        if (!(d > 0.0) || d < need) return false;
-      }
     return true;
   }
 
@@ -913,7 +942,7 @@ LatticeResult searchTowing(const KinematicModel& model, const std::vector<Body>&
   p.radius = settings.turning_radius;
   p.reverse = settings.reverse;
   p.reverse_penalty = settings.reverse_penalty;
-  p.step = settings.step;
+  p.step = settings.step * (1.0 - kTowingCellHeadroom);
   p.cell = std::clamp(cell * settings.turning_radius, 0.1, 1.0);
   p.headings = kSearchHeadings;
   p.hitch_bin = kSearchHitchBin;
@@ -928,11 +957,19 @@ LatticeResult searchTowing(const KinematicModel& model, const std::vector<Body>&
   const double asked = std::max(settings.clearance, world.point_extent);
   const double margin = std::clamp(tightest - asked, 0.0, 0.5 * p.resolution);
   p.valid = [&validity, margin](ConstVecRef q) { return validity.valid(q, false, margin); };
+  p.slack = [&validity, margin](ConstVecRef q) {
+    return validity.slack(q, false, margin, kSearchSlack);
+  };
+  p.part_valid = [&validity](ConstVecRef q) { return validity.partOfValid(q, false); };
   p.motion = [&motion](ConstVecRef a, ConstVecRef b) { return motion.bound(a, b); };
   p.may_reverse = world.may_reverse;
   // One distance grid per goal position (the free headings share theirs).
   const double grid_cell = std::clamp(0.5 * p.cell, 0.05, 0.5);
-  const double inflation = std::max(0.0, inscribedRadius(bodies) - grid_cell);
+  // A cell is blocked where no reference point within half its diagonal can keep the
+  // tractor's inscribed radius plus the clearance from the obstacles: the grid never closes
+  // a passage the tractor can take, and closes the gaps it cannot.
+  const double inflation = std::max(
+      0.0, inscribedRadius(bodies) + settings.clearance - 0.5 * std::sqrt(2.0) * grid_cell);
   std::vector<std::unique_ptr<GoalDistance>> grids;
   for (const Vec& g : goals) {
     if (grids.empty() || (g.head<2>() - goals.front().head<2>()).norm() > 1e-12)
@@ -1136,7 +1173,11 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
       coincide = true;
       return "start and goal coincide";
     }
+    // Every segment on whole cells: a turn on the spot keeps its exact end, and a towing
+    // vehicle's path is integrated cell for cell as the search integrated it (a cell that
+    // straddles a cusp would move the trailers, which backing amplifies).
     if (spins) alignToCells(out.segments, settings.step);
+    if (towing) alignToCells(out.segments, settings.step * (1.0 - kTowingCellHeadroom));
     out.path = integrateToGoal(model, start, target, out.segments, settings.step,
                                kind == Kind::Unicycle, deadline);
     const Eigen::Vector3d end_error = endError(out.path, target);

@@ -270,20 +270,40 @@ class Search {
   bool drive(ConstVecRef q, const Piece& piece, Vec& end) const {
     double steering = p_.car ? q[3] : 0.0;
     const std::vector<InputSegment> segs = segmentsOf(piece, steering);
-    const Path path = integrateInputs(*p_.model, Vec(q), segs, p_.step);
     const bool reversing = piece.length < 0.0 && static_cast<bool>(p_.may_reverse);
-    Vec x(q.size());
-    for (int j = 0; j < path.cells(); ++j) {
-      const Vec a = path.sample(j), b = path.sample(j + 1);
-      const int m = std::max(1, static_cast<int>(std::ceil(p_.motion(a, b) / p_.resolution)));
-      for (int i = 1; i <= m; ++i) {
-        const double t = static_cast<double>(i) / m;
-        x = i == m ? b : Vec((1.0 - t) * a + t * b);
-        if (!p_.valid(x)) return false;
-        if (reversing && !p_.may_reverse(x)) return false;
+    Vec at = q, x(q.size()), last(q.size());
+    // The clearance measured at `last` covers every configuration within `slack` of body
+    // motion from it (the start of a primitive is a node: tested already, its slack unknown).
+    double slack = -1.0, moved = 0.0;
+    const bool skip = static_cast<bool>(p_.slack);
+    // Each segment on its own cells, as the planner integrates the route it returns.
+    for (const InputSegment& seg : segs) {
+      const Path path = integrateInputs(*p_.model, at, {seg}, p_.step);
+      for (int j = 0; j < path.cells(); ++j) {
+        const Vec a = path.sample(j), b = path.sample(j + 1);
+        const double step = p_.motion(a, b);
+        const int m = std::max(1, static_cast<int>(std::ceil(step / p_.resolution)));
+        for (int i = 1; i <= m; ++i) {
+          const double t = static_cast<double>(i) / m;
+          x = i == m ? b : Vec((1.0 - t) * a + t * b);
+          // Along the segment a -> b the motion bound is linear in t: each sub-step moves
+          // at most step / m.
+          moved += step / m;
+          if (skip && moved < slack) {
+            if (!p_.part_valid(x)) return false;
+          } else if (skip) {
+            slack = p_.slack(x);
+            if (slack < 0.0) return false;
+            moved = 0.0;
+          } else if (!p_.valid(x)) {
+            return false;
+          }
+          if (reversing && !p_.may_reverse(x)) return false;
+        }
       }
+      at = path.back();
     }
-    end = path.back();
+    end = at;
     return true;
   }
 

@@ -62,6 +62,12 @@ struct LatticeProblem {
   /// tested at configurations at most `resolution` apart.
   std::function<bool(ConstVecRef)> valid;
   std::function<double(ConstVecRef, ConstVecRef)> motion;
+  /// Optional, both or neither: `slack` is -1 where `valid` is false, otherwise a distance
+  /// [m] such that every configuration whose body motion from q (`motion`, summed along the
+  /// primitive) stays below it is valid if `part_valid` says so (the tests that distance
+  /// cannot vouch for: bounds, the map's free space).
+  std::function<double(ConstVecRef)> slack;
+  std::function<bool(ConstVecRef)> part_valid;
   double resolution = 0.04;
   std::function<bool(ConstVecRef)> may_reverse;  ///< empty: reversing allowed anywhere
   std::vector<const GoalDistance*> distances;     ///< one per goal
