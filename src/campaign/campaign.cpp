@@ -432,7 +432,7 @@ CaseResult runCase(const GeneratedCase& g, const check::CheckSettings& settings)
     // (issue 12) starts a new path where the robot stands (its estimate, which is exact in
     // campaign cases: no localisation error) and ends it at the goal, where the trailer's
     // angle is what the motion gives: the final path starts at the planned start or at a
-    // driven configuration, and ends at the planned end (the trailer's angle aside).
+    // driven configuration, and ends at the planned end (the trailers' angles aside).
     double moved = std::numeric_limits<double>::infinity();
     const Path& fp = tr.final_path;
     if (fp.sampleCount() > 0 && fp.n() == sc.initial_path.n()) {
@@ -447,6 +447,8 @@ CaseResult runCase(const GeneratedCase& g, const check::CheckSettings& settings)
         front = std::min(front, apart(fp.front(), tr.q.col(k)).lpNorm<Eigen::Infinity>());
       Vec back = apart(fp.back(), sc.initial_path.back());
       if (robot.kind == check::ModelKind::Trailer) back[3] = 0.0;
+      for (std::size_t i = 0; i < robot.trailers.size(); ++i)  // towed trailers' angles
+        back[robot.firstTrailer() + static_cast<int>(i)] = 0.0;
       moved = std::max(front, back.lpNorm<Eigen::Infinity>());
     }
     if (!(moved <= settings.endpoint_tolerance)) {

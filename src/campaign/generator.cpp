@@ -130,17 +130,90 @@ RobotDraw drawCar(Rng& rng) {
   return r;
 }
 
+// A car towing one trailer (issue 16): the car of drawCar, the trailer hitched 0.1-0.2 m
+// behind the body's rear end (a small car and its cart: 0.5-0.8 m to the trailer's axle,
+// +-60-70 deg).
+RobotDraw drawCarTrailer(Rng& rng) {
+  RobotDraw r;
+  const double wheelbase = rng.uniform(0.28, 0.42), steering = rng.uniform(0.35, 0.5);
+  const double rear = rng.uniform(0.08, 0.15), ahead = rng.uniform(0.08, 0.15);
+  const double W = rng.uniform(0.25, 0.36);
+  Articulated::Link link;
+  link.hitch = rng.uniform(0.1, 0.2) + rear;
+  link.length = rng.uniform(0.5, 0.8);
+  link.max_angle = rng.uniform(1.05, 1.22);
+  const double front_gap = rng.uniform(0.1, 0.2), overhang = rng.uniform(0.1, 0.25);
+  const double TW = rng.uniform(0.25, 0.4);
+  r.model = findModel("car")->make_towing({wheelbase, steering}, {link});
+  r.bodies = {Body(0, chamferedBox(rng, -rear, -W / 2, wheelbase + ahead, W / 2)),
+              Body(1, chamferedBox(rng, -(link.length + overhang), -TW / 2, -front_gap, TW / 2))};
+  r.half_width = std::max(W, TW) / 2;
+  r.front = wheelbase + ahead;
+  r.rear = -(link.length + overhang);
+  return r;
+}
+
+// A unicycle towing two trailers (issue 16): the first hitched as drawTrailer's, the second
+// 0.2-0.4 m behind the first one's axle.
+RobotDraw drawTwoTrailers(Rng& rng) {
+  RobotDraw r;
+  Articulated::Link first, second;
+  first.hitch = rng.uniform(0.5, 0.8);
+  first.length = rng.uniform(0.7, 1.1);
+  first.max_angle = rng.uniform(1.05, 1.25);
+  second.hitch = rng.uniform(0.2, 0.4);
+  second.length = rng.uniform(0.7, 1.0);
+  second.max_angle = rng.uniform(1.05, 1.25);
+  const double L = rng.uniform(0.6, 0.9), W = rng.uniform(0.5, 0.7);
+  const double TW = rng.uniform(0.5, 0.7);
+  // Each trailer's box from just behind its hitch to a little behind its axle, clear of the
+  // next hitch's drawbar.
+  auto trailerBox = [&](const Articulated::Link& link, double next_hitch) {
+    const double overhang = std::min(rng.uniform(0.15, 0.35), 0.6 * next_hitch);
+    return chamferedBox(rng, -(link.length + overhang), -TW / 2, -rng.uniform(0.15, 0.3), TW / 2);
+  };
+  r.model = findModel("unicycle")->make_towing({}, {first, second});
+  r.bodies = {Body(0, chamferedBox(rng, -L / 2, -W / 2, L / 2, W / 2)),
+              Body(1, trailerBox(first, second.hitch)), Body(2, trailerBox(second, 0.5))};
+  r.half_width = std::max(W, TW) / 2;
+  r.front = L / 2;
+  r.rear = -(second.length + 0.35);
+  return r;
+}
+
 using RobotDrawer = RobotDraw (*)(Rng&);
 
+/// The campaign's models: the registry's by name, and two articulated vehicles (a car with
+/// one trailer, a unicycle with two), in this order.
 RobotDrawer robotDrawer(const std::string& model) {
   if (model == "unicycle") return drawUnicycle;
   if (model == "trailer") return drawTrailer;
   if (model == "car") return drawCar;
+  if (model == "car_trailer") return drawCarTrailer;
+  if (model == "two_trailers") return drawTwoTrailers;
   return nullptr;
 }
 
+/// What the draws below ask of a model: car-like inputs (u_2 the steering rate), trailers
+/// (gentler turns, no reversing main segment, room to straighten).
+bool carLike(const std::string& model) { return model == "car" || model == "car_trailer"; }
+bool towing(const std::string& model) {
+  return model == "trailer" || model == "car_trailer" || model == "two_trailers";
+}
+bool hasRealRobot(const std::string& model) {
+  const auto& models = realMapModels();
+  return std::find(models.begin(), models.end(), model) != models.end();
+}
+
+/// The car's wheelbase and steering bound, of a car or of a car towing trailers.
+std::pair<double, double> carGeometry(const KinematicModel& m) {
+  if (const auto* car = dynamic_cast<const Car*>(&m)) return {car->wheelbase(), car->maxSteering()};
+  const auto& a = dynamic_cast<const Articulated&>(m);
+  return {a.wheelbase(), a.maxSteering()};
+}
+
 RobotDraw drawRobot(const std::string& model, Rng& rng) {
-  const RobotDrawer draw = findModel(model) ? robotDrawer(model) : nullptr;
+  const RobotDrawer draw = robotDrawer(model);
   if (!draw) {
     std::string names;
     for (const std::string& m : campaignModels()) names += (names.empty() ? "" : ", ") + m;
@@ -178,8 +251,9 @@ void add(Plan& plan, double u1, double u2, double length) {
 // One random lead-in or lead-out piece: turns (for the car, steer-hold-steer back), reversals,
 // turns on the spot (unicycle).
 void randomPiece(const std::string& model, const KinematicModel& m, Rng& rng, Plan& plan) {
-  if (model == "car") {
-    const double dir = rng.chance(0.3) ? -1.0 : 1.0;
+  if (carLike(model)) {
+    // A car with a trailer reverses less, and only briefly (it jackknifes).
+    const double dir = rng.chance(towing(model) ? 0.1 : 0.3) ? -1.0 : 1.0;
     if (rng.chance(0.3)) {
       add(plan, dir, 0.0, rng.uniform(0.5, 2.0));
       return;
@@ -194,13 +268,13 @@ void randomPiece(const std::string& model, const KinematicModel& m, Rng& rng, Pl
   const double r = rng.uniform();
   if (model == "unicycle" && r < 0.12) {
     add(plan, 0.0, rng.sign(), rng.uniform(0.3, 1.5));  // on the spot [rad]
-  } else if (r < 0.35) {  // reversal
-    const double turn = model == "trailer" ? rng.uniform(-0.2, 0.2) : rng.uniform(-0.8, 0.8);
+  } else if (r < 0.35 && model != "two_trailers") {  // reversal (two trailers jackknife)
+    const double turn = towing(model) ? rng.uniform(-0.2, 0.2) : rng.uniform(-0.8, 0.8);
     add(plan, -1.0, turn, rng.uniform(0.5, 1.5));
   } else if (r < 0.55) {
     add(plan, 1.0, 0.0, rng.uniform(0.5, 2.0));
   } else {
-    const double turn = rng.sign() * (model == "trailer" ? rng.uniform(0.2, 0.6)
+    const double turn = rng.sign() * (towing(model) ? rng.uniform(0.2, 0.6)
                                                           : rng.uniform(0.2, 1.0));
     add(plan, 1.0, turn, rng.uniform(0.5, 2.0));
   }
@@ -211,8 +285,8 @@ Plan drawPlan(const std::string& model, const KinematicModel& m, Rng& rng, doubl
   const int lead_in = rng.integer(0, 2), lead_out = rng.integer(0, 2);
   for (int i = 0; i < lead_in; ++i) randomPiece(model, m, rng, plan);
   // The car reverses on its main segment too; the trailer only through a reversed path.
-  const double u1 = (model != "trailer" && rng.chance(0.2)) ? -1.0 : 1.0;
-  const double u2 = model == "car" ? 0.0 : rng.uniform(-0.3, 0.3);
+  const double u1 = (!towing(model) && rng.chance(0.2)) ? -1.0 : 1.0;
+  const double u2 = carLike(model) ? 0.0 : rng.uniform(-0.3, 0.3);
   for (const auto& s : plan.segments) plan.main_start += s.length;
   plan.main_length = window + rng.uniform(0.6, 2.0);
   plan.main_inputs = Vec2(u1, u2);
@@ -232,7 +306,14 @@ std::vector<InputSegment> windowInputs(const std::string& model, const Vec2& bas
     // The steering goes +p, -p, +p with ramps (u_2 is the steering rate): a smooth bump.
     const double r = strength / (W / 8);
     pattern = {r, 0, -2 * r, 0, 0, 2 * r, 0, -r};
-  } else if (model == "trailer") {
+  } else if (model == "car_trailer") {
+    // The car's bump on the first two thirds, the last one for the trailer to settle.
+    const double r = strength / (W / 12);
+    pattern = {r, 0, -2 * r, 0, 0, 2 * r, 0, -r, 0, 0, 0, 0};
+  } else if (model == "two_trailers") {
+    // The bump on the first half: two trailers take longer to settle.
+    pattern = {strength, -strength, -strength, strength, 0, 0, 0, 0};
+  } else if (towing(model)) {
     // Turning rate left, right, left on the first two thirds; the last third lets the hitch
     // angle settle, so that the closure needs little correction.
     pattern = {strength, -strength, -strength, strength, 0, 0};
@@ -283,8 +364,11 @@ bool makeBump(const std::string& model, const KinematicModel& m, const Path& R, 
     r = endOf(c, nullptr);
   }
   if (!r.allFinite() || r.lpNorm<Eigen::Infinity>() > 1e-9) return false;
-  for (int i = 0; i < 3; ++i)  // no cusp inside the bump, no crawling
-    if ((base.x() + c[2 * i]) * base.x() < 0.3) return false;
+  // No cusp inside the bump, no crawling. Two trailers' closure slows the first third
+  // (to about 0.3 of the speed: their hitch angles need the length the other thirds gain).
+  const double crawl = model == "two_trailers" ? 0.2 : 0.3;
+  for (int i = 0; i < 3; ++i)
+    if ((base.x() + c[2 * i]) * base.x() < crawl) return false;
   Path w;
   endOf(c, &w);
   P = R;
@@ -395,7 +479,7 @@ DeformationSettings drawSettings(const std::string& model, Rng& rng) {
   DeformationSettings s;
   s.fourier_order = rng.integer(2, 5);
   s.d0 = rng.uniform(0.05, 0.15);
-  s.d1 = model == "car" ? rng.uniform(0.3, 0.6) : rng.uniform(0.4, 0.8);
+  s.d1 = carLike(model) ? rng.uniform(0.3, 0.6) : rng.uniform(0.4, 0.8);
   s.eta_max = rng.uniform(0.015, 0.04);
   s.alpha = rng.uniform(0.5, 1.0);
   s.clearance = rng.uniform(0.02, 0.08);
@@ -416,23 +500,27 @@ const char* generateDeform(const std::string& model, Rng& rng, GeneratedCase& ou
   const check::Robot robot = check::describe(m, rd.bodies);
   DeformationSettings settings = drawSettings(model, rng);
   const double spacing = rng.uniform(0.02, std::min(0.06, 1.6 * settings.clearance));
-  const double step = rng.uniform(0.03, 0.05);
+  // A car's trailer swings its narrow box far per step: finer steps keep every body's motion
+  // between samples within the scenario format's quarter of the narrowest width.
+  const double step = model == "car_trailer" ? rng.uniform(0.02, 0.035) : rng.uniform(0.03, 0.05);
   const double margin = settings.clearance + kMarginSlack;
 
   // The window of the bump and its strength (turning rate, or steering for the car).
-  const double W = model == "car"       ? rng.uniform(3.0, 5.0)
-                   : model == "trailer" ? rng.uniform(3.5, 6.0)
-                                        : rng.uniform(2.5, 4.5);
+  const double W = model == "car"            ? rng.uniform(3.0, 5.0)
+                   : model == "two_trailers" ? rng.uniform(5.0, 7.5)
+                   : towing(model)          ? rng.uniform(3.5, 6.0)
+                                            : rng.uniform(2.5, 4.5);
   // The bump pattern spans W (the trailer's two thirds of W, the rest lets its hitch angle
   // settle); the heading swings by about 4 a / span: at most 0.7 rad.
-  const double span = model == "trailer" ? 2.0 * W / 3.0 : W;
-  const double amplitude = std::min(model == "car" ? rng.uniform(0.2, 0.5) : rng.uniform(0.3, 0.8),
+  const double span = model == "two_trailers" ? 0.5 * W : towing(model) ? 2.0 * W / 3.0 : W;
+  const double amplitude = std::min(carLike(model)             ? rng.uniform(0.2, 0.5)
+                                    : model == "two_trailers" ? rng.uniform(0.2, 0.5)
+                                                              : rng.uniform(0.3, 0.8),
                                     0.7 * span / 4.0);
   double strength;
-  if (model == "car") {
-    const auto* car = static_cast<const Car*>(&m);
-    strength = std::min(0.8 * car->maxSteering(),
-                        std::atan(20.0 * amplitude * car->wheelbase() / (W * W)));
+  if (carLike(model)) {
+    const auto [wheelbase, max_steering] = carGeometry(m);
+    strength = std::min(0.8 * max_steering, std::atan(20.0 * amplitude * wheelbase / (span * span)));
   } else {
     strength = 16.0 * amplitude / (span * span);
   }
@@ -461,7 +549,7 @@ const char* generateDeform(const std::string& model, Rng& rng, GeneratedCase& ou
     const double d = (position(P, j) - position(R, j)).norm();
     if (d > bump) bump = d, peak = j;
   }
-  if (bump < (model == "car" ? 0.12 : 0.18)) return "bump too small";
+  if (bump < (carLike(model) ? 0.12 : 0.18)) return "bump too small";
   const double side =
       (position(P, peak) - position(R, peak)).dot(leftNormal(R.samples()(2, peak))) > 0 ? 1.0
                                                                                         : -1.0;
@@ -480,8 +568,12 @@ const char* generateDeform(const std::string& model, Rng& rng, GeneratedCase& ou
       const int j = std::clamp(peak + static_cast<int>(std::lround(rng.uniform(-0.3, 0.3) * (jb - ja))),
                                ja + 1, jb - 1);
       const std::vector<Polygon2> fps = check::placeFootprints(robot, P.sample(j));
-      const Polygon2& fp = fps[static_cast<std::size_t>(rng.integer(0, static_cast<int>(fps.size()) - 1))];
-      const Obstacle o = randomObstacle(rng, pointInFootprint(rng, fp), 0.4);
+      // Two trailers: the tractor or the first trailer (the second one, far behind the bump's
+      // peak, mostly still covers R there).
+      const int bodies = model == "two_trailers" ? 2 : static_cast<int>(fps.size());
+      const Polygon2& fp = fps[static_cast<std::size_t>(rng.integer(0, bodies - 1))];
+      const Obstacle o =
+          randomObstacle(rng, pointInFootprint(rng, fp), model == "two_trailers" ? 0.3 : 0.4);
       const check::World ow = worldOf(o);
       if (check::pathClearance(robot, ow, window, 4, 0.01) > 0.0) continue; // misses P
       if (check::pathClearance(robot, ow, R, 4, margin) < margin) continue; // too close to R
@@ -547,7 +639,7 @@ const char* generateClosedLoop(const std::string& model, Rng& rng, GeneratedCase
   const double w = rd.half_width;
   // The trailer needs room after the last box to come back straight at the goal: with less
   // than a few metres no admissible way round exists and stopping is the right answer.
-  const bool trailer = model == "trailer";
+  const bool trailer = towing(model);
   const double goal_room = trailer ? 4.0 : 1.5;  // x_max = L - goal_room [m]
   const double L = trailer ? rng.uniform(8.0, 11.0) : rng.uniform(6.0, 9.0);
   const double hw = w + rng.uniform(0.6, 1.1);  // corridor half-width [m]
@@ -603,7 +695,7 @@ const char* generateClosedLoop(const std::string& model, Rng& rng, GeneratedCase
   sc.simulation.speed = 0.5;
   sc.simulation.timeout = 2.5 * L / sc.simulation.speed + 20.0;
   sc.simulation.seed = static_cast<unsigned>(rng.bits() & 0x7fffffffU);
-  if (model == "car") sc.settings.d1 = 0.4;
+  if (carLike(model)) sc.settings.d1 = 0.4;
 
   out.truth.polygons = sc.polygons;
   out.truth.polygons.insert(out.truth.polygons.end(), sc.world_obstacles.begin(),
@@ -1212,13 +1304,13 @@ GeneratedCase generateCase(const std::string& model, std::uint64_t seed, int ind
                            const GeneratorSettings& settings) {
   if (std::find(campaignModels().begin(), campaignModels().end(), model) ==
       campaignModels().end())
-    throw std::invalid_argument("campaign: unknown model \"" + model +
-                                "\" (expected unicycle, trailer or car)");
+    throw std::invalid_argument("campaign: unknown model \"" + model + "\"");
   GeneratedCase out;
   out.model = model;
   out.index = index;
   out.seed = caseSeed(seed, model, index);
   out.kind = caseKind(index, settings);
+  if (out.kind == CaseKind::RealMap && !hasRealRobot(model)) out.kind = CaseKind::Deform;
   std::string map_name, map_file;
   if (out.kind == CaseKind::RealMap) {
     if (settings.maps.empty())
@@ -1231,7 +1323,9 @@ GeneratedCase generateCase(const std::string& model, std::uint64_t seed, int ind
   // Draws that break a construction rule (a bound, a closure, no obstacle placed) are
   // redrawn from the same stream, so the case stays a function of its seed.
   std::map<std::string, int> rejected;
-  for (int attempt = 0; attempt < 50; ++attempt) {
+  // (A case drawn within 50 attempts is the same with more: the limit only turns rare
+  // errors of long vehicles into cases.)
+  for (int attempt = 0; attempt < 100; ++attempt) {
     GeneratedCase c = out;
     const char* why = out.kind == CaseKind::RealMap
                           ? generateRealMap(model, map_name, map_file, settings.real_map_plan_time,
@@ -1307,12 +1401,18 @@ check::World checkedWorld(const GeneratedCase& generated, const check::Robot& ro
   return world;
 }
 
+const std::vector<std::string>& realMapModels() {
+  static const std::vector<std::string> models{"unicycle", "trailer", "car"};
+  return models;
+}
+
 const std::vector<std::string>& campaignModels() {
   // The registry's models, in its order, that the generator draws robots for.
   static const std::vector<std::string> models = [] {
     std::vector<std::string> out;
     for (const ModelDescription& d : builtInModels())
       if (robotDrawer(d.name)) out.push_back(d.name);
+    for (const char* articulated : {"car_trailer", "two_trailers"}) out.push_back(articulated);
     return out;
   }();
   return models;

@@ -230,6 +230,28 @@ void checkCollisions(const Robot& robot, const World& world, const Mat& q,
       ++report.colliding_samples;
     }
   };
+  // The world's bounding box: a cell whose footprints, grown by the cell's motion, stay
+  // farther than `cap` from it has every sub-sample at least `cap` from the world, which is
+  // what testing them would report (they count as checked).
+  Box world_box{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  auto grow = [&world_box](const Vec2& p) {
+    world_box.x0 = std::min(world_box.x0, p.x()), world_box.y0 = std::min(world_box.y0, p.y());
+    world_box.x1 = std::max(world_box.x1, p.x()), world_box.y1 = std::max(world_box.y1, p.y());
+  };
+  for (const Vec2& p : world.points) grow(p);
+  for (const Polygon2& polygon : world.polygons)
+    for (const Vec2& v : polygon) grow(v);
+  const bool cull = world_box.x0 <= world_box.x1 && std::isfinite(cap);
+  auto farFromWorld = [&](ConstVecRef config, double reach) {
+    for (const Footprint& fp : robot.footprints) {
+      const Pose X = framePose(robot, fp.frame, config);
+      Polygon2 placed;
+      for (const Vec2& v : fp.polygon) placed.push_back(X.apply(v));
+      if (!(boundingBox(placed).gap(world_box) > reach)) return false;
+    }
+    return true;
+  };
   std::string unchecked;
   for (Eigen::Index j = 0; j + 1 < T; ++j) {
     const Vec d = difference(robot, q.col(j), q.col(j + 1));
@@ -247,6 +269,10 @@ void checkCollisions(const Robot& robot, const World& world, const Mat& q,
       continue;
     }
     const int m = std::max(refine, static_cast<int>(wanted));
+    if (cull && farFromWorld(q.col(j), motion + cap)) {
+      report.samples_checked += m;
+      continue;
+    }
     for (int i = 0; i < m; ++i) {
       const double t = double(i) / m;
       x = q.col(j) + t * d;

@@ -1,5 +1,6 @@
 // pathdeform campaign: randomized, reproducible campaigns re-checked by the independent
 // checker (docs/reliability.md).
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -37,6 +38,18 @@ struct MergeOptions {
   std::string out;
 };
 
+/// "a,b" -> {"a", "b"} (an empty name stays, and the check names it).
+std::vector<std::string> splitModels(const std::string& value) {
+  std::vector<std::string> out;
+  std::string::size_type start = 0;
+  for (;;) {
+    const auto comma = value.find(',', start);
+    out.push_back(value.substr(start, comma - start));
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
 }  // namespace
 
 Subcommand addCampaignCommand(CLI::App& app) {
@@ -54,8 +67,17 @@ Subcommand addCampaignCommand(CLI::App& app) {
   std::string model_help;
   for (const std::string& m : models) model_help += m + ", ";
   models.push_back("all");
-  c->add_option("--model,-m", options->model, model_help + "or all")
-      ->check(CLI::IsMember(models))
+  c->add_option("--model,-m", options->model,
+                model_help + "all, or several separated by commas (car_trailer,two_trailers)")
+      ->check(CLI::Validator(
+          [models, model_help](std::string& value) -> std::string {
+            if (value == "all") return {};
+            for (const std::string& m : splitModels(value))
+              if (m == "all" || std::find(models.begin(), models.end(), m) == models.end())
+                return "unknown model '" + m + "' (expected " + model_help + "or all)";
+            return {};
+          },
+          "MODEL[,MODEL...]"))
       ->capture_default_str();
   c->add_option("--count,-n", options->count, "Scenarios per model")
       ->check(CLI::Range(1, 10'000'000))
@@ -114,7 +136,7 @@ Subcommand addCampaignCommand(CLI::App& app) {
 
   sub.run = [options]() {
     campaign::CampaignSettings settings;
-    if (options->model != "all") settings.models = {options->model};
+    if (options->model != "all") settings.models = splitModels(options->model);
     settings.count = options->count;
     settings.seed = options->seed;
     settings.threads = options->threads;

@@ -51,12 +51,19 @@ set_tests_properties(campaign_real_map_cli PROPERTIES TIMEOUT 300)
 # The CI campaign: 1,000 scenarios per model, fixed seed, one in ten a closed-loop run on a real
 # map (300 in all, issue 12); fails (exit 1) on any false success, invariant violation or
 # closed-loop collision (docs/reliability.md).
-add_test(NAME campaign_ci COMMAND pathdeform_cli campaign --model all --count 1000 --seed 1
-  --maps ${CMAKE_SOURCE_DIR}/../shared/data/maps --real-map-every 10
+add_test(NAME campaign_ci COMMAND pathdeform_cli campaign --model unicycle,trailer,car
+  --count 1000 --seed 1 --maps ${CMAKE_SOURCE_DIR}/../shared/data/maps --real-map-every 10
   --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_ci --quiet)
 # Under the sanitizers the 3,000-case campaign would take most of the CI budget; the
 # sanitized suite runs the campaign gtests (a few hundred cases) instead.
 set_tests_properties(campaign_ci PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE LABELS no_sanitize)
+# The articulated vehicles of issue 16 (a car towing a trailer, a unicycle towing two): 100
+# cases each (deformations and corridor runs; they have no real-map robot yet), the same
+# rules. Their cases cost more to draw (long vehicles, checked every 1 cm of motion).
+add_test(NAME campaign_ci_articulated COMMAND pathdeform_cli campaign
+  --model car_trailer,two_trailers --count 100 --seed 1
+  --out ${CMAKE_CURRENT_BINARY_DIR}/campaign_ci_articulated --quiet)
+set_tests_properties(campaign_ci_articulated PROPERTIES TIMEOUT 600 LABELS no_sanitize)
 
 # The Dask driver tools/dask_campaign.py (issue 18), run by Debian's python3 with
 # python3-distributed (debian-packages.txt); exit 77 (skipped) when it cannot import Dask.

@@ -47,7 +47,9 @@ TEST(Generator, DeformCasesAreFeasibleByConstruction) {
   GeneratorSettings no_closed;
   no_closed.closed_loop_every = 0;
   for (const std::string& model : campaignModels()) {
-    for (int index = 0; index < 25; ++index) {
+    // Fewer of the two-trailer robot, whose cases cost about 0.5 s each to draw.
+    const int cases = model == "two_trailers" ? 8 : 25;
+    for (int index = 0; index < cases; ++index) {
       const GeneratedCase g = generateCase(model, s, index, no_closed);
       const io::Scenario& sc = g.scenario;
       SCOPED_TRACE(model + " " + std::to_string(index) + " seed " + std::to_string(s));

@@ -114,7 +114,7 @@ TEST(RealMap, ShardsDealTheThreeKindsEvenly) {
 TEST(RealMap, GeneratedCasesKeepTheirRules) {
   SKIP_WITHOUT_MAPS();
   const GeneratorSettings settings = realMaps();
-  for (const std::string& model : campaignModels()) {
+  for (const std::string& model : realMapModels()) {
     for (int index = 0; index < static_cast<int>(settings.maps.size()); ++index) {
       const GeneratedCase g = generateCase(model, seed(), index, settings);
       SCOPED_TRACE(model + " " + std::to_string(index) + " seed " + std::to_string(seed()) +
@@ -190,7 +190,7 @@ TEST(RealMap, GeneratedCasesKeepTheirRules) {
 TEST(RealMap, TheCheckerSeesTheMapWalls) {
   SKIP_WITHOUT_MAPS();
   const GeneratorSettings settings = realMaps();
-  for (const std::string& model : campaignModels()) {
+  for (const std::string& model : realMapModels()) {
     const GeneratedCase g = generateCase(model, seed(), 2, settings);
     SCOPED_TRACE(model + " on " + g.map);
     const io::Scenario& sc = g.scenario;
@@ -348,7 +348,7 @@ TEST(RealMap, SmallCampaignIsDeterministicAndItsFailuresReproduce) {
   const nlohmann::json j = readJson(base / "one" / "campaign.json");
   EXPECT_EQ(j["settings"]["real_map_every"], 1);
   EXPECT_EQ(j["collisions"], collisions);
-  for (const std::string& model : campaignModels()) {
+  for (const std::string& model : realMapModels()) {
     const nlohmann::json& m = j["models"][model]["real_map"];
     EXPECT_EQ(m["runs"], 2);
     EXPECT_EQ(m["maps"]["nav2_depot/depot.yaml"]["runs"], 1);

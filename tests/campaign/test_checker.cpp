@@ -263,6 +263,38 @@ TEST(Checker, CollisionsAndClearanceOnAStraightPath) {
   EXPECT_NEAR(r.min_clearance, 0.01, 1e-12);
 }
 
+// The cells far from every obstacle are not tested one by one (their footprints, grown by the
+// cell's motion, stay farther than the cap from the world's box): the clearance, the first
+// collision and the count of checked samples are those of testing them all, which an
+// infinite cap still does. Random paths of a two-trailer robot, seeded.
+TEST(Checker, CellsFarFromTheWorldCountAsCheckedWithTheSameAnswer) {
+  const Articulated m(Articulated::Tractor::Unicycle, {{0.6, 0.9, 1.2}, {0.3, 0.8, 1.2}});
+  Robot robot;
+  robot.kind = ModelKind::Unicycle;
+  robot.trailers = {{0.6, 0.9, 1.2}, {0.3, 0.8, 1.2}};
+  robot.footprints = {{0, box(-0.3, -0.25, 0.3, 0.25)},
+                      {1, box(-1.1, -0.3, -0.2, 0.3)},
+                      {2, box(-1.0, -0.3, -0.2, 0.3)}};
+  std::mt19937_64 rng(20261225);
+  std::uniform_real_distribution<double> turn(-0.4, 0.4), where(-1.0, 8.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<InputSegment> segs;
+    for (int k = 0; k < 4; ++k) segs.push_back({Vec2(1.0, turn(rng)), 2.0});
+    const Path path = integrateInputs(m, Vec::Zero(m.n()), segs, 0.04);
+    World world;
+    const Vec2 p(where(rng), 0.5 * where(rng));
+    world.points = {p};
+    world.polygons = {box(p.x() + 0.2, p.y(), p.x() + 0.5, p.y() + 0.3)};
+    for (double cap : {0.3, 1.0}) {
+      SCOPED_TRACE("trial " + std::to_string(trial) + ", cap " + std::to_string(cap));
+      const double culled = pathClearance(robot, world, path, 4, cap);
+      const double all = pathClearance(robot, world, path, 4,
+                                       std::numeric_limits<double>::infinity());
+      EXPECT_EQ(culled, std::min(all, cap));
+    }
+  }
+}
+
 // A body inside a large obstacle polygon, far from its boundary, still collides (a checker
 // that looked only at boundary points would miss it).
 TEST(Checker, BodyInsideALargePolygonCollides) {

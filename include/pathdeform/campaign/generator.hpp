@@ -36,8 +36,13 @@ enum class CaseKind {
 /// "deform", "closed_loop", "real_map".
 std::string to_string(CaseKind kind);
 
-/// The models a campaign knows: "unicycle", "trailer", "car".
+/// The models a campaign knows: "unicycle", "trailer", "car", and two articulated vehicles
+/// (issue 16): "car_trailer" (a car towing one trailer), "two_trailers" (a unicycle towing
+/// two).
 const std::vector<std::string>& campaignModels();
+/// The models with a real robot for the real-map cases: "unicycle", "trailer", "car". The
+/// real-map turns of the others are deformation cases.
+const std::vector<std::string>& realMapModels();
 
 struct GeneratorSettings {
   /// One case in this many is a closed-loop simulation (index % every == every - 1); 0: none.
