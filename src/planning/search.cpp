@@ -271,9 +271,10 @@ class Search {
     double steering = p_.car ? q[3] : 0.0;
     const std::vector<InputSegment> segs = segmentsOf(piece, steering);
     const bool reversing = piece.length < 0.0 && static_cast<bool>(p_.may_reverse);
-    Vec at = q, x(q.size()), last(q.size());
-    // The clearance measured at `last` covers every configuration within `slack` of body
-    // motion from it (the start of a primitive is a node: tested already, its slack unknown).
+    Vec at = q, x(q.size());
+    // The clearance measured at the last fully tested configuration covers every one within
+    // `slack` of body motion from it (`moved`); the start of a primitive is a node, tested
+    // already, its slack unknown.
     double slack = -1.0, moved = 0.0;
     const bool skip = static_cast<bool>(p_.slack);
     // Each segment on its own cells, as the planner integrates the route it returns.
