@@ -222,6 +222,7 @@ json caseRecord(const CaseResult& r) {
           {"reference_clearance", number(r.reference_clearance)},
           {"message", r.message},
           {"map", r.map},
+          {"sensors", r.sensors},
           {"collision", r.collision},
           {"collision_with", r.collision_with},
           {"collision_reversing", r.collision_reversing},
@@ -273,6 +274,7 @@ CaseResult caseFrom(const json& j, bool& has_scenario) {
   r.reference_clearance = numberFrom(j.at("reference_clearance"));
   r.message = j.at("message").get<std::string>();
   r.map = j.at("map").get<std::string>();
+  r.sensors = j.at("sensors").get<int>();
   r.collision = j.at("collision").get<bool>();
   r.collision_with = j.at("collision_with").get<std::string>();
   r.collision_reversing = j.at("collision_reversing").get<bool>();
@@ -390,6 +392,7 @@ CaseResult runCase(const GeneratedCase& g, const check::CheckSettings& settings)
   r.obstacles_on_path = g.obstacles_on_path;
   r.reference_clearance = g.reference_clearance;
   r.map = g.map;
+  r.sensors = static_cast<int>(g.scenario.sensors.size());
   r.rejected = g.rejected;
   r.plan_time = g.plan_time;
   const io::Scenario& sc = g.scenario;
@@ -934,6 +937,10 @@ json realMapJson(const std::vector<const CaseResult*>& cases, const std::vector<
     per_map[name] = counts(on);
   }
   j["maps"] = std::move(per_map);
+  // Forward-looking lasers only, or a rear one on the trailer as well.
+  std::vector<const CaseResult*> forward, rear;
+  for (const CaseResult* r : cases) (r->sensors > 1 ? rear : forward).push_back(r);
+  j["sensors"] = {{"forward_only", counts(forward)}, {"with_rear", counts(rear)}};
   std::map<std::string, int> rejected;
   for (const CaseResult* r : cases)
     for (const auto& [why, n] : r->rejected) rejected[why] += n;
@@ -1100,6 +1107,7 @@ std::string summaryTable(const CampaignResult& result) {
     for (CaseKind kind : {CaseKind::Deform, CaseKind::ClosedLoop, CaseKind::RealMap}) {
       std::vector<double> it, clear;
       int n = 0, ok = 0, fs = 0, viol = 0, collisions = 0, reversing = 0, cusps = 0;
+      int rear = 0, rear_ok = 0;  // runs with a rear laser, and of those the successes
       std::map<std::string, int> statuses;
       for (const CaseResult& r : result.cases) {
         if (r.model != model || r.kind != kind) continue;
@@ -1108,6 +1116,8 @@ std::string summaryTable(const CampaignResult& result) {
         reversing += r.collision && r.collision_reversing;
         cusps += r.cuspsCreated();
         ok += r.success;
+        rear += r.sensors > 1;
+        rear_ok += r.sensors > 1 && r.success;
         fs += r.false_success;
         viol += r.invariant_violation;
         ++statuses[r.status];
@@ -1128,6 +1138,10 @@ std::string summaryTable(const CampaignResult& result) {
       if (isClosedLoop(kind))
         breakdown += " | collisions " + std::to_string(collisions) + " (reversing " +
                      std::to_string(reversing) + "), cusps created " + std::to_string(cusps);
+      if (rear > 0)
+        breakdown += " | with a rear laser " + std::to_string(rear_ok) + "/" +
+                     std::to_string(rear) + ", forward only " + std::to_string(ok - rear_ok) +
+                     "/" + std::to_string(n - rear);
       out << breakdown << "\n";
     }
   }

@@ -1232,6 +1232,19 @@ const char* generateRealMap(const std::string& model, const std::string& map_nam
   sc.sensors[0].range = 6.0;
   sc.sensors[0].noise = 0.01;
   sc.sensors[0].rate = 10.0;
+  // A rear laser on the trailer in half of its cases (the same laser, at the middle of the
+  // trailer's rear end, looking back); the other half look forward only. Drawn from the
+  // case's seed, not from rng: the start, goal and boxes are those of the forward-only draw.
+  if (trailer && hasRearSensor(out.seed)) {
+    double rear = 0.0;
+    for (const Body& b : rr.bodies)
+      if (b.frame == 1)
+        for (const Vec2& v : b.polygon) rear = std::min(rear, v.x());
+    sim::LaserSettings back = sc.sensors[0];
+    back.frame = 1;
+    back.mount = Pose2{Vec2(rear, 0.0), M_PI};
+    sc.sensors.push_back(back);
+  }
   sc.simulation.dt = 0.04;
   sc.simulation.speed = 0.5;
   sc.simulation.timeout = 2.5 * L / sc.simulation.speed + 20.0;
@@ -1286,6 +1299,10 @@ std::optional<PlanningTask> drawPlanningTask(const std::string& model, const std
     }
   }
   return std::nullopt;
+}
+
+bool hasRearSensor(std::uint64_t case_seed) {
+  return (splitmix(case_seed ^ 0x7265617220736e73ULL) & 1ULL) != 0;
 }
 
 std::uint64_t caseSeed(std::uint64_t seed, const std::string& model, int index) {

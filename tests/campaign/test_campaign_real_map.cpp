@@ -165,12 +165,27 @@ TEST(RealMap, GeneratedCasesKeepTheirRules) {
                                     planned, planned)
                        .collision_free);
 
-      // A laser looking forward over 270 degrees from the robot.
-      EXPECT_EQ(sc.sensors.size(), 1u);
+      // A laser looking forward over 270 degrees from the robot; the trailer's cases whose
+      // seed says so carry the same laser looking back from the middle of the trailer's rear.
+      const bool rear = model == "trailer" && hasRearSensor(g.seed);
+      ASSERT_EQ(sc.sensors.size(), rear ? 2u : 1u);
       EXPECT_EQ(sc.sensors[0].frame, 0);
       EXPECT_GT(sc.sensors[0].mount.origin.x(), 0.0);
       EXPECT_EQ(sc.sensors[0].mount.heading, 0.0);
       EXPECT_NEAR(sc.sensors[0].fov, 1.5 * M_PI, 1e-12);
+      if (rear) {
+        EXPECT_EQ(sc.sensors[1].frame, 1);
+        EXPECT_EQ(sc.sensors[1].mount.heading, M_PI);
+        EXPECT_EQ(sc.sensors[1].mount.origin.y(), 0.0);
+        double back = 0.0;
+        for (const Body& b : sc.bodies)
+          if (b.frame == 1)
+            for (const Vec2& v : b.polygon) back = std::min(back, v.x());
+        EXPECT_EQ(sc.sensors[1].mount.origin.x(), back);
+        EXPECT_LT(back, 0.0);
+        EXPECT_EQ(sc.sensors[1].fov, sc.sensors[0].fov);
+        EXPECT_EQ(sc.sensors[1].range, sc.sensors[0].range);
+      }
 
       // The file holds exactly what runs; the same seed gives the same case.
       const io::Scenario back = io::parseScenario(io::scenarioYaml(sc), "round_trip");
@@ -182,6 +197,40 @@ TEST(RealMap, GeneratedCasesKeepTheirRules) {
                 io::scenarioYaml(sc));
     }
   }
+}
+
+// Half of the trailer's real-map cases carry a rear laser, by a hash of the case seed: the
+// seeds split evenly, a case has the rear laser exactly when its seed says so, and its file
+// keeps both lasers.
+TEST(RealMap, HalfTheTrailersLookBackToo) {
+  int with = 0;
+  constexpr int kSeeds = 4000;
+  for (int i = 0; i < kSeeds; ++i) with += hasRearSensor(caseSeed(seed(), "trailer", i));
+  EXPECT_GT(with, 0.46 * kSeeds);
+  EXPECT_LT(with, 0.54 * kSeeds);
+
+  SKIP_WITHOUT_MAPS();
+  GeneratorSettings settings = realMaps();
+  settings.maps = {"nav2_depot/depot.yaml"};
+  bool seen[2] = {false, false};
+  for (int index = 0; index < 12 && !(seen[0] && seen[1]); ++index) {
+    const GeneratedCase g = generateCase("trailer", seed(), index, settings);
+    const bool rear = hasRearSensor(g.seed);
+    if (seen[rear]) continue;
+    seen[rear] = true;
+    SCOPED_TRACE("trailer " + std::to_string(index) + (rear ? " (rear laser)" : ""));
+    ASSERT_EQ(g.scenario.sensors.size(), rear ? 2u : 1u);
+    EXPECT_EQ(g.scenario.sensors[0].frame, 0);
+    if (rear) {
+      EXPECT_EQ(g.scenario.sensors[1].frame, 1);
+    }
+    // The file says what runs: the list of lasers survives the round trip.
+    const io::Scenario back = io::parseScenario(io::scenarioYaml(g.scenario), "round_trip");
+    ASSERT_EQ(back.sensors.size(), g.scenario.sensors.size());
+    EXPECT_EQ(back.sensors.back().frame, g.scenario.sensors.back().frame);
+    EXPECT_EQ(back.sensors.back().mount.origin, g.scenario.sensors.back().mount.origin);
+  }
+  EXPECT_TRUE(seen[0] && seen[1]) << "12 trailer seeds without both kinds";
 }
 
 // The checker knows no grid: the campaign gives it the map's occupied cells as polygons. A
@@ -357,6 +406,21 @@ TEST(RealMap, SmallCampaignIsDeterministicAndItsFailuresReproduce) {
                   m["timeouts"].get<int>() + collided,
               2);
     EXPECT_GE(m["collisions"].get<int>(), collided);
+    // The runs apart by their lasers: forward only, or a rear one on the trailer too.
+    int rear = 0, rear_goal = 0;
+    for (const CaseResult& r : one.cases)
+      if (r.model == model && r.sensors > 1) {
+        ++rear;
+        rear_goal += r.status == "goal_reached";
+      }
+    if (model != "trailer") {
+      EXPECT_EQ(rear, 0);
+    }
+    EXPECT_EQ(m["sensors"]["with_rear"]["runs"], rear);
+    EXPECT_EQ(m["sensors"]["with_rear"]["goal_reached"], rear_goal);
+    EXPECT_EQ(m["sensors"]["forward_only"]["runs"], 2 - rear);
+    EXPECT_EQ(m["sensors"]["forward_only"]["goal_reached"].get<int>() + rear_goal,
+              m["goal_reached"].get<int>());
     EXPECT_TRUE(m.contains("failures_by_cause"));
     EXPECT_TRUE(m["cusps"].contains("created"));
     EXPECT_EQ(j["models"][model]["closed_loop"]["cases"], 0);

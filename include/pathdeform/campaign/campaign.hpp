@@ -91,6 +91,8 @@ struct CaseResult {
   double reference_clearance = 0.0;  ///< deform: R's exact clearance [m]
   std::string message;       ///< the run's own message when it did not succeed
   std::string map;           ///< real map: the map's name (GeneratorSettings::maps)
+  /// Lasers mounted (the trailer's real-map cases: 2 when one looks back from the trailer).
+  int sensors = 1;
   /// Closed loop (either kind): the run touched the true world (status collision, or the
   /// checker found a contact on the driven trajectory).
   bool collision = false;

@@ -132,6 +132,11 @@ std::optional<PlanningTask> drawPlanningTask(const std::string& model, const std
 
 std::uint64_t caseSeed(std::uint64_t seed, const std::string& model, int index);
 
+/// Whether a trailer's real-map case of this case seed carries a rear laser on the trailer
+/// besides the forward one (half of them): a hash of the seed, apart from the draw's random
+/// stream, so that its start, goal and boxes are those it would have without.
+bool hasRearSensor(std::uint64_t case_seed);
+
 /// Generates case `index` of `model` for a campaign seed. Throws std::invalid_argument for an
 /// unknown model, and for a real-map case without maps.
 GeneratedCase generateCase(const std::string& model, std::uint64_t seed, int index,
