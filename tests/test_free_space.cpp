@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <random>
 #include <vector>
@@ -243,6 +244,94 @@ TEST(FreeSpace, AFarCellOverwritesItsSlotAndTheNearCellReadsUnobserved) {
 // coverTime answers covers as a time: covered at `since` exactly when it is >= since, and, while
 // the grid's version does not change, covered for every later `since` up to it; a hit, or a
 // slot taken by a far cell, changes the version. Random scans, polygons, margins and times.
+// coverTime asked cell by cell, as written first: every cell of the box grown by the margin,
+// its centre tested against every edge.
+double coverTimeByCells(const FreeSpace& seen, const std::vector<Vec2>& poly, double since,
+                        double margin, const std::function<bool(const Vec2&)>& explained) {
+  const double never = -std::numeric_limits<double>::infinity(), cell = seen.cell();
+  const auto inside = [&poly](const Vec2& p) {
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const Vec2 e = poly[(i + 1) % poly.size()] - poly[i], d = p - poly[i];
+      if (e.x() * d.y() - e.y() * d.x() < 0.0) return false;
+    }
+    return true;
+  };
+  const auto distance = [&](const Vec2& p) {
+    if (inside(p)) return 0.0;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      const Vec2 a = poly[i], e = poly[(i + 1) % poly.size()] - a;
+      const double t = std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+      best = std::min(best, (p - (a + t * e)).norm());
+    }
+    return best;
+  };
+  Vec2 lo = poly[0], hi = poly[0];
+  for (const Vec2& v : poly) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  const Vec2 mid = 0.5 * (lo + hi);
+  lo.array() -= margin, hi.array() += margin;
+  bool any = false;
+  double oldest = std::numeric_limits<double>::infinity();
+  for (long iy = long(std::floor(lo.y() / cell)); iy <= long(std::floor(hi.y() / cell)); ++iy)
+    for (long ix = long(std::floor(lo.x() / cell)); ix <= long(std::floor(hi.x() / cell)); ++ix) {
+      const Vec2 c((ix + 0.5) * cell, (iy + 0.5) * cell);
+      const double t = seen.observed(c);
+      if (inside(c)) {
+        any = true;
+        if (!(t >= since)) return never;
+        oldest = std::min(oldest, t);
+      } else if (margin > 0.0) {
+        if (t >= since) {
+          if (distance(c) <= margin) oldest = std::min(oldest, t);
+        } else if (distance(c) <= margin && !explained(c)) {
+          return never;
+        }
+      }
+    }
+  if (!any) return seen.observed(mid) >= since ? std::min(oldest, seen.observed(mid)) : never;
+  return oldest;
+}
+
+// The row runs of coverTime give exactly the answer of the cell-by-cell test: random convex
+// polygons (boxes, hexagons, some smaller than a cell, some across the torus' seam) over
+// random scans, with and without a margin.
+TEST(FreeSpace, CoverTimeAgreesWithACellByCellTest) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), angle(-M_PI, M_PI), len(0.2, 3.0);
+  std::vector<double> ranges(120);
+  int covered = 0, refused = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    FreeSpace seen(0.05, 3.0);
+    // Near the origin, or far off it (the slots wrap).
+    const Vec2 at = trial % 4 == 0 ? Vec2(1234.56, -987.65) : Vec2(0.0, 0.0);
+    for (int k = 0; k < 5; ++k) {
+      for (double& r : ranges) r = len(rng);
+      LaserScan scan = oneBeam(at + Vec2(u(rng), u(rng)), angle(rng), 3.0, ranges);
+      scan.angle_increment = 2.0 * M_PI / double(ranges.size());
+      seen.addScan(1.0 + k, scan, 3.0);
+    }
+    const Vec2 c = at + 0.7 * Vec2(u(rng), u(rng));
+    const double a = angle(rng), r = trial % 5 == 0 ? 0.02 : 0.1 + 0.5 * (u(rng) + 1.0);
+    std::vector<Vec2> poly;
+    const int sides = trial % 2 == 0 ? 4 : 6;
+    for (int i = 0; i < sides; ++i) {
+      const double phi = a + 2.0 * M_PI * i / sides;
+      poly.push_back(c + Vec2(r * std::cos(phi), (trial % 3 == 0 ? 0.5 : 1.0) * r * std::sin(phi)));
+    }
+    const double margin = trial % 3 == 1 ? 0.0 : 0.075;
+    const double cut = at.x() + u(rng);
+    const auto explained = [cut](const Vec2& p) { return p.x() > cut; };
+    for (double since : {0.5, 1.5, 3.0, 4.5, 5.0}) {
+      const double expected = coverTimeByCells(seen, poly, since, margin, explained);
+      ASSERT_EQ(seen.coverTime(poly, since, margin, explained), expected)
+          << trial << " " << since;
+      (expected >= since ? covered : refused)++;
+    }
+  }
+  EXPECT_GT(covered, 200);
+  EXPECT_GT(refused, 200);
+}
+
 TEST(FreeSpace, CoverTimeIsCoversAsATimeAndALowerBoundWhileTheVersionHolds) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.5, 1.5), angle(-M_PI, M_PI), len(0.2, 3.0);

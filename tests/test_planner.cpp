@@ -1266,6 +1266,7 @@ TEST(Planner, MayReverseKeepsReversingOutOfForbiddenSpace) {
       };
       PlannerSettings settings;
       settings.time_limit = 20.0;
+      settings.iterations = 40000;  // a work budget: the same pairs plan on any machine
       settings.turning_radius = c.radius;
       settings.seed = static_cast<unsigned>(i + 1);
       m.world.may_reverse = {};

@@ -194,30 +194,45 @@ double FreeSpace::coverTime(std::span<const Vec2> poly, double since, double mar
   const Vec2 mid = 0.5 * (lo + hi);
   const bool band = margin > 0.0;
   if (band) lo.array() -= margin, hi.array() += margin;
-  const auto time = [&](std::int64_t ix, std::int64_t iy) {
-    const std::size_t s = slot(ix, iy);
-    return keys_[s] == pack(ix, iy) ? times_[s] : kNever;
-  };
+  const std::int64_t ix0 = index(lo.x()), ix1 = index(hi.x());
+  const auto wrap = [this](std::int64_t i) { return ((i % side_) + side_) % side_; };
+  const auto centre = [this](std::int64_t i) { return (double(i) + 0.5) * cell_; };
   bool any = false;
   double oldest = kAlways;
-  for (std::int64_t iy = index(lo.y()); iy <= index(hi.y()); ++iy)
-    for (std::int64_t ix = index(lo.x()); ix <= index(hi.x()); ++ix) {
-      const Vec2 c((double(ix) + 0.5) * cell_, (double(iy) + 0.5) * cell_);
-      if (insideConvex(poly, c)) {
+  for (std::int64_t iy = index(lo.y()); iy <= index(hi.y()); ++iy) {
+    const double cy = centre(iy);
+    // The cells of this row whose centre lies inside form one run [in0, in1]: each edge's
+    // test is monotone in x along a row (in floating point too), so the run found from both
+    // ends holds exactly the cells insideConvex accepts. Empty: in0 > in1.
+    std::int64_t in0 = ix0, in1 = ix0 - 1;
+    while (in0 <= ix1 && !insideConvex(poly, Vec2(centre(in0), cy))) ++in0;
+    if (in0 <= ix1) {
+      in1 = ix1;
+      while (!insideConvex(poly, Vec2(centre(in1), cy))) --in1;
+    }
+    if (!band && in0 > in1) continue;
+    const std::size_t row = static_cast<std::size_t>(wrap(iy) * side_);
+    std::int64_t wx = wrap(ix0);
+    for (std::int64_t ix = ix0; ix <= ix1; ++ix, wx = wx + 1 == side_ ? 0 : wx + 1) {
+      const bool inside = ix >= in0 && ix <= in1;
+      if (!inside && !band) continue;
+      const std::size_t s = row + static_cast<std::size_t>(wx);
+      const double seen = keys_[s] == pack(ix, iy) ? times_[s] : kNever;
+      if (inside) {
         any = true;
-        const double seen = time(ix, iy);
         if (!(seen >= since)) return kNever;
         oldest = std::min(oldest, seen);
-      } else if (band) {
-        const double seen = time(ix, iy);
-        if (seen >= since) {
-          // Observed: it counts until it is forgotten (whether it is explained is not asked).
-          if (seen < oldest && distanceToConvex(poly, c) <= margin) oldest = seen;
-        } else if (distanceToConvex(poly, c) <= margin && !(explained && explained(c))) {
-          return kNever;
-        }
+        continue;
+      }
+      const Vec2 c(centre(ix), cy);
+      if (seen >= since) {
+        // Observed: it counts until it is forgotten (whether it is explained is not asked).
+        if (seen < oldest && distanceToConvex(poly, c) <= margin) oldest = seen;
+      } else if (distanceToConvex(poly, c) <= margin && !(explained && explained(c))) {
+        return kNever;
       }
     }
+  }
   if (!any) {
     const double seen = observed(mid);
     return seen >= since ? std::min(oldest, seen) : kNever;

@@ -51,6 +51,9 @@ skipped="$skipped|Deformer\.NoIterationAddsACusp|Simulation\.BlockedCorridorStop
 # The BARN closed-loop runs (issue 13, 90 s of CPU under ASan): the same simulation, planner
 # and checker code as the corridor and real-map runs above.
 skipped="$skipped|Barn\.ThreeWorldsReachTheGoalWithoutContact|barn_cli|Examples\.BarnWorldWithoutAMapReachesTheGoal"
+# A car towing a trailer searched for 300,000 iterations through AutoDiff fields: 2.7 s in the
+# release build, 72 s under ASan. The other articulated planning tests run here.
+skipped="$skipped|ArticulatedPlanning\.ACarWithATrailerBacksToAGoalBehindIt"
 ctest --test-dir "$build_dir" -j2 --output-on-failure --timeout 900 \
   -LE no_sanitize -E "^($skipped)\$"
 tested=$(date +%s)
