@@ -703,8 +703,9 @@ TEST(Scenario, NamesTheFieldOfEveryNewError) {
       {uni + "path: {start: [0, 0, 0]}\n",
        "path.segments: missing required key (or give path.samples or path.goal)"},
       {uni + goal + ", length: 3}\n", "path.length: only allowed with path.samples"},
-      {uni + p3.substr(0, p3.size() - 2) + ", planner: {}}\n",
-       "path.planner: only allowed with path.goal"},
+      // With a given path the planner block holds its replans' settings, read the same way.
+      {uni + p3.substr(0, p3.size() - 2) + ", planner: {time_limit: 0}}\n",
+       "path.planner.time_limit: must be positive (got 0)"},
       {uni + goal + ", planner: [1]}\n", "path.planner: expected a mapping"},
       {uni + goal + ", planner: {time_limit: 0}}\n",
        "path.planner.time_limit: must be positive (got 0)"},

@@ -116,6 +116,27 @@ TEST(ScenarioWriter, AFieldModelHasNoNameInTheFormat) {
   }
 }
 
+// A given path's planner settings (its replans') are written when they are not the ones the
+// reader derives, and read back; the derived ones are not written.
+TEST(ScenarioWriter, TheReplansPlannerSettingsOfAGivenPathRoundTrip) {
+  const std::string text =
+      "robot: {model: car}\npath: {start: [0, 0, 0, 0], segments: [{inputs: [1, 0], "
+      "length: 2}]}\n";
+  const Scenario plain = parseScenario(text);
+  EXPECT_EQ(scenarioYaml(plain).find("planner:"), std::string::npos);
+  Scenario budget = plain;
+  budget.planner.iterations = 20000;
+  budget.planner.time_limit = 10.0;
+  const std::string written = scenarioYaml(budget);
+  EXPECT_NE(written.find("planner:"), std::string::npos);
+  const Scenario back = parseScenario(written);
+  EXPECT_EQ(back.planner.iterations, 20000);
+  EXPECT_EQ(back.planner.time_limit, 10.0);
+  EXPECT_EQ(back.planner.turning_radius, plain.planner.turning_radius);
+  EXPECT_EQ(back.planner.clearance, plain.planner.clearance);
+  EXPECT_EQ(scenarioYaml(back), written);
+}
+
 TEST(ScenarioWriter, NewSettingsRoundTrip) {
   const std::string text =
       "robot: {model: unicycle}\npath: {start: [0, 0, 0], segments: [{inputs: [1, 0], "

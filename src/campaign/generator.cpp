@@ -37,6 +37,11 @@ std::uint64_t splitmix(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
+// The corridor runs' replans: a work budget, as the real-map cases' default (about 1 s
+// here), and a wall-clock cap that it keeps from binding.
+constexpr int kCorridorReplanIterations = 20000;
+constexpr double kCorridorReplanTimeLimit = 10.0;  // [s]
+
 // Uniform numbers from the 64-bit Mersenne Twister, whose sequence the standard fixes; the
 // conversions are ours (the standard distributions differ between libraries).
 class Rng {
@@ -696,6 +701,15 @@ const char* generateClosedLoop(const std::string& model, Rng& rng, GeneratedCase
   sc.simulation.timeout = 2.5 * L / sc.simulation.speed + 20.0;
   sc.simulation.seed = static_cast<unsigned>(rng.bits() & 0x7fffffffU);
   if (carLike(model)) sc.settings.d1 = 0.4;
+  // The replans: the settings a scenario file with this path reads (radius and clearance
+  // from the model and the deformation), on a work budget as on the real maps, so that the
+  // run is the same on any machine (the 2 s default let a loaded machine's replans fail where
+  // an idle one's succeeded: 14 of the 500 car runs of seed 2004 did not reproduce).
+  sc.planner = planning::PlannerSettings();
+  sc.planner.clearance = sc.settings.clearance;
+  sc.planner.turning_radius = planning::defaultTurningRadius(*sc.model);
+  sc.planner.iterations = kCorridorReplanIterations;
+  sc.planner.time_limit = kCorridorReplanTimeLimit;
 
   out.truth.polygons = sc.polygons;
   out.truth.polygons.insert(out.truth.polygons.end(), sc.world_obstacles.begin(),
@@ -1349,6 +1363,13 @@ GeneratedCase generateCase(const std::string& model, std::uint64_t seed, int ind
                                             settings.real_map_plan_iterations, rng, c)
                       : out.kind == CaseKind::ClosedLoop ? generateClosedLoop(model, rng, c)
                                                          : generateDeform(model, rng, c);
+    // Its file must read back: the reader refuses samples farther apart than a quarter of
+    // the narrowest body (a real-map path is planned on cells that keep it).
+    if (!why && out.kind != CaseKind::RealMap && c.scenario.initial_path.sampleCount() > 0 &&
+        !io::samplesMotionProblem(*c.scenario.model, c.scenario.bodies,
+                                  c.scenario.initial_path.samples())
+             .empty())
+      why = "samples too far apart for a scenario file";
     if (!why) {
       out = std::move(c);
       out.rejected = rejected;

@@ -172,6 +172,19 @@ void checkGoalReached(const KinematicModel& model, const Path& path, const Vec& 
 
 }  // namespace
 
+std::string samplesMotionProblem(const KinematicModel& model, const std::vector<Body>& bodies,
+                                 const Mat& samples) {
+  Eigen::Index worst = 0;
+  const CellMotionBound motion = cellMotionBound(bodies);
+  const double moved = maxCellMotion(model, bodies, samples, worst);
+  if (moved <= motion.bound) return "";
+  std::string why = "sample ";
+  why += std::to_string(worst);
+  why += ": a body moves up to " + formatNumber(moved);
+  why += " m from the previous one (" + motion.why() + ")";
+  return why;
+}
+
 void readPath(const YAML::Node& node, Scenario& scenario) {
   const KinematicModel& model = *scenario.model;
   const int n = model.n(), k = model.k();
@@ -186,8 +199,7 @@ void readPath(const YAML::Node& node, Scenario& scenario) {
   if (!has_segments && !has_samples && !has_goal)
     fail(fields.field("segments"), "missing required key (or give path.samples or path.goal)");
 
-  constexpr double kDefaultStep = 0.04;
-  double step = kDefaultStep;
+  double step = kDefaultPathStep;
   if (const auto step_node = fields.get("step"))
     step = toPositiveAtMost(*step_node, fields.field("step"), kMaxStep, "");
   const CellMotionBound motion = cellMotionBound(scenario.bodies);
@@ -204,14 +216,14 @@ void readPath(const YAML::Node& node, Scenario& scenario) {
     scenario.goal = toConfiguration(goal, fields.field("goal"), position_only ? 2 : n,
                                     n_note + " (or [x, y]: the heading left to the planner)");
   }
-  if (const auto planner = fields.get("planner")) {
-    if (!has_goal) fail(fields.field("planner"), "only allowed with path.goal");
-    readPlanner(*planner, scenario);
-  }
+  // With a goal: the settings of the plan and of every replan; with a given path: of the
+  // replans of a simulation.
+  const bool has_planner = fields.has("planner");
+  if (const auto planner = fields.get("planner")) readPlanner(*planner, scenario);
   // The lower bounds of planning::turningRadiusLowerBound that need no world: 1 cm, and at
   // most a full turn per planner.step (the world's own bound is checked by the planner); 0 is
   // the unicycle turning on the spot (readPlanner).
-  if (has_goal && scenario.planner.turning_radius != 0.0 &&
+  if ((has_goal || has_planner) && scenario.planner.turning_radius != 0.0 &&
       scenario.planner.turning_radius <
           planning::turningRadiusLowerBound(Eigen::Vector4d::Zero(), scenario.planner.step))
     fail(fields.field("planner") + ".turning_radius",
@@ -317,7 +329,7 @@ void readPath(const YAML::Node& node, Scenario& scenario) {
       const std::string what = "a body moves up to " + formatNumber(moved) +
                                " m in one cell of the path (step " + formatNumber(h) + "; " +
                                motion.why() + ")";
-      if (per_s * std::min(h, kDefaultStep) <= motion.bound)
+      if (per_s * std::min(h, kDefaultPathStep) <= motion.bound)
         fail(fields.field("step"), "too coarse: " + what + "; use a step of at most " +
                                        formatNumber(motion.bound / per_s));
       fail(index(segments_field, i) + ".inputs",

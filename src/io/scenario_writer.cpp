@@ -14,7 +14,9 @@
 #include "pathdeform/io/files.hpp"
 #include "pathdeform/io/scenario.hpp"
 #include "pathdeform/models.hpp"
+#include "pathdeform/planning/planner.hpp"
 #include "pathdeform/io/settings_schema.hpp"
+#include "scenario_sections.hpp"
 
 namespace pathdeform::io {
 
@@ -139,7 +141,15 @@ void writePath(std::ostream& out, const Scenario& scenario) {
     out << "  goal: " << flowVector(*scenario.goal) << "\n"
         << "  step: " << number(scenario.planner.step) << "\n"
         << "  planner: " << flowSettings(scenario.planner) << "\n";
+    return;
   }
+  // A given path: the replans' settings, when they are not the ones the reader derives.
+  planning::PlannerSettings derived;
+  derived.clearance = scenario.settings.clearance;
+  derived.step = kDefaultPathStep;
+  derived.turning_radius = planning::defaultTurningRadius(*scenario.model);
+  if (flowSettings(scenario.planner) != flowSettings(derived))
+    out << "  planner: " << flowSettings(scenario.planner) << "\n";
 }
 
 void writeObstacles(std::ostream& out, const Scenario& scenario) {

@@ -96,6 +96,17 @@ TEST(Generator, ClosedLoopCasesLeaveAGap) {
       EXPECT_GT(check::pathClearance(robot, walls, sc.initial_path, 4, 1.0), 0.3);
       EXPECT_FALSE(check::checkPath(robot, g.truth, sc.initial_path, sc.initial_path).collision_free);
       EXPECT_EQ(g.truth.polygons.size(), sc.polygons.size() + sc.world_obstacles.size());
+      // Its replans run on a work budget, and its file holds what runs: the path, the
+      // replans' settings.
+      EXPECT_GT(sc.planner.iterations, 0);
+      const io::Scenario back = io::parseScenario(io::scenarioYaml(sc), "round_trip");
+      EXPECT_EQ((back.initial_path.samples() - sc.initial_path.samples()).cwiseAbs().maxCoeff(),
+                0.0);
+      EXPECT_EQ(io::scenarioYaml(back), io::scenarioYaml(sc));
+      EXPECT_EQ(back.planner.iterations, sc.planner.iterations);
+      EXPECT_EQ(back.planner.time_limit, sc.planner.time_limit);
+      EXPECT_EQ(back.planner.turning_radius, sc.planner.turning_radius);
+      EXPECT_EQ(back.planner.clearance, sc.planner.clearance);
     }
   }
 }

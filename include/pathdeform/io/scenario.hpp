@@ -86,6 +86,12 @@ Scenario parseScenario(const std::string& text, const std::string& source = "sce
 /// file).
 Scenario loadScenario(const std::string& file);
 
+/// The reader's rule on given path samples (n x T): "" when no point of any body moves more
+/// than a quarter of the narrowest body's width between consecutive samples, otherwise where
+/// and by how much (a file with these samples is refused).
+std::string samplesMotionProblem(const KinematicModel& model, const std::vector<Body>& bodies,
+                                 const Mat& samples);
+
 /// The scenario as YAML text that parseScenario reads back to the same scenario: the initial
 /// path as its samples (or start and goal when it must be planned), obstacles as given, the
 /// map by its resolved file path, every setting written out. Throws ScenarioError for a
