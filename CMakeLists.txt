@@ -84,7 +84,7 @@ if(PATHDEFORM_BUILD_CLI)
   find_package(ompl REQUIRED)
   add_library(pathdeform_planning src/planning/planner.cpp src/planning/dubins.cpp
                                 src/planning/steering.cpp src/planning/shortcut.cpp
-                                src/planning/search.cpp)
+                                src/planning/search.cpp src/planning/field_search.cpp)
   add_library(pathdeform::planning ALIAS pathdeform_planning)
   target_include_directories(pathdeform_planning SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
   target_link_libraries(pathdeform_planning PUBLIC pathdeform PRIVATE ${OMPL_LIBRARIES})

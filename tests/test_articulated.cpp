@@ -4,9 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 
+#include "../src/planning/field_search.hpp"
 #include "pathdeform/app/run.hpp"
 #include "pathdeform/check/checker.hpp"
 #include "pathdeform/io/scenario.hpp"
@@ -359,6 +362,173 @@ path:
   const planning::PlanResult plan = app::planScenario(s);
   EXPECT_EQ(plan.status, planning::PlanStatus::GoalInvalid) << plan.message;
   EXPECT_NE(plan.message.find("trailer1"), std::string::npos) << plan.message;
+}
+
+// --- a model known by its fields alone ----------------------------------------------------------
+// Issue 16: "it works for a FieldModel too, through its fields alone". A FieldModel that calls
+// an Articulated's fields and frame poses is planned by the field search (the planner sees a
+// FieldModel, not the Articulated); the checker judges its paths with the Articulated itself.
+
+namespace field {
+
+std::shared_ptr<FieldModel> imitation(const std::shared_ptr<const Articulated>& a) {
+  std::vector<FieldModel::Frame> frames;
+  for (int f = 0; f < a->frameCount(); ++f)
+    frames.push_back({a->frameName(f), [a, f](const Vec& q) {
+                        Mat3X J(3, a->n());
+                        return a->framePose(f, q, J);
+                      }});
+  return std::make_shared<FieldModel>(
+      "imitation", a->n(), 2,
+      [a](const Vec& q) {
+        Mat B(a->n(), a->n());
+        a->fields(q, B);
+        return B;
+      },
+      frames, a->angleCoordinates(), a->bounds());
+}
+
+double endError(const KinematicModel& model, const Vec& q, const Vec& goal) {
+  double worst = 0.0;
+  const std::vector<int> angles = model.angleCoordinates();
+  for (int i = 0; i < model.n(); ++i) {
+    const bool angle = std::find(angles.begin(), angles.end(), i) != angles.end();
+    const double e = angle ? std::remainder(q[i] - goal[i], 2.0 * std::numbers::pi) : q[i] - goal[i];
+    worst = std::max(worst, std::abs(e));
+  }
+  return worst;
+}
+
+}  // namespace field
+
+// Steering by shooting: from random configurations to random ones nearby, every coordinate
+// reached to 1e-10 along a path integrated from its inputs (admissible by construction).
+TEST(FieldPlanning, ShootingEndsExactlyAtTheGoal) {
+  const auto towing = std::make_shared<Articulated>(Tractor::Unicycle,
+                                                    std::vector<Link>{{0.3, 0.8}, {0.2, 0.7}});
+  const auto model = field::imitation(towing);
+  std::mt19937 rng(test::seed() + 16);
+  std::uniform_real_distribution<double> offset(-1.0, 1.0), angle(-0.3, 0.3);
+  int converged = 0;
+  const int trials = 20;
+  for (int trial = 0; trial < trials; ++trial) {
+    Vec from = Vec::Zero(5), goal(5);
+    from[2] = 3.0 * offset(rng);
+    from[3] = angle(rng);
+    from[4] = angle(rng);
+    goal << from[0] + 1.5 * std::cos(from[2]) + 0.3 * offset(rng),
+        from[1] + 1.5 * std::sin(from[2]) + 0.3 * offset(rng), from[2] + 0.5 * offset(rng),
+        angle(rng), angle(rng);
+    const std::vector<InputSegment> segs =
+        planning::shoot(*model, from, goal, model->angleCoordinates(), 6, 10, 0.04);
+    if (segs.empty()) continue;
+    ++converged;
+    ASSERT_EQ(segs.size(), 6u);
+    const Path path = integrateInputs(*model, from, segs, 0.04);
+    EXPECT_EQ(path.cells(), 60);
+    EXPECT_LT(field::endError(*model, path.back(), goal), 1e-9) << "trial " << trial;
+    EXPECT_LT(maxNonholonomicDeviation(*towing, path), 1e-9) << "trial " << trial;
+  }
+  EXPECT_GE(converged, trials * 9 / 10);
+}
+
+// Through a gap in a wall, with every coordinate of the goal imposed (the hitch angles too,
+// exactly rather than within kGoalHitchTolerance); deterministic; forward only when asked.
+TEST(FieldPlanning, TwoTrailersThroughAGapEveryCoordinateExact) {
+  const auto towing = std::make_shared<Articulated>(Tractor::Unicycle,
+                                                    std::vector<Link>{{0.3, 0.8}, {0.2, 0.7}});
+  const auto model = field::imitation(towing);
+  ASSERT_EQ(planningKind(*model), PlanningKind::None);
+  const std::vector<Body> bodies = defaultBodies(*towing);
+  planning::PlanningWorld world;
+  world.polygons = {{{2.4, -3.0}, {2.6, -3.0}, {2.6, 0.0}, {2.4, 0.0}},
+                    {{2.4, 2.0}, {2.6, 2.0}, {2.6, 5.0}, {2.4, 5.0}}};
+  world.bounds = Eigen::Vector4d(-3.0, -3.0, 9.0, 5.0);
+  Vec start(5), goal(5);
+  start << 0.0, -1.0, 0.0, 0.2, -0.1;
+  goal << 6.0, 2.5, 0.3, -0.2, 0.1;
+  planning::PlannerSettings settings;
+  settings.time_limit = 120.0;
+  settings.iterations = 100000;
+  const planning::PlanResult a = planning::plan(*model, bodies, world, start, goal, settings);
+  ASSERT_EQ(a.status, planning::PlanStatus::Planned) << a.message;
+  EXPECT_LT(field::endError(*model, a.path.back(), goal), 1e-6) << a.message;
+  EXPECT_LT((a.path.sample(0) - start).norm(), 1e-15);
+  check::World truth;
+  truth.polygons.assign(world.polygons.begin(), world.polygons.end());
+  const check::Robot robot = check::describe(*towing, bodies);
+  const check::CheckReport report = check::checkPath(robot, truth, a.path, a.path);
+  EXPECT_TRUE(report.passed()) << summary(report);
+  EXPECT_TRUE(report.hitch.passed);
+  const planning::PlanResult b = planning::plan(*model, bodies, world, start, goal, settings);
+  ASSERT_EQ(b.status, planning::PlanStatus::Planned) << b.message;
+  EXPECT_EQ(a.path.samples(), b.path.samples());
+
+  settings.reverse = false;
+  const planning::PlanResult forward = planning::plan(*model, bodies, world, start, goal, settings);
+  ASSERT_EQ(forward.status, planning::PlanStatus::Planned) << forward.message;
+  EXPECT_EQ(forward.motion.reversed_length, 0.0) << forward.message;
+  EXPECT_LT(field::endError(*model, forward.path.back(), goal), 1e-6);
+  EXPECT_TRUE(check::checkPath(robot, truth, forward.path, forward.path).passed());
+}
+
+// A goal no motion can reach (inside a closed pen) ends no_path on the work budget, and a goal
+// whose trailer collides is refused before any search.
+TEST(FieldPlanning, SaysNoPathAndGoalInvalid) {
+  const auto towing = std::make_shared<Articulated>(Tractor::Unicycle, std::vector<Link>{{0.65, 0.9}});
+  const auto model = field::imitation(towing);
+  const std::vector<Body> bodies = defaultBodies(*towing);
+  planning::PlanningWorld world;
+  world.polygons = {{{3.0, -1.5}, {6.0, -1.5}, {6.0, -1.3}, {3.0, -1.3}},
+                    {{3.0, 1.3}, {6.0, 1.3}, {6.0, 1.5}, {3.0, 1.5}},
+                    {{3.0, -1.3}, {3.2, -1.3}, {3.2, 1.3}, {3.0, 1.3}},
+                    {{5.8, -1.3}, {6.0, -1.3}, {6.0, 1.3}, {5.8, 1.3}}};
+  world.bounds = Eigen::Vector4d(-2.0, -3.0, 8.0, 3.0);
+  Vec start = Vec::Zero(4), goal(4);
+  goal << 5.3, 0.0, 0.0, 0.0;
+  planning::PlannerSettings settings;
+  settings.time_limit = 60.0;
+  settings.iterations = 4000;
+  const planning::PlanResult enclosed = planning::plan(*model, bodies, world, start, goal, settings);
+  EXPECT_EQ(enclosed.status, planning::PlanStatus::NoPath) << enclosed.message;
+  EXPECT_NE(enclosed.message.find("work budget"), std::string::npos) << enclosed.message;
+  goal << 4.2, 0.0, 0.0, 0.0;  // the trailer across the pen's wall
+  const planning::PlanResult invalid = planning::plan(*model, bodies, world, start, goal, settings);
+  EXPECT_EQ(invalid.status, planning::PlanStatus::GoalInvalid) << invalid.message;
+}
+
+// Backing a trailer into a bay (the paper's Fig. 6 manoeuvre, planned): the goal tree grown
+// backwards from the goal and an exact shot end the route on the goal itself, the hitch angle
+// included (the Reeds-Shepp shots alone meet it within kGoalHitchTolerance); the trailer
+// enters the bay backwards.
+TEST(ArticulatedPlanning, ATrailerBacksIntoABayEndingExactlyOnTheGoal) {
+  io::Scenario s = io::parseScenario(R"(
+robot: {model: trailer, l_r: 0.65, l_t: 0.90}
+obstacles:
+  polygons:
+    - [[-6, 0], [6, 0], [6, 0.2], [-6, 0.2]]
+    - [[-1.0, -2.6], [-0.8, -2.6], [-0.8, 0], [-1.0, 0]]
+    - [[0.8, -2.6], [1.0, -2.6], [1.0, 0], [0.8, 0]]
+    - [[-6, -8.2], [6, -8.2], [6, -8], [-6, -8]]
+    - [[-6.2, -8], [-6, -8], [-6, 0], [-6.2, 0]]
+    - [[6, -8], [6.2, -8], [6.2, 0], [6, 0]]
+path:
+  start: [-3.0, -5.0, 0.0, 0.0]
+  goal: [0.0, -2.45, -1.5707963267948966, 0.0]
+  planner: {iterations: 200000, time_limit: 600}
+)");
+  const planning::PlanResult plan = app::planScenario(s);
+  ASSERT_EQ(plan.status, planning::PlanStatus::Planned) << plan.message;
+  EXPECT_NE(plan.message.find("an exact shot"), std::string::npos) << plan.message;
+  EXPECT_LT(field::endError(*s.model, plan.path.back(), *s.goal), 1e-9) << plan.message;
+  // The last metre is driven backwards: the trailer goes into the bay first.
+  const Path& path = plan.path;
+  const int last = path.cells() - 1;
+  const Vec a = path.sample(last - 25), b = path.sample(last);
+  EXPECT_LT((b.head<2>() - a.head<2>()).dot(Vec2(std::cos(b[2]), std::sin(b[2]))), -0.5);
+  const check::CheckReport report =
+      check::checkPath(check::describe(*s.model, s.bodies), checkWorld(s), path, path);
+  EXPECT_TRUE(report.passed()) << summary(report);
 }
 
 }  // namespace

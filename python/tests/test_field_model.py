@@ -220,3 +220,25 @@ def test_field_model_errors():
     deformer = pd.Deformer(model, [pd.Body(0, [[-0.4, -0.3], [0.4, -0.3], [0.4, 0.3], [-0.4, 0.3]])])
     with pytest.raises(ZeroDivisionError, match="fields failed"):
         deformer.deform(path, pd.ObstaclePoints([[3.0, 0.1]]))
+
+
+def test_python_trailer_is_planned_through_its_fields():
+    """A model defined in Python is planned (issue 16): the path ends at the goal in every
+    coordinate, the hitch angle included, is admissible, and keeps the hitch bound."""
+    model = python_trailer(analytic=True)
+    bodies = pd.io.defaultBodies(pd.Trailer(L_R, L_T))
+    world = pd.planning.PlanningWorld()
+    world.bounds = np.array([-3.0, -3.0, 8.0, 5.0])
+    start = np.array([0.0, 0.0, 0.0, 0.2])
+    goal = np.array([4.0, 1.5, 0.6, -0.3])
+    settings = pd.planning.PlannerSettings()
+    settings.time_limit = 120.0
+    settings.iterations = 20000
+    plan = pd.planning.plan(model, bodies, world, start, goal, settings)
+    assert plan.status == pd.planning.PlanStatus.Planned, plan.message
+    np.testing.assert_allclose(plan.path.back(), goal, atol=1e-6)
+    np.testing.assert_array_equal(plan.path.sample(0), start)
+    u = pd.recoverInputs(pd.Trailer(L_R, L_T), plan.path)
+    assert np.max(np.abs(u[2:])) < 1e-9  # u_perp: integrated from its inputs
+    assert len(plan.segments) > 0
+    assert np.max(np.abs(plan.path.samples()[3])) <= 1.2217304763960306

@@ -23,6 +23,7 @@
 #include <sstream>
 
 #include "dubins.hpp"
+#include "field_search.hpp"
 #include "search.hpp"
 #include "shortcut.hpp"
 #include "steering.hpp"
@@ -101,6 +102,14 @@ constexpr double kSearchSlack = 0.2;
 constexpr double kSearchFineCell = 0.25;
 constexpr int kSearchHeadings = 36;
 constexpr double kSearchHitchBin = 0.35;  // [rad]
+/// Exact shots and the goal tree (search.hpp) where the goal's hitch angles are imposed.
+constexpr bool kExactShots = true;
+/// A model known by its fields alone: the frames' displacement between two configurations
+/// times this bounds the motion of their points along the interpolation between them [I].
+constexpr double kFieldMotionFactor = 1.25;
+/// Its end must match the goal in every coordinate within this (steering by shooting
+/// reaches ~1e-10; the returned route is integrated again from the start).
+constexpr double kFieldEndTolerance = 1e-6;
 
 enum class Kind { Unicycle, Car, Trailer };
 
@@ -692,7 +701,13 @@ struct CellMotion {
   double reach0 = 0.0;
   int first = 3;  ///< index of phi_1 in q
   std::vector<Trailer> trailers;
+  /// A model not built in (a FieldModel): its frames' poses at both ends, each frame's
+  /// points moving |d origin| + reach_f |d heading| between them, times kFieldMotionFactor
+  /// for the interpolation between (not a proof: exact to first order in the step).
+  const KinematicModel* field = nullptr;
+  std::vector<double> frame_reach;
   double bound(ConstVecRef a, ConstVecRef b) const {
+    if (field) return fieldBound(a, b);
     const double dxy = (b.head<2>() - a.head<2>()).norm();
     const double dth = std::abs(b[2] - a[2]);
     double d = dxy + reach0 * dth;
@@ -708,10 +723,29 @@ struct CellMotion {
     }
     return d;
   }
+  double fieldBound(ConstVecRef a, ConstVecRef b) const {
+    FrameJacobian J(3, field->n());
+    double d = 0.0;
+    for (int f = 0; f < static_cast<int>(frame_reach.size()); ++f) {
+      const Pose2 pa = field->framePose(f, a, J), pb = field->framePose(f, b, J);
+      d = std::max(d, (pb.origin - pa.origin).norm() +
+                          frame_reach[static_cast<std::size_t>(f)] *
+                              std::abs(wrapAngle(pb.heading - pa.heading)));
+    }
+    return kFieldMotionFactor * d;
+  }
 };
 
 CellMotion cellMotionOf(const KinematicModel& model, const std::vector<Body>& bodies) {
   CellMotion m;
+  if (planningKind(model) == PlanningKind::None) {
+    m.field = &model;
+    m.frame_reach.assign(static_cast<std::size_t>(model.frameCount()), 0.0);
+    for (const Body& b : bodies)
+      m.frame_reach.at(static_cast<std::size_t>(b.frame)) =
+          std::max(m.frame_reach.at(static_cast<std::size_t>(b.frame)), b.center.norm() + b.radius);
+    return m;
+  }
   // The chain: (hitch, length) of every trailer.
   std::vector<std::pair<double, double>> chain;
   if (const auto* trailer = dynamic_cast<const Trailer*>(&model)) {
@@ -830,6 +864,9 @@ std::string checkInputs(const KinematicModel& model, const std::vector<Body>& bo
           << "polygon";
       return why.str();
     }
+  // A model known by its fields alone is planned without curves of a turning radius (the
+  // radius only sizes the search's grid).
+  if (planningKind(model) == PlanningKind::None) return {};
   if (settings.turning_radius == 0.0) {
     // Turn-drive-turn curves: no Reeds-Shepp arithmetic, a turn of step rad per cell at most.
     if (planningKind(model) == PlanningKind::Unicycle) return {};
@@ -926,7 +963,7 @@ LatticeResult searchTowing(const KinematicModel& model, const std::vector<Body>&
                            const std::vector<int>& trailer_coordinates, bool car,
                            double wheelbase, double max_steering,
                            const PlannerSettings& settings, double cell,
-                           const std::function<bool(const Curve&, std::size_t)>& accept,
+                           const decltype(LatticeProblem::accept)& accept,
                            Clock::time_point deadline, long long max_work) {
   LatticeProblem p;
   p.model = &model;
@@ -947,6 +984,7 @@ LatticeResult searchTowing(const KinematicModel& model, const std::vector<Body>&
   p.headings = kSearchHeadings;
   p.hitch_bin = kSearchHitchBin;
   p.accept = accept;
+  p.exact_shots = kExactShots;
   // Motions tested every 4 cm of body motion, or every `clearance` when larger (a truck
   // asks for 0.2 m: its 12 m trailer sweeps a lot at every step). The search asks for half
   // that on top of the clearance, less where the start or a goal is tighter (the final
@@ -1011,11 +1049,14 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
   } else if (planning_kind == PlanningKind::Trailer) {
     kind = Kind::Trailer;
   } else {
-    return finish(PlanStatus::InvalidInput,
-                  "model: the planner supports the unicycle, car and "
-                  "trailer models, and a unicycle or car towing trailers (got '" +
-                      model.name() + "')");
+    // A model known by its fields alone (field_search.hpp).
+    kind = Kind::Unicycle;
   }
+  const bool generic = planning_kind == PlanningKind::None;
+  if (generic && model.n() < 3)
+    return finish(PlanStatus::InvalidInput,
+                  "model: the planner needs the first three coordinates to be frame 0's (x, y, "
+                  "theta) (got n = " + std::to_string(model.n()) + ")");
   // [x, y]: the heading is free (the other coordinates 0); the search may end at any of
   // kFreeHeadings headings, and each solution's goal is the one it reached.
   const bool free_heading = goal_given.size() == 2 && model.n() > 2;
@@ -1049,7 +1090,7 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
     if (free_heading)
       g[2] = wrapAngle(std::atan2(goal[1] - start[1], goal[0] - start[0]) +
                        2.0 * std::numbers::pi * h / kFreeHeadings);
-    if (std::string why = validity.explain(g, towing); !why.empty()) {
+    if (std::string why = validity.explain(g, towing || (generic && free_heading)); !why.empty()) {
       if (goal_problem.empty()) goal_problem = why;
       continue;
     }
@@ -1065,7 +1106,7 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
   std::vector<int> trailer_coordinates;
   for (int i : model.angleCoordinates())
     if (i != 2) trailer_coordinates.push_back(i);
-  const bool impose_trailers = towing && !free_heading;
+  const bool impose_trailers = (towing || generic) && !free_heading;
   if (impose_trailers)
     if (std::string why = validity.explain(goal, false); !why.empty())
       return finish(PlanStatus::GoalInvalid, "goal: " + why);
@@ -1164,6 +1205,36 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
   std::string last_rejection;
   bool coincide = false;
 
+  // The checks every solution passes: admissibility, the final check, reversing, the cost.
+  auto checkPath = [&](Solution& out) -> std::string {
+    // The admissibility of the sampled path (integrated from inputs: ~1e-12).
+    int cell = -1;
+    const double deviation = maxNonholonomicDeviation(model, out.path, &cell);
+    if (!(deviation <= kAdmissibilityTolerance)) {
+      std::ostringstream why;
+      why << "max |u_perp| " << deviation << " in cell " << cell << " above the tolerance "
+          << kAdmissibilityTolerance;
+      return why.str();
+    }
+    // The final check: every body and bound, on configurations at most `resolution` apart
+    // in the displacement of any body point along the linear interpolation of the samples
+    // (the motion the deformation and the checker see), with at least max(clearance,
+    // resolution / 2) at each: between them no body point comes nearer an obstacle than
+    // that half. For the trailer this is where its footprint and hitch angle are first
+    // tested: a geometric plan for the robot with the trailer integrated along it and
+    // checked in full is fast, and the deformation repairs small residual problems later.
+    const FinalCheck check = finalCheck(out.path, validity, settings.clearance, motion, deadline);
+    if (!check.rejection.empty()) return check.rejection;
+    if (world.may_reverse)
+      if (std::string why = reversingCheck(out.path, world.may_reverse, motion, deadline);
+          !why.empty())
+        return why;
+    out.min_clearance = check.min_clearance;
+    const PathMotion m = pathMotion(model, out.path);
+    out.cost = m.length + (settings.reverse_penalty - 1.0) * m.reversed_length;
+    return {};
+  };
+
   // The checks of a route: integrated end, admissibility, then the final check of the
   // sampled path (see kMotionResolution).
   auto evaluate = [&](const Route& route, const Vec& target, Solution& out) -> std::string {
@@ -1198,42 +1269,96 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
               << kGoalHitchTolerance << " rad)";
           return why.str();
         }
-    // The admissibility of the sampled path (integrated from inputs: ~1e-12).
-    int cell = -1;
-    const double deviation = maxNonholonomicDeviation(model, out.path, &cell);
-    if (!(deviation <= kAdmissibilityTolerance)) {
+    return checkPath(out);
+  };
+  // A route of a model known by its fields alone: integrated from the start, it must end at
+  // the goal in every coordinate (in frame 0's position for a goal of two numbers).
+  auto evaluateSegments = [&](const std::vector<InputSegment>& segments, Solution& out) {
+    out.segments = segments;
+    out.path = integrateInputs(model, start, out.segments, settings.step);
+    const Vec end = out.path.back();
+    double miss = 0.0;
+    int worst = 0;
+    for (int i = 0; i < (free_heading ? 2 : n); ++i) {
+      const bool angle = std::find(trailer_coordinates.begin(), trailer_coordinates.end(), i) !=
+                             trailer_coordinates.end() || i == 2;
+      const double e = std::abs(angle ? wrapAngle(end[i] - goal[i]) : end[i] - goal[i]);
+      if (!(e <= miss)) miss = e, worst = i;
+    }
+    const Eigen::Vector3d end_error = endError(out.path, goal);
+    out.end_position = end_error.head<2>().norm();
+    out.end_heading = free_heading ? 0.0 : std::abs(end_error[2]);
+    if (!(miss <= kFieldEndTolerance)) {
       std::ostringstream why;
-      why << "max |u_perp| " << deviation << " in cell " << cell << " above the tolerance "
-          << kAdmissibilityTolerance;
+      why << "integrated end misses the goal's " << model.coordinateNames()[worst] << " by " << miss;
       return why.str();
     }
-    // The final check: every body and bound, on configurations at most `resolution` apart
-    // in the displacement of any body point along the linear interpolation of the samples
-    // (the motion the deformation and the checker see), with at least max(clearance,
-    // resolution / 2) at each: between them no body point comes nearer an obstacle than
-    // that half. For the trailer this is where its footprint and hitch angle are first
-    // tested: a geometric plan for the robot with the trailer integrated along it and
-    // checked in full is fast, and the deformation repairs small residual problems later.
-    const FinalCheck check = finalCheck(out.path, validity, settings.clearance, motion, deadline);
-    if (!check.rejection.empty()) return check.rejection;
-    if (world.may_reverse)
-      if (std::string why = reversingCheck(out.path, world.may_reverse, motion, deadline);
-          !why.empty())
-        return why;
-    out.min_clearance = check.min_clearance;
-    const PathMotion m = pathMotion(model, out.path);
-    out.cost = m.length + (settings.reverse_penalty - 1.0) * m.reversed_length;
-    return {};
+    return checkPath(out);
   };
+  std::optional<FieldSearchResult> field;
+  if (generic) {
+    try {
+      FieldSearchProblem p;
+      p.model = &model;
+      p.start = start;
+      p.goal = free_heading ? Vec(goal.head<2>()) : goal;
+      p.angles = model.angleCoordinates();
+      p.step = settings.step * (1.0 - kTowingCellHeadroom);
+      const double radius = rho > 0.0 ? rho : PlannerSettings{}.turning_radius;
+      p.cell = std::clamp(kSearchCoarseCell * radius, 0.1, 1.0);
+      p.headings = kSearchHeadings;
+      p.bin = kSearchHitchBin;
+      p.primitive = 1.5 * std::sqrt(2.0) * p.cell;
+      p.reverse = settings.reverse;
+      p.reverse_penalty = settings.reverse_penalty;
+      p.resolution = std::max(kSearchResolution, settings.clearance);
+      double tightest = validity.clearance(start, false);
+      if (!free_heading) tightest = std::min(tightest, validity.clearance(goal, false));
+      const double asked = std::max(settings.clearance, world.point_extent);
+      const double search_margin = std::clamp(tightest - asked, 0.0, 0.5 * p.resolution);
+      p.valid = [&validity, search_margin](ConstVecRef q) {
+        return validity.valid(q, false, search_margin);
+      };
+      p.motion = [&motion](ConstVecRef a, ConstVecRef b) { return motion.bound(a, b); };
+      p.may_reverse = world.may_reverse;
+      const double grid_cell = std::clamp(0.5 * p.cell, 0.05, 0.5);
+      const double inflation = std::max(
+          0.0, inscribedRadius(bodies) + settings.clearance - 0.5 * std::sqrt(2.0) * grid_cell);
+      const GoalDistance distance(world, Vec2(goal[0], goal[1]), grid_cell, inflation);
+      p.distance = &distance;
+      p.accept = [&](const std::vector<InputSegment>& segments) {
+        Solution candidate;
+        if (std::string why = evaluateSegments(segments, candidate); !why.empty()) {
+          ++rejected;
+          last_rejection = why;
+          return false;
+        }
+        ++solutions;
+        if (!best || candidate.cost < best->cost) best = std::move(candidate);
+        return true;
+      };
+      p.max_work = settings.iterations;
+      p.deadline = deadline;
+      field = fieldSearch(p);
+      result.iterations = field->work;
+    } catch (const std::exception& e) {
+      return finish(PlanStatus::NoPath, std::string("planning failed: ") + e.what());
+    }
+  }
+
 
   std::optional<LatticeResult> lattice;
   if (towing) {
     try {
       // A route that reached a goal is integrated and checked as it will be returned: a
       // refusal lets the search go on.
-      auto accept = [&](const Curve& pieces, std::size_t g) {
+      auto accept = [&](const Curve& pieces, const std::vector<InputSegment>& segments,
+                        std::size_t g) {
         Solution candidate;
-        if (std::string why = evaluate(Route{start_pose, pieces}, goals[g], candidate);
+        // An exact shot's route: its inputs, integrated as they are, end at the whole goal.
+        if (std::string why = segments.empty()
+                                  ? evaluate(Route{start_pose, pieces}, goals[g], candidate)
+                                  : evaluateSegments(segments, candidate);
             !why.empty()) {
           ++rejected;
           last_rejection = why;
@@ -1252,7 +1377,7 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
                                settings.iterations > 0 ? settings.iterations - result.iterations
                                                        : 0);
         result.iterations += lattice->work;
-        if (lattice->found && best) {
+        if (lattice->found && best && lattice->segments.empty()) {
           // The shortcut pass over the tractor's route (the trailers are tested by evaluate):
           // kept when it passes and costs less.
           const ShortcutResult shortened = shortcut(
@@ -1273,7 +1398,7 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
     } catch (const std::exception& e) {
       return finish(PlanStatus::NoPath, std::string("planning failed: ") + e.what());
     }
-  } else try {
+  } else if (!generic) try {
     // A fixed number of attempts, each RRTConnect's (RRT's) first solution on its own random
     // streams, shortened by the cost-aware shortcut pass; the cheapest is returned. Only the
     // time limit can end this early, so the result depends on the seed and settings alone
@@ -1412,9 +1537,22 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
     result.min_clearance = best->min_clearance;
     result.motion = pathMotion(model, result.path);
     std::ostringstream msg;
+    if (field) {
+      msg << "planned by a search on the model's fields (" << field->expansions
+          << " expansions, " << field->shots << " shots by Gauss-Newton): the cheapest of "
+          << solutions << " route" << (solutions == 1 ? "" : "s") << ", cost " << best->cost
+          << " m with reverse penalty " << settings.reverse_penalty << ": length "
+          << result.motion.length << " m, " << result.motion.reversed_length << " m reversed, "
+          << result.motion.cusps << " cusp" << (result.motion.cusps == 1 ? "" : "s") << "; "
+          << result.segments.size() << " input segments, end off the goal by "
+          << best->end_position << " m, " << best->end_heading << " rad";
+      return finish(PlanStatus::Planned, msg.str());
+    }
     if (lattice) {
       msg << "planned by a search in the full configuration space (" << lattice->expansions
-          << " expansions, " << lattice->shots << " shots; " << curveName(!settings.reverse)
+          << " expansions, " << lattice->shots << " shots, " << lattice->exact_shots
+          << " of them exact; "
+          << (lattice->segments.empty() ? curveName(!settings.reverse) : "an exact")
           << " shot, turning radius " << rho << " m): cost " << best->cost
           << " m with reverse penalty " << settings.reverse_penalty << ": length "
           << result.motion.length << " m, " << result.motion.reversed_length << " m reversed, "
@@ -1449,9 +1587,16 @@ PlanResult plan(const KinematicModel& model, const std::vector<Body>& bodies,
   }
 
   std::ostringstream msg;
+  if (field) {
+    msg << "no collision-free admissible path: " << field->message << " after "
+        << field->expansions << " expansions and " << field->shots << " shots";
+    if (rejected > 0) msg << " (its solution was rejected: " << last_rejection << ")";
+    return finish(PlanStatus::NoPath, msg.str());
+  }
   if (lattice) {
     msg << "no collision-free admissible path: " << lattice->message << " after "
-        << lattice->expansions << " expansions and " << lattice->shots << " shots";
+        << lattice->expansions << " expansions and " << lattice->shots << " shots ("
+        << lattice->exact_shots << " exact)";
     if (rejected > 0) msg << " (its solution was rejected: " << last_rejection << ")";
     return finish(PlanStatus::NoPath, msg.str());
   }

@@ -2,6 +2,8 @@
 
 #include "search.hpp"
 
+#include "field_search.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -28,6 +30,21 @@ constexpr double kCuspCost = 1.0;
 constexpr int kMinShotInterval = 2;
 /// Reeds-Shepp words tried per shot, the cheapest first.
 constexpr std::size_t kShotCurves = 3;
+/// Exact shots (steering by shooting) from nodes whose tractor lies within this many grid
+/// cells of the goal's, in as many segments (more for a large n), over these multiples of
+/// the distance (at least a primitive's length).
+constexpr double kExactShotReach = 6.0;
+constexpr int kExactShotPieces = 6;
+constexpr double kExactShotLengths[] = {1.3, 2.2};
+/// The goal tree: configurations from which the vehicle reaches the goal along primitives,
+/// grown from the goal by integrating them backwards in time (the midpoint scheme is
+/// symmetric: the reversed motion lands on its start to round-off), so that a trailer
+/// backing into its goal is integrated forward, where it is stable. One goal-tree expansion
+/// every this many expansions of the search, up to this many nodes; exact shots aim at the
+/// goal tree's nodes near a node, this many of them, the nearest first.
+constexpr int kGoalTreeEvery = 4;
+constexpr std::size_t kGoalTreeNodes = 4000;
+constexpr int kExactShotTargets = 2;
 
 double wrap(double a) { return std::remainder(a, kTwoPi); }
 
@@ -155,7 +172,14 @@ class Search {
     nodes_.push_back(Node{p_.start, 0.0, -1, {}});
     best_[key(p_.start)] = 0.0;
     open_.push({weightedH(p_.start), 0});
+    const bool tree = p_.exact_shots && p_.impose_trailers && p_.goals.size() == 1;
+    if (tree) {
+      goal_nodes_.push_back(Node{p_.goals.front(), 0.0, -1, {}});
+      goal_best_[key(p_.goals.front())] = 0.0;
+      goal_open_.push({0.0, 0});
+    }
     while (!open_.empty()) {
+      if (tree && result.expansions % kGoalTreeEvery == 0) result.work += growGoalTree();
       if (std::chrono::steady_clock::now() > p_.deadline) {
         result.message = "the time limit ended the search";
         break;
@@ -180,7 +204,7 @@ class Search {
           if (this->shot(node.q, p_.goals[gi], shot)) {
             Curve pieces = chain(at);
             pieces.insert(pieces.end(), shot.begin(), shot.end());
-            if (p_.accept && !p_.accept(pieces, gi)) {
+            if (p_.accept && !p_.accept(pieces, {}, gi)) {
               ++result.refused;
               continue;
             }
@@ -189,6 +213,28 @@ class Search {
             result.pieces = std::move(pieces);
             return result;
           }
+        }
+        // No Reeds-Shepp curve leaves the trailers at the goal's hitch angles: near the goal,
+        // inputs found by shooting through the fields, which end at the whole configuration.
+        for (int target : tree ? shotTargets(node.q) : std::vector<int>{}) {
+          ++result.exact_shots;
+          std::vector<InputSegment> tail;
+          if (!exactShot(node.q, goal_nodes_[static_cast<std::size_t>(target)].q, tail)) continue;
+          const Curve pieces = chain(at);
+          std::vector<InputSegment> segments = chainSegments(pieces);
+          segments.insert(segments.end(), tail.begin(), tail.end());
+          const std::vector<InputSegment> rest = goalChainSegments(target);
+          segments.insert(segments.end(), rest.begin(), rest.end());
+          alignToCells(segments);
+          if (p_.accept && !p_.accept(pieces, segments, 0)) {
+            ++result.refused;
+            continue;
+          }
+          result.found = true;
+          result.goal = 0;
+          result.pieces = pieces;
+          result.segments = std::move(segments);
+          return result;
         }
       }
       for (const Piece& piece : primitives_) {
@@ -266,46 +312,130 @@ class Search {
     return segs;
   }
 
+  /// How a motion's cells are classified for may_reverse: a forward arc, a backward arc,
+  /// or cell by cell (frame 0 against its heading, as the planner's reversingCheck).
+  enum class Direction { Forward, Backward, PerCell };
+
+  /// Every configuration along the cells of `path`, tested. `slack` and `moved` carry the
+  /// clearance bookkeeping from one segment to the next (-1 and 0 at a node).
+  bool testCells(const Path& path, Direction direction, double& slack, double& moved) const {
+    const bool skip = static_cast<bool>(p_.slack);
+    Vec x(path.n());
+    for (int j = 0; j < path.cells(); ++j) {
+      const Vec a = path.sample(j), b = path.sample(j + 1);
+      const double step = p_.motion(a, b);
+      bool reversing = direction == Direction::Backward;
+      if (direction == Direction::PerCell) {
+        const Vec2 d = b.head<2>() - a.head<2>();
+        const double heading = 0.5 * (a[2] + b[2]);
+        reversing = d.dot(Vec2(std::cos(heading), std::sin(heading))) < -1e-9;
+        if (reversing && !p_.reverse) return false;
+      }
+      reversing = reversing && static_cast<bool>(p_.may_reverse);
+      const int m = std::max(1, static_cast<int>(std::ceil(step / p_.resolution)));
+      for (int i = 1; i <= m; ++i) {
+        const double t = static_cast<double>(i) / m;
+        x = i == m ? b : Vec((1.0 - t) * a + t * b);
+        // Along the segment a -> b the motion bound is linear in t: each sub-step moves
+        // at most step / m.
+        moved += step / m;
+        if (skip && moved < slack) {
+          if (!p_.part_valid(x)) return false;
+        } else if (skip) {
+          slack = p_.slack(x);
+          if (slack < 0.0) return false;
+          moved = 0.0;
+        } else if (!p_.valid(x)) {
+          return false;
+        }
+        if (reversing && !p_.may_reverse(x)) return false;
+      }
+    }
+    return true;
+  }
+
   /// Integrates one arc from q and tests every configuration along it; its end into `end`.
   bool drive(ConstVecRef q, const Piece& piece, Vec& end) const {
+    return drive(q, piece, end, piece.length < 0.0 ? Direction::Backward : Direction::Forward);
+  }
+
+  /// The same, the cells classified as `direction` (a goal-tree motion is driven the other
+  /// way round).
+  bool drive(ConstVecRef q, const Piece& piece, Vec& end, Direction direction) const {
     double steering = p_.car ? q[3] : 0.0;
     const std::vector<InputSegment> segs = segmentsOf(piece, steering);
-    const bool reversing = piece.length < 0.0 && static_cast<bool>(p_.may_reverse);
-    Vec at = q, x(q.size());
     // The clearance measured at the last fully tested configuration covers every one within
     // `slack` of body motion from it (`moved`); the start of a primitive is a node, tested
     // already, its slack unknown.
     double slack = -1.0, moved = 0.0;
-    const bool skip = static_cast<bool>(p_.slack);
+    Vec at = q;
     // Each segment on its own cells, as the planner integrates the route it returns.
     for (const InputSegment& seg : segs) {
       const Path path = integrateInputs(*p_.model, at, {seg}, p_.step);
-      for (int j = 0; j < path.cells(); ++j) {
-        const Vec a = path.sample(j), b = path.sample(j + 1);
-        const double step = p_.motion(a, b);
-        const int m = std::max(1, static_cast<int>(std::ceil(step / p_.resolution)));
-        for (int i = 1; i <= m; ++i) {
-          const double t = static_cast<double>(i) / m;
-          x = i == m ? b : Vec((1.0 - t) * a + t * b);
-          // Along the segment a -> b the motion bound is linear in t: each sub-step moves
-          // at most step / m.
-          moved += step / m;
-          if (skip && moved < slack) {
-            if (!p_.part_valid(x)) return false;
-          } else if (skip) {
-            slack = p_.slack(x);
-            if (slack < 0.0) return false;
-            moved = 0.0;
-          } else if (!p_.valid(x)) {
-            return false;
-          }
-          if (reversing && !p_.may_reverse(x)) return false;
-        }
-      }
+      if (!testCells(path, direction, slack, moved)) return false;
       at = path.back();
     }
     end = at;
     return true;
+  }
+
+  /// Steering by shooting from q to the whole goal configuration (field_search.hpp), tested
+  /// cell by cell; its segments into `out`.
+  bool exactShot(ConstVecRef q, const Vec& goal, std::vector<InputSegment>& out) const {
+    const int n = static_cast<int>(q.size()), k = p_.model->k();
+    const int pieces = std::max(kExactShotPieces, (n + k - 1) / k + 3);
+    const double distance = (goal.head<2>() - q.head<2>()).norm();
+    for (double factor : kExactShotLengths) {
+      const double length = factor * std::max(distance, length_);
+      const int cells = std::max(2, static_cast<int>(std::lround(length / (pieces * p_.step))));
+      try {
+        std::vector<InputSegment> segs =
+            shoot(*p_.model, Vec(q), goal, p_.model->angleCoordinates(), pieces, cells, p_.step);
+        if (segs.empty()) continue;
+        const Path path = integrateInputs(*p_.model, q, segs, p_.step);
+        if (!withinRadius(path)) continue;
+        double slack = -1.0, moved = 0.0;
+        if (!testCells(path, Direction::PerCell, slack, moved)) continue;
+        out = std::move(segs);
+        return true;
+      } catch (const std::exception&) {
+        continue;  // the integration diverged
+      }
+    }
+    return false;
+  }
+
+  /// Whether the tractor turns no tighter than the turning radius along the path (cell by
+  /// cell, |d theta| <= |d (x, y)| / radius): the shot's inputs are otherwise free.
+  bool withinRadius(const Path& path) const {
+    for (int j = 0; j < path.cells(); ++j) {
+      const Vec a = path.sample(j), b = path.sample(j + 1);
+      const double turn = std::abs(wrap(b[2] - a[2]));
+      if (turn > (b.head<2>() - a.head<2>()).norm() / p_.radius * (1.0 + 1e-3) + 1e-12) return false;
+    }
+    return true;
+  }
+
+  /// The inputs of the arcs from the start, as drive() integrated them.
+  std::vector<InputSegment> chainSegments(const Curve& pieces) const {
+    std::vector<InputSegment> segments;
+    double steering = p_.car ? p_.start[3] : 0.0;
+    for (const Piece& piece : pieces) {
+      const std::vector<InputSegment> segs = segmentsOf(piece, steering);
+      segments.insert(segments.end(), segs.begin(), segs.end());
+    }
+    return segments;
+  }
+
+  /// Every segment on whole cells of `step`, its inputs scaled to keep h u (the planner's
+  /// alignToCells): integrated as one route, each spans the cells it had alone.
+  void alignToCells(std::vector<InputSegment>& segments) const {
+    const double cell = p_.step * (1.0 - 1e-12);
+    for (InputSegment& seg : segments) {
+      const double cells = std::max(1.0, std::ceil(seg.length / cell - 1e-9));
+      seg.inputs *= seg.length / (cells * cell);
+      seg.length = cells * cell;
+    }
   }
 
   /// An analytic curve of the tractor from q to the goal, integrated and tested.
@@ -359,6 +489,73 @@ class Search {
     return pieces;
   }
 
+  /// One expansion of the goal tree (Dijkstra from the goal on the cost of the motion as it
+  /// will be driven): each primitive P gives the configuration that P drives to the node,
+  /// reached by integrating -P from it. Returns the motions tested.
+  long long growGoalTree() {
+    while (!goal_open_.empty() && goal_nodes_.size() < kGoalTreeNodes) {
+      const auto [g0, at] = goal_open_.top();
+      goal_open_.pop();
+      const Node node = goal_nodes_[static_cast<std::size_t>(at)];
+      if (node.g > goal_best_[key(node.q)] + 1e-12) continue;
+      for (const Piece& real : primitives_) {
+        const Piece back{-real.length, real.kappa, 0.0};
+        Vec child;
+        if (!drive(node.q, back, child, real.length < 0.0 ? Direction::Backward : Direction::Forward))
+          continue;
+        // The cusp between this motion and the next one towards the goal (node.piece).
+        const bool cusp = node.parent >= 0 && (node.piece.length < 0.0) != (back.length < 0.0);
+        const double g = node.g +
+                         std::abs(real.length) * (real.length < 0.0 ? p_.reverse_penalty : 1.0) +
+                         (cusp ? kCuspCost * p_.radius : 0.0);
+        const std::uint64_t k = key(child);
+        const auto it = goal_best_.find(k);
+        if (it != goal_best_.end() && it->second <= g) continue;
+        goal_best_[k] = g;
+        goal_nodes_.push_back(Node{child, g, at, back});
+        goal_open_.push({g, static_cast<int>(goal_nodes_.size()) - 1});
+      }
+      return static_cast<long long>(primitives_.size());
+    }
+    return 0;
+  }
+
+  /// The goal-tree nodes an exact shot from q aims at: within reach, the nearest first (in
+  /// the tractor's position, heading and every hitch angle, angles weighted by the radius).
+  std::vector<int> shotTargets(ConstVecRef q) const {
+    std::vector<std::pair<double, int>> near;
+    const double reach = kExactShotReach * p_.cell;
+    for (std::size_t i = 0; i < goal_nodes_.size(); ++i) {
+      const Vec& t = goal_nodes_[i].q;
+      const double d = (t.head<2>() - q.head<2>()).norm();
+      if (d > reach) continue;
+      double angles = std::abs(wrap(t[2] - q[2]));
+      for (int c : p_.trailer_coordinates) angles += std::abs(wrap(t[c] - q[c]));
+      near.push_back({d + p_.radius * angles, static_cast<int>(i)});
+    }
+    const std::size_t keep = std::min<std::size_t>(near.size(), kExactShotTargets);
+    std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(keep), near.end());
+    std::vector<int> out;
+    for (std::size_t i = 0; i < keep; ++i) out.push_back(near[i].second);
+    return out;
+  }
+
+  /// The inputs that drive from goal-tree node `at` to the goal: each edge's integrated
+  /// segments in reverse order, negated.
+  std::vector<InputSegment> goalChainSegments(int at) const {
+    std::vector<InputSegment> out;
+    for (int i = at; goal_nodes_[static_cast<std::size_t>(i)].parent >= 0;
+         i = goal_nodes_[static_cast<std::size_t>(i)].parent) {
+      const Node& node = goal_nodes_[static_cast<std::size_t>(i)];
+      const Node& parent = goal_nodes_[static_cast<std::size_t>(node.parent)];
+      double steering = p_.car ? parent.q[3] : 0.0;
+      std::vector<InputSegment> segs = segmentsOf(node.piece, steering);
+      for (auto it = segs.rbegin(); it != segs.rend(); ++it)
+        out.push_back(InputSegment{-it->inputs, it->length});
+    }
+    return out;
+  }
+
   const LatticeProblem& p_;
   double length_ = 0.0;
   std::vector<Piece> primitives_;
@@ -366,6 +563,9 @@ class Search {
   std::unordered_map<std::uint64_t, double> best_;
   using Entry = std::pair<double, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
+  std::vector<Node> goal_nodes_;  ///< [0] the goal; each node's piece leads from its parent
+  std::unordered_map<std::uint64_t, double> goal_best_;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> goal_open_;
 };
 
 }  // namespace

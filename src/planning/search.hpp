@@ -7,7 +7,8 @@
 // along every primitive; nodes are merged on a grid of (x, y, theta, every hitch angle). The
 // goal is reached by an analytic shot: a Reeds-Shepp (or forward Dubins) curve of the tractor
 // to the goal, integrated and tested the same way, accepted only when it ends with every
-// hitch angle within a tolerance of the goal's.
+// hitch angle within a tolerance of the goal's; or by an exact shot (steering by shooting)
+// to a node of a goal tree grown backwards from the goal (exact_shots).
 
 #include <chrono>
 #include <functional>
@@ -73,8 +74,18 @@ struct LatticeProblem {
   std::vector<const GoalDistance*> distances;     ///< one per goal
   double weight = 1.5;                            ///< f = g + weight h
   /// The final word on a route that reached a goal (the planner integrates and checks it as
-  /// it will return it): false, and the search goes on.
-  std::function<bool(const Curve&, std::size_t goal)> accept;
+  /// it will return it): false, and the search goes on. `segments` is empty for a route of
+  /// arcs ending on a Reeds-Shepp shot; otherwise the route's inputs (the arcs' then an exact
+  /// shot's, every segment on whole cells of `step`), to be integrated as they are.
+  std::function<bool(const Curve&, const std::vector<InputSegment>& segments, std::size_t goal)>
+      accept;
+  /// Exact shots: where the goal's hitch angles are imposed and no Reeds-Shepp shot ends
+  /// within hitch_tolerance, steering by shooting through the model's fields
+  /// (field_search.hpp) to the whole configuration of a nearby node of the goal tree: the
+  /// configurations that reach the goal along primitives, grown from the goal by
+  /// integrating them backwards in time (the goal itself first). The route then ends at the
+  /// goal in every coordinate.
+  bool exact_shots = false;
   /// Work budget in motions tested (each expansion tests one per primitive, as an OMPL
   /// iteration tests one motion); 0: no limit but the deadline.
   long long max_work = 0;
@@ -83,11 +94,14 @@ struct LatticeProblem {
 
 struct LatticeResult {
   bool found = false;
-  Curve pieces;            ///< the tractor's curve from the start
+  Curve pieces;            ///< the tractor's curve from the start (its arcs, for a route
+                           ///< with `segments`)
+  std::vector<InputSegment> segments;  ///< an exact shot's route (accept), else empty
   std::size_t goal = 0;    ///< index of the goal reached
   long long expansions = 0;
   long long work = 0;  ///< motions tested: expansions x primitives
   long long shots = 0;
+  long long exact_shots = 0;  ///< of them, steering by shooting (tried)
   long long refused = 0;  ///< routes `accept` refused
   bool exhausted = false;  ///< nothing was left to expand (not stopped by a budget)
   std::string message;  ///< why nothing was found

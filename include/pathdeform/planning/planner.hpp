@@ -160,7 +160,18 @@ struct PlanResult {
 ///   (any hitch angles for a goal of two numbers); coarse cells first, fine ones where the
 ///   coarse search runs out of configurations. Deterministic (the seed is not used); the work
 ///   budget (settings.iterations) counts the motions it tests, one per primitive of every
-///   expansion (10, or 5 forward only), as an OMPL iteration tests one motion.
+///   expansion (10, or 5 forward only), as an OMPL iteration tests one motion;
+/// - a model not built in (a FieldModel), through its fields alone (src/planning/
+///   field_search.hpp): the constant inputs of {-1, 0, 1}^k integrated as motion primitives
+///   until the bodies have moved about 1.5 grid cells, every body and bound tested, nodes
+///   merged on a grid of frame 0's pose and every further coordinate, the goal reached by
+///   steering by shooting (a few segments of constant inputs found by damped Gauss-Newton on
+///   the integrated end, the Jacobian from the linearised midpoint map): the path ends at the
+///   goal in every coordinate (to 1e-6; a goal of two numbers: frame 0's position) and is
+///   admissible by construction. Its first three coordinates must be frame 0's (x, y,
+///   theta); turning_radius only sizes the grid (0.5 R cells, 0.8 m when 0); no shortcut
+///   pass. Reversing is frame 0 moving against its heading (or turning on the spot).
+///   Deterministic; the work budget counts the primitives tested.
 /// Otherwise each of a fixed number of attempts (RRTConnect, or RRT forward only, on its own random
 /// streams; with world.may_reverse, RRT forward only and RRTConnect in turn, the first with
 /// half the time left) gives a first solution; a shortcut pass replaces parts of it by cheaper
