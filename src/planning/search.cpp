@@ -35,7 +35,7 @@ constexpr std::size_t kShotCurves = 3;
 /// the distance (at least a primitive's length).
 constexpr double kExactShotReach = 6.0;
 constexpr int kExactShotPieces = 6;
-constexpr double kExactShotLengths[] = {1.3, 2.2};
+constexpr double kExactShotLengths[] = {1.6};
 /// The goal tree: configurations from which the vehicle reaches the goal along primitives,
 /// grown from the goal by integrating them backwards in time (the midpoint scheme is
 /// symmetric: the reversed motion lands on its start to round-off), so that a trailer
@@ -44,7 +44,7 @@ constexpr double kExactShotLengths[] = {1.3, 2.2};
 /// goal tree's nodes near a node, this many of them, the nearest first.
 constexpr int kGoalTreeEvery = 4;
 constexpr std::size_t kGoalTreeNodes = 4000;
-constexpr int kExactShotTargets = 2;
+constexpr int kExactShotTargets = 1;
 
 double wrap(double a) { return std::remainder(a, kTwoPi); }
 
