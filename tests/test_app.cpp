@@ -201,7 +201,7 @@ TEST(App, SimulatePlansFirstAndStopsWhenPlanningFails) {
 }
 
 // The shipped examples of the reactive navigation, closed loop, through the same files and
-// code path as `pathdeform simulate`: the three paper-like scenarios reach the goal with no
+// code path as `pathdeform simulate`: the four paper-like scenarios reach the goal with no
 // collision and a clearance above the configured margin; the blocked corridor stops safely.
 struct ExampleRun {
   io::Scenario scenario;
@@ -228,7 +228,8 @@ ExampleRun runExample(const std::string& file_or_demo, bool work_budget = true) 
 }
 
 TEST(Examples, ReactiveScenariosReachTheGoalSafely) {
-  for (const char* name : {"demo", "trailer_reverse.yaml", "car_two_obstacles.yaml"}) {
+  for (const char* name :
+       {"demo", "trailer_reverse.yaml", "car_two_obstacles.yaml", "trailer_bay.yaml"}) {
     const ExampleRun r = runExample(name);
     ASSERT_TRUE(r.outcome.planned_ok()) << name;
     const sim::Trace& tr = r.outcome.trace;
