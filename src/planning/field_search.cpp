@@ -262,20 +262,13 @@ class FieldSearch {
 
  private:
   std::uint64_t key(ConstVecRef q) const {
-    std::uint64_t h = 1469598103934665603ull;
-    auto mix = [&h](long long v) {
-      h ^= static_cast<std::uint64_t>(v) + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
-      h *= 1099511628211ull;
-    };
-    mix(static_cast<long long>(std::floor(q[0] / p_.cell)));
-    mix(static_cast<long long>(std::floor(q[1] / p_.cell)));
-    const double bin = kTwoPi / p_.headings;
-    mix(static_cast<long long>(std::floor((wrap(q[2]) + std::numbers::pi) / bin)) % p_.headings);
+    CellHash h;
+    h.addPose(q, p_.cell, p_.headings);
     for (int i = 3; i < n_; ++i) {
       const bool angle = std::find(p_.angles.begin(), p_.angles.end(), i) != p_.angles.end();
-      mix(static_cast<long long>(std::floor((angle ? wrap(q[i]) : q[i]) / p_.bin)));
+      h.add(static_cast<long long>(std::floor((angle ? wrap(q[i]) : q[i]) / p_.bin)));
     }
-    return h;
+    return h.value();
   }
 
   double heuristic(ConstVecRef q) const {

@@ -261,19 +261,11 @@ class Search {
  private:
   /// Grid cell of a configuration: x, y, theta, every hitch angle (and the car's steering).
   std::uint64_t key(ConstVecRef q) const {
-    std::uint64_t h = 1469598103934665603ull;
-    auto mix = [&h](long long v) {
-      h ^= static_cast<std::uint64_t>(v) + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
-      h *= 1099511628211ull;
-    };
-    mix(static_cast<long long>(std::floor(q[0] / p_.cell)));
-    mix(static_cast<long long>(std::floor(q[1] / p_.cell)));
-    const double bin = kTwoPi / p_.headings;
-    mix(static_cast<long long>(std::floor((wrap(q[2]) + std::numbers::pi) / bin)) % p_.headings);
-    for (int i : p_.trailer_coordinates)
-      mix(static_cast<long long>(std::floor(q[i] / p_.hitch_bin)));
-    if (p_.car) mix(static_cast<long long>(std::llround(q[3] / (0.25 * p_.steering_limit))));
-    return h;
+    CellHash h;
+    h.addPose(q, p_.cell, p_.headings);
+    for (int i : p_.trailer_coordinates) h.add(static_cast<long long>(std::floor(q[i] / p_.hitch_bin)));
+    if (p_.car) h.add(static_cast<long long>(std::llround(q[3] / (0.25 * p_.steering_limit))));
+    return h.value();
   }
 
   double heuristic2d(ConstVecRef q) const {

@@ -11,6 +11,9 @@
 // to a node of a goal tree grown backwards from the goal (exact_shots).
 
 #include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
 #include <functional>
 #include <string>
 #include <vector>
@@ -36,6 +39,29 @@ class GoalDistance {
   double x0_ = 0.0, y0_ = 0.0;
   int nx_ = 0, ny_ = 0;
   std::vector<float> distance_;
+};
+
+/// The hash of a configuration's cell in a search grid, built bin by bin (the searches merge
+/// nodes that share it).
+class CellHash {
+ public:
+  void add(long long bin) {
+    h_ ^= static_cast<std::uint64_t>(bin) + 0x9e3779b97f4a7c15ull + (h_ << 6) + (h_ >> 2);
+    h_ *= 1099511628211ull;
+  }
+  /// x and y in cells of `cell`, theta in `headings` bins.
+  void addPose(ConstVecRef q, double cell, int headings) {
+    constexpr double kTwoPi = 2.0 * std::numbers::pi;
+    add(static_cast<long long>(std::floor(q[0] / cell)));
+    add(static_cast<long long>(std::floor(q[1] / cell)));
+    const double bin = kTwoPi / headings;
+    add(static_cast<long long>(std::floor((std::remainder(q[2], kTwoPi) + std::numbers::pi) / bin)) %
+        headings);
+  }
+  std::uint64_t value() const { return h_; }
+
+ private:
+  std::uint64_t h_ = 1469598103934665603ull;
 };
 
 struct LatticeProblem {
